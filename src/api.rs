@@ -1,0 +1,653 @@
+//! The Rust face of the ABI: the plain-data types of `include/dembond.h` and safe functions over
+//! them. The C ABI ([`crate::ffi`]) is a thin layer over this module, and the bundled tools use
+//! only this module, so they exercise the laws exactly as a host code does.
+//!
+//! Conventions: SI units; the normal force and displacement count compression positive
+//! (paper Eq. (7)); in 2D, loads and energies are per the out-of-plane thickness t of the
+//! geometry (t = 1 m gives the paper's per-unit-thickness values).
+
+use crate::laws::{self, BondStrength, LawKind, Newton, Step};
+use crate::state::{BondState, STATE_LEN};
+use std::fmt;
+
+/// Version of the C ABI (`DEMBOND_ABI_VERSION`). It changes whenever a public struct, enum value,
+/// function signature or the state layout changes.
+pub const ABI_VERSION: u32 = 1;
+
+/// Status codes returned by every entry point.
+#[repr(i32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Success.
+    Ok = 0,
+    /// A required pointer was null.
+    NullPointer = 1,
+    /// The law id is not one of `DEMBOND_LAW_KIND_*`.
+    UnknownLaw = 2,
+    /// A law parameter is out of range (non-positive stiffness, strength or g_f, ...).
+    InvalidParameter = 3,
+    /// A geometry value is out of range (non-positive radius, thickness or area, ...).
+    InvalidGeometry = 4,
+    /// The regularized u_f would not exceed the elastic limit (bond radius out of range).
+    SnapBack = 5,
+    /// A displacement increment is NaN or infinite.
+    NonFiniteInput = 6,
+    /// The state block was not made by `dembond_bond_create`, or it was corrupted.
+    InvalidState = 7,
+    /// The state belongs to another law than the parameters passed.
+    LawMismatch = 8,
+    /// An internal error was caught at the boundary (a bug: please report it).
+    Panic = 9,
+}
+
+impl Status {
+    /// Every status, in code order.
+    pub fn all() -> [Status; 10] {
+        [
+            Status::Ok,
+            Status::NullPointer,
+            Status::UnknownLaw,
+            Status::InvalidParameter,
+            Status::InvalidGeometry,
+            Status::SnapBack,
+            Status::NonFiniteInput,
+            Status::InvalidState,
+            Status::LawMismatch,
+            Status::Panic,
+        ]
+    }
+
+    /// A fixed, readable description of the status, as a C string.
+    pub fn c_description(self) -> &'static std::ffi::CStr {
+        match self {
+            Status::Ok => c"ok",
+            Status::NullPointer => c"a required pointer argument is null",
+            Status::UnknownLaw => c"unknown law id",
+            Status::InvalidParameter => c"invalid law parameter",
+            Status::InvalidGeometry => c"invalid bond geometry",
+            Status::SnapBack => c"snap-back: the regularized softening displacement does not exceed the elastic limit for this bond radius",
+            Status::NonFiniteInput => c"a displacement increment is NaN or infinite",
+            Status::InvalidState => c"the bond state block is not a valid dembond state",
+            Status::LawMismatch => c"the bond state belongs to a different law",
+            Status::Panic => c"internal error caught at the ABI boundary",
+        }
+    }
+
+    /// A fixed, readable description of the status.
+    pub fn description(self) -> &'static str {
+        self.c_description().to_str().unwrap_or("")
+    }
+}
+
+/// An error: a status and a message that names the offending value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Error {
+    /// The status code.
+    pub status: Status,
+    /// A readable message naming the key and the value.
+    pub message: String,
+}
+
+impl Error {
+    fn new(status: Status, message: impl Into<String>) -> Self {
+        Error {
+            status,
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Result of the Rust face.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// How the strengths of [`LawParams`] are given.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StrengthUnit {
+    /// As forces S_n, S_s (N), as in section 3.1.
+    Force = 0,
+    /// As stresses σ_t, σ_s (Pa), turned into forces by the bond area (S = A·σ), as in 3.2–4.
+    Stress = 1,
+}
+
+/// How the bond area A is obtained from [`Geometry`].
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AreaKind {
+    /// 2D disks: A = 2R̄t (section 2.3).
+    Disk2d = 0,
+    /// 3D spheres: A = πR̄².
+    Sphere = 1,
+    /// The host's own area, `Geometry::area`.
+    Given = 2,
+}
+
+/// Parameters of one bond type (a host's `bond_coeff`). Plain data.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LawParams {
+    /// One of `DEMBOND_LAW_KIND_*` (1 contact bond, 2 linear softening, 3 exponential softening).
+    pub law: u32,
+    /// One of `DEMBOND_STRENGTH_UNIT_*`: how `tensile_strength` and `shear_strength` are given.
+    pub strength_unit: u32,
+    /// Normal stiffness K_n (N/m; per metre of thickness in 2D with t = 1 m).
+    pub kn: f64,
+    /// Shear stiffness K_s (N/m).
+    pub ks: f64,
+    /// Tensile strength: S_n (N) or σ_t (Pa), per `strength_unit`.
+    pub tensile_strength: f64,
+    /// Shear strength: S_s (N) or σ_s (Pa), per `strength_unit`.
+    pub shear_strength: f64,
+    /// Friction coefficient μ = tan φ (≥ 0).
+    pub friction: f64,
+    /// Fracture energy g_f (J/m² = N/m); softening laws only, ignored by the contact bond.
+    pub fracture_energy: f64,
+    /// Newton–Raphson tolerance of Eq. (15) (m); 0 selects the paper's 1e-12 m (1e-6 μm).
+    pub newton_tolerance: f64,
+    /// Newton–Raphson iteration cap before the log-space fallback; 0 selects 50.
+    pub newton_max_iterations: u32,
+    /// Reserved, must be zero.
+    pub reserved: u32,
+}
+
+/// Geometry of one bond, given at creation.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// Radius of the first particle (m).
+    pub radius_1: f64,
+    /// Radius of the second particle (m). The bond radius R̄ is the mean of the two.
+    pub radius_2: f64,
+    /// One of `DEMBOND_AREA_KIND_*`.
+    pub area_kind: u32,
+    /// Reserved, must be zero.
+    pub reserved: u32,
+    /// Out-of-plane thickness t (m) for `DEMBOND_AREA_KIND_DISK2D`; 1 m is the paper's
+    /// per-unit-thickness convention.
+    pub thickness: f64,
+    /// Bond area (m²) for `DEMBOND_AREA_KIND_GIVEN`; ignored otherwise.
+    pub area: f64,
+    /// Geometric overlap at creation (m; negative for a gap). The bond starts with the contact
+    /// force K_n·max(overlap, 0).
+    pub overlap: f64,
+}
+
+impl Geometry {
+    /// Two 2D disks of radii `r1`, `r2` (m) and thickness `t` (m), touching.
+    pub fn disk_2d(r1: f64, r2: f64, t: f64) -> Self {
+        Geometry {
+            radius_1: r1,
+            radius_2: r2,
+            area_kind: AreaKind::Disk2d as u32,
+            reserved: 0,
+            thickness: t,
+            area: 0.0,
+            overlap: 0.0,
+        }
+    }
+
+    /// Bond radius R̄ = (R_1 + R_2)/2 (m).
+    pub fn bond_radius(&self) -> f64 {
+        0.5 * (self.radius_1 + self.radius_2)
+    }
+}
+
+/// What an update or a query reports. Energies are cumulative for the bond (J).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Response {
+    /// Normal force F_n (N), compression positive.
+    pub force_normal: f64,
+    /// Shear force F_s (N) in the tangent plane; 2D uses component 0.
+    pub force_shear: [f64; 3],
+    /// Damage D_f in [0, 1].
+    pub damage: f64,
+    /// Elastic energy in the springs (J).
+    pub elastic_energy: f64,
+    /// Fracture energy dissipated by the normal spring (J).
+    pub dissipated_normal: f64,
+    /// Fracture energy dissipated by the shear spring (J).
+    pub dissipated_shear: f64,
+    /// Friction work (J).
+    pub friction_work: f64,
+    /// Normal stiffness for the host's critical time step (N/m): the elastic K_n, an upper bound of
+    /// the tangent in every state.
+    pub stiffness_normal: f64,
+    /// Shear stiffness for the host's critical time step (N/m): the elastic K_s.
+    pub stiffness_shear: f64,
+    /// 1 when the bond is broken, else 0.
+    pub broken: u32,
+    /// Newton–Raphson iterations used by this update (Eq. (15)).
+    pub newton_iterations: u32,
+    /// 1 when the log-space fallback replaced a non-converged Newton–Raphson in this update.
+    pub newton_fallback: u32,
+    /// Reserved, zero.
+    pub reserved: u32,
+}
+
+impl LawParams {
+    /// Parameters with the given law and values, strengths as forces, default Newton options.
+    pub fn new(law: LawKind, kn: f64, ks: f64, s_n: f64, s_s: f64, mu: f64, g_f: f64) -> Self {
+        LawParams {
+            law: law as u32,
+            strength_unit: StrengthUnit::Force as u32,
+            kn,
+            ks,
+            tensile_strength: s_n,
+            shear_strength: s_s,
+            friction: mu,
+            fracture_energy: g_f,
+            newton_tolerance: 0.0,
+            newton_max_iterations: 0,
+            reserved: 0,
+        }
+    }
+
+    /// The same with strengths given as stresses (Pa).
+    pub fn with_stress_strengths(mut self) -> Self {
+        self.strength_unit = StrengthUnit::Stress as u32;
+        self
+    }
+
+    /// The law these parameters select.
+    pub fn kind(&self) -> Result<LawKind> {
+        LawKind::from_id(self.law).ok_or_else(|| {
+            Error::new(
+                Status::UnknownLaw,
+                format!("law: unknown law id {}", self.law),
+            )
+        })
+    }
+
+    /// Check every value and return the validated law.
+    pub fn validate(&self) -> Result<laws::Law> {
+        let kind = self.kind()?;
+        positive("kn", self.kn, "N/m")?;
+        positive("ks", self.ks, "N/m")?;
+        positive("tensile_strength", self.tensile_strength, "N or Pa")?;
+        positive("shear_strength", self.shear_strength, "N or Pa")?;
+        if !(self.friction.is_finite() && self.friction >= 0.0) {
+            return Err(param(format!(
+                "friction must be finite and >= 0, got {}",
+                self.friction
+            )));
+        }
+        if kind.softens() {
+            positive("fracture_energy", self.fracture_energy, "J/m^2")?;
+        }
+        if self.strength_unit > StrengthUnit::Stress as u32 {
+            return Err(param(format!(
+                "strength_unit: unknown value {}",
+                self.strength_unit
+            )));
+        }
+        if !(self.newton_tolerance.is_finite() && self.newton_tolerance >= 0.0) {
+            return Err(param(format!(
+                "newton_tolerance must be finite and >= 0 (0 = default), got {}",
+                self.newton_tolerance
+            )));
+        }
+        if self.reserved != 0 {
+            return Err(param("reserved must be zero"));
+        }
+        let default = Newton::default();
+        let newton = Newton {
+            tolerance: if self.newton_tolerance > 0.0 {
+                self.newton_tolerance
+            } else {
+                default.tolerance
+            },
+            max_iterations: if self.newton_max_iterations > 0 {
+                self.newton_max_iterations
+            } else {
+                default.max_iterations
+            },
+        };
+        Ok(laws::Law {
+            kind,
+            kn: self.kn,
+            ks: self.ks,
+            friction: self.friction,
+            newton,
+        })
+    }
+}
+
+fn param(message: impl Into<String>) -> Error {
+    Error::new(Status::InvalidParameter, message)
+}
+
+fn positive(key: &str, value: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(param(format!(
+            "{key} must be a positive finite value ({unit}), got {value}"
+        )))
+    }
+}
+
+/// Bond area A (m²) of a validated geometry.
+pub fn bond_area(geometry: &Geometry) -> Result<f64> {
+    let geo = |m: String| Error::new(Status::InvalidGeometry, m);
+    for (key, r) in [
+        ("radius_1", geometry.radius_1),
+        ("radius_2", geometry.radius_2),
+    ] {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(geo(format!(
+                "{key} must be a positive finite radius (m), got {r}"
+            )));
+        }
+    }
+    if !geometry.overlap.is_finite() {
+        return Err(geo(format!(
+            "overlap must be finite (m), got {}",
+            geometry.overlap
+        )));
+    }
+    if geometry.reserved != 0 {
+        return Err(geo("reserved must be zero".into()));
+    }
+    let r = geometry.bond_radius();
+    match geometry.area_kind {
+        k if k == AreaKind::Disk2d as u32 => {
+            let t = geometry.thickness;
+            if !(t.is_finite() && t > 0.0) {
+                return Err(geo(format!(
+                    "thickness must be a positive finite value (m), got {t}"
+                )));
+            }
+            Ok(2.0 * r * t)
+        }
+        k if k == AreaKind::Sphere as u32 => Ok(std::f64::consts::PI * r * r),
+        k if k == AreaKind::Given as u32 => {
+            let a = geometry.area;
+            if !(a.is_finite() && a > 0.0) {
+                return Err(geo(format!(
+                    "area must be a positive finite value (m^2), got {a}"
+                )));
+            }
+            Ok(a)
+        }
+        k => Err(geo(format!("area_kind: unknown value {k}"))),
+    }
+}
+
+/// Radius (m) that gives area `area` (m²) in this geometry's area kind, if the kind has one.
+fn radius_of_area(geometry: &Geometry, area: f64) -> Option<f64> {
+    match geometry.area_kind {
+        k if k == AreaKind::Disk2d as u32 => Some(area / (2.0 * geometry.thickness)),
+        k if k == AreaKind::Sphere as u32 => Some((area / std::f64::consts::PI).sqrt()),
+        _ => None,
+    }
+}
+
+/// The range of bond radii (m) for which these parameters do not snap back, as
+/// `(min, max)`: with strengths as stresses the limit is an upper one (min = 0), with strengths as
+/// forces a lower one (max = ∞). The contact bond has no limit. For `AREA_KIND_GIVEN` the
+/// bounds are areas (m²) instead.
+pub fn admissible_radius(params: &LawParams, geometry: &Geometry) -> Result<(f64, f64)> {
+    let law = params.validate()?;
+    bond_area(geometry)?;
+    if !law.kind.softens() {
+        return Ok((0.0, f64::INFINITY));
+    }
+    let g_f = params.fracture_energy;
+    let to_r = |a: f64| radius_of_area(geometry, a).unwrap_or(a);
+    // Snap-back: A g_f > S²/(2K) for (S, K) = (S_n, K_n) and (S_s, K_s).
+    if params.strength_unit == StrengthUnit::Stress as u32 {
+        let (st, ss) = (params.tensile_strength, params.shear_strength);
+        let a_max = (2.0 * law.kn * g_f / (st * st)).min(2.0 * law.ks * g_f / (ss * ss));
+        Ok((0.0, to_r(a_max)))
+    } else {
+        let (sn, ss) = (params.tensile_strength, params.shear_strength);
+        let a_min = (sn * sn / (2.0 * law.kn * g_f)).max(ss * ss / (2.0 * law.ks * g_f));
+        Ok((to_r(a_min), f64::INFINITY))
+    }
+}
+
+/// The per-bond strengths and fracture work for this geometry, with the snap-back check.
+pub fn bond_strength(params: &LawParams, geometry: &Geometry) -> Result<BondStrength> {
+    let law = params.validate()?;
+    let area = bond_area(geometry)?;
+    let per_area = if params.strength_unit == StrengthUnit::Stress as u32 {
+        area
+    } else {
+        1.0
+    };
+    let strength = BondStrength {
+        normal: params.tensile_strength * per_area,
+        shear: params.shear_strength * per_area,
+        fracture_work: if law.kind.softens() {
+            params.fracture_energy * area
+        } else {
+            0.0
+        },
+    };
+    if law.kind.softens() && laws::snap_back_margin(&law, &strength) <= 1.0 {
+        let (r_min, r_max) = admissible_radius(params, geometry)?;
+        let radius = geometry.bond_radius();
+        let unit = if radius_of_area(geometry, 1.0).is_some() {
+            "m"
+        } else {
+            "m^2 (area)"
+        };
+        let bound = if r_max.is_finite() {
+            format!("the largest admissible bond radius is {r_max:.6e} {unit}")
+        } else {
+            format!("the smallest admissible bond radius is {r_min:.6e} {unit}")
+        };
+        return Err(Error::new(
+            Status::SnapBack,
+            format!(
+                "snap-back: bond radius {radius:.6e} m with area {area:.6e} m^2 gives a fracture \
+                 work A*g_f = {:.6e} J that does not exceed max(S^2/(2K)) = {:.6e} J, so u_f <= u_e; \
+                 {bound} for these strengths, stiffnesses and g_f",
+                strength.fracture_work,
+                strength.fracture_work / laws::snap_back_margin(&law, &strength),
+            ),
+        ));
+    }
+    Ok(strength)
+}
+
+/// Create a bond: validate everything and return its filled state.
+pub fn create(params: &LawParams, geometry: &Geometry) -> Result<[f64; STATE_LEN]> {
+    let law = params.validate()?;
+    let strength = bond_strength(params, geometry)?;
+    Ok(*laws::create(&law, &strength, geometry.overlap).as_array())
+}
+
+/// Check a state block against the law; returns the typed view.
+fn checked_state<'a>(
+    law: &laws::Law,
+    block: &'a mut [f64; STATE_LEN],
+) -> Result<&'a mut BondState> {
+    let st = BondState::from_slice_mut(block);
+    let bad = |what: &str| Err(Error::new(Status::InvalidState, format!("state: {what}")));
+    if LawKind::all().iter().all(|k| k.state_tag() != st.tag) {
+        return bad("tag is not a dembond state tag (was the block filled by create?)");
+    }
+    if st.tag != law.kind.state_tag() {
+        return Err(Error::new(
+            Status::LawMismatch,
+            format!(
+                "state: made for law {} but updated with law {}",
+                st.tag - crate::state::STATE_MAGIC,
+                law.kind as u32
+            ),
+        ));
+    }
+    if !(st.damage >= 0.0 && st.damage <= 1.0) {
+        return bad("damage outside [0, 1]");
+    }
+    if st.broken != 0.0 && st.broken != 1.0 {
+        return bad("broken flag is neither 0 nor 1");
+    }
+    let strengths_ok = st.strength_normal.is_finite()
+        && st.strength_normal > 0.0
+        && st.strength_shear.is_finite()
+        && st.strength_shear > 0.0;
+    let work_ok = if law.kind.softens() {
+        st.fracture_work.is_finite() && st.fracture_work > 0.0
+    } else {
+        st.fracture_work == 0.0
+    };
+    if !(strengths_ok && work_ok) {
+        return bad("strength or fracture work is not positive and finite");
+    }
+    let finite = st.force_normal.is_finite()
+        && st.force_shear.iter().all(|f| f.is_finite())
+        && st.approach.is_finite()
+        && st.dissipated_normal.is_finite()
+        && st.dissipated_shear.is_finite()
+        && st.friction_work.is_finite();
+    if !finite {
+        return bad("a force, displacement or energy is not finite");
+    }
+    Ok(st)
+}
+
+fn response(law: &laws::Law, st: &BondState, step: Step) -> Response {
+    Response {
+        force_normal: st.force_normal,
+        force_shear: st.force_shear,
+        damage: st.damage,
+        elastic_energy: laws::elastic_energy(law, st),
+        dissipated_normal: st.dissipated_normal,
+        dissipated_shear: st.dissipated_shear,
+        friction_work: st.friction_work,
+        stiffness_normal: law.kn,
+        stiffness_shear: law.ks,
+        broken: st.is_broken() as u32,
+        newton_iterations: step.iterations,
+        newton_fallback: step.fallback as u32,
+        reserved: 0,
+    }
+}
+
+/// One update with a validated law. The state is untouched on error.
+pub fn update_validated(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Response> {
+    if !(du_n.is_finite() && du_s.iter().all(|d| d.is_finite())) {
+        return Err(Error::new(
+            Status::NonFiniteInput,
+            format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
+        ));
+    }
+    let st = checked_state(law, block)?;
+    let step = laws::update(law, st, du_n, du_s);
+    Ok(response(law, st, step))
+}
+
+/// Update a 2D bond by the normal increment `du_n` and the scalar shear increment `du_s` (m).
+pub fn update_2d(
+    params: &LawParams,
+    state: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: f64,
+) -> Result<Response> {
+    update_validated(&params.validate()?, state, du_n, [du_s, 0.0, 0.0])
+}
+
+/// Update a 3D bond by `du_n` and the shear increment vector `du_s` in the tangent plane (m).
+pub fn update_3d(
+    params: &LawParams,
+    state: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Response> {
+    update_validated(&params.validate()?, state, du_n, du_s)
+}
+
+/// Batched update of many bonds of one type; `du_s` has one entry per bond in 2D (`DIM = 1`)
+/// or three in 3D (`DIM = 3`). Every bond is processed; a bond with bad input is left untouched,
+/// and the first failure is returned with its index. `out`, when given, gets one response per bond.
+pub fn update_batch<const DIM: usize>(
+    params: &LawParams,
+    states: &mut [[f64; STATE_LEN]],
+    du_n: &[f64],
+    du_s: &[f64],
+    mut out: Option<&mut [Response]>,
+) -> std::result::Result<(), (usize, Error)> {
+    let law = params.validate().map_err(|e| (0, e))?;
+    let n = states.len();
+    let lengths_ok =
+        du_n.len() == n && du_s.len() == n * DIM && out.as_ref().is_none_or(|o| o.len() == n);
+    if !lengths_ok {
+        return Err((
+            0,
+            Error::new(Status::InvalidParameter, "batch: array lengths differ"),
+        ));
+    }
+    let mut first: Option<(usize, Error)> = None;
+    for (i, block) in states.iter_mut().enumerate() {
+        let mut s = [0.0; 3];
+        s[..DIM].copy_from_slice(&du_s[i * DIM..(i + 1) * DIM]);
+        match update_validated(&law, block, du_n[i], s) {
+            Ok(r) => {
+                if let Some(o) = out.as_deref_mut() {
+                    o[i] = r;
+                }
+            }
+            Err(e) => {
+                if first.is_none() {
+                    first = Some((i, e));
+                }
+            }
+        }
+    }
+    first.map_or(Ok(()), Err)
+}
+
+/// The current forces and energies of a bond, without changing it.
+pub fn query(params: &LawParams, state: &[f64; STATE_LEN]) -> Result<Response> {
+    let law = params.validate()?;
+    let mut copy = *state;
+    let st = checked_state(&law, &mut copy)?;
+    Ok(response(&law, st, Step::default()))
+}
+
+/// Rotate the stored shear force into the tangent plane of a new unit normal `normal`, keeping
+/// its magnitude (for 3D hosts whose contact frame turns between steps).
+pub fn project_shear(state: &mut [f64; STATE_LEN], normal: [f64; 3]) -> Result<()> {
+    let len = laws::norm3(normal);
+    if !(len.is_finite() && len > 0.0) {
+        return Err(Error::new(
+            Status::NonFiniteInput,
+            "normal must be a finite non-zero vector",
+        ));
+    }
+    let st = BondState::from_slice_mut(state);
+    if LawKind::all().iter().all(|k| k.state_tag() != st.tag) {
+        return Err(Error::new(
+            Status::InvalidState,
+            "state: tag is not a dembond state tag",
+        ));
+    }
+    let n = laws::scale3(normal, 1.0 / len);
+    let f = st.force_shear;
+    let before = laws::norm3(f);
+    let dot = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
+    let projected: [f64; 3] = std::array::from_fn(|i| f[i] - dot * n[i]);
+    let after = laws::norm3(projected);
+    st.force_shear = if after > 0.0 {
+        laws::scale3(projected, before / after)
+    } else {
+        [0.0; 3]
+    };
+    Ok(())
+}

@@ -1,0 +1,57 @@
+//! The softening branch in one loading direction, shared by the two softening laws.
+//!
+//! A curve is elastic up to the elastic limit (u_e = S/K, force S), then softens with the
+//! cumulative displacement κ (the largest u_α reached, "u_α on the strength curve" of Fig. 5).
+//! Each law gives the softened strength (Eq. (10) for the exponential law) and the inverse of its
+//! damage function (Eq. (15)); the damage, the plastic displacement and the dissipated energy
+//! follow from them in the same way for both.
+
+use crate::laws::Newton;
+
+/// Result of inverting the damage function D_f(κ) for κ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inversion {
+    /// Displacement κ on the strength curve (m).
+    pub kappa: f64,
+    /// Iterations used (0 for a closed form).
+    pub iterations: u32,
+    /// True when the paper's Newton–Raphson did not converge within its cap and the robust
+    /// log-space solve of [`crate::laws::exponential_softening`] gave the answer.
+    pub fallback: bool,
+}
+
+/// A softening curve F(κ) for one direction.
+pub trait SofteningCurve {
+    /// Strength S (N) at the elastic limit.
+    fn strength(&self) -> f64;
+    /// Stiffness K (N/m) of the elastic branch (K_α, or K_s for shear under compression).
+    fn stiffness(&self) -> f64;
+    /// Softened strength S_sof(κ) (N) for κ ≥ u_e (Eq. (10) for the exponential law).
+    fn softened_strength(&self, kappa: f64) -> f64;
+    /// κ for a damage value D_f (Eq. (15) for the exponential law).
+    fn kappa_from_damage(&self, damage: f64, newton: &Newton) -> Inversion;
+    /// Energy dissipated (J) when the bond has softened to κ: the work done along the curve up to
+    /// κ less the elastic energy it would give back on unloading. Closed form, zero at u_e.
+    fn dissipated(&self, kappa: f64) -> f64;
+    /// True when the bond counts as broken at κ (no strength left to carry).
+    fn is_exhausted(&self, kappa: f64) -> bool;
+
+    /// Elastic limit displacement u_e = S/K (m).
+    fn elastic_limit(&self) -> f64 {
+        self.strength() / self.stiffness()
+    }
+
+    /// Damage D_f(κ) = 1 − S_sof(κ) / (K κ), Eq. (9)–(10); zero on the elastic branch.
+    fn damage(&self, kappa: f64) -> f64 {
+        if kappa <= self.elastic_limit() {
+            0.0
+        } else {
+            1.0 - self.softened_strength(kappa) / (self.stiffness() * kappa)
+        }
+    }
+
+    /// Plastic displacement u_p = κ − S_sof(κ)/K = D_f κ, Eq. (11) (m).
+    fn plastic_displacement(&self, kappa: f64) -> f64 {
+        kappa - self.softened_strength(kappa) / self.stiffness()
+    }
+}

@@ -1,0 +1,178 @@
+//! The paper's energy-balanced exponential softening bond (section 2).
+//!
+//! - Damage, Eq. (9): D_f = 1 − (u_e/κ)·exp(−(κ − u_e)/(u_f − u_e)) for κ > u_e.
+//! - Softened strength, Eq. (10): S_sof = S·exp(−(κ − u_e)/(u_f − u_e)).
+//! - Fracture-energy regularization by bond radius, Eq. (14): u_f = S/(2K) + A·g_f/S, with
+//!   A = 2R̄t in 2D, so that the area under F(u) is A·g_f whatever the radius (Eq. (12)).
+//! - The paper keeps D_f as the state and recovers κ by Newton–Raphson from u_e, Eq. (15).
+//!   As D_f → 1 the paper's iteration needs about one iteration per unit of (κ − u_e)/(u_f − u_e),
+//!   and it has no root once D_f rounds to 1. When it exceeds its cap it falls back to a Newton
+//!   solve of the same equation in log form (a Lambert-W problem), which converges in a few
+//!   iterations for every D_f < 1. Both are exact inverses; the fallback is flagged.
+
+use super::curve::{Inversion, SofteningCurve};
+use super::Newton;
+
+/// The bond is treated as broken once its softened strength falls below this fraction of S.
+/// The energy of the exponential tail left unworked is then below 1e-6 of A·g_f.
+pub const BREAK_STRENGTH_RATIO: f64 = 1e-6;
+
+/// Exponential softening curve in one direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExponentialCurve {
+    /// S (N).
+    pub s: f64,
+    /// K (N/m).
+    pub k: f64,
+    /// u_e = S/K (m).
+    pub u_e: f64,
+    /// u_f − u_e (m), the decay length of Eq. (9).
+    pub delta: f64,
+}
+
+impl ExponentialCurve {
+    /// Curve for strength `s` (N), stiffness `k` (N/m) and fracture work `work` = A·g_f (J),
+    /// regularized by Eq. (14). The caller guarantees u_f > u_e (see [`crate::laws::snap_back`]).
+    pub fn new(s: f64, k: f64, work: f64) -> Self {
+        let u_e = s / k;
+        let u_f = s / (2.0 * k) + work / s; // Eq. (14)
+        ExponentialCurve {
+            s,
+            k,
+            u_e,
+            delta: u_f - u_e,
+        }
+    }
+
+    /// u_f of Eq. (14) (m).
+    pub fn u_f(&self) -> f64 {
+        self.u_e + self.delta
+    }
+
+    /// The paper's Newton–Raphson, Eq. (15), started at u_e. Returns κ, the iteration count and
+    /// whether it converged (|Δκ| ≤ tolerance within the cap, all iterates finite).
+    pub fn newton_paper(&self, damage: f64, newton: &Newton) -> (f64, u32, bool) {
+        let (u_e, delta) = (self.u_e, self.delta);
+        let mut u = u_e;
+        for it in 1..=newton.max_iterations {
+            let e = (-(u - u_e) / delta).exp();
+            let d = 1.0 - u_e / u * e; // Eq. (9)
+            let slope = u_e / u * e * (1.0 / u + 1.0 / delta); // dD_f/dκ
+            let step = (d - damage) / slope;
+            if !step.is_finite() {
+                return (u, it, false);
+            }
+            u -= step;
+            if step.abs() <= newton.tolerance {
+                return (u, it, true);
+            }
+        }
+        (u, newton.max_iterations, false)
+    }
+
+    /// Exact inverse in log form: with y = κ/δ and c = u_e/δ, Eq. (9) reads
+    /// y + ln y = c + ln c − ln(1 − D_f). Newton on that increasing concave function from y = c
+    /// converges monotonically in a handful of iterations for any D_f < 1.
+    pub fn newton_log(&self, damage: f64) -> (f64, u32) {
+        let c = self.u_e / self.delta;
+        let target = c + c.ln() - (-damage).ln_1p();
+        let mut y = c;
+        for it in 1..=64 {
+            let step = (y + y.ln() - target) / (1.0 + 1.0 / y);
+            y -= step;
+            if step.abs() <= 4.0 * f64::EPSILON * y {
+                return (y * self.delta, it);
+            }
+        }
+        (y * self.delta, 64)
+    }
+}
+
+impl SofteningCurve for ExponentialCurve {
+    fn strength(&self) -> f64 {
+        self.s
+    }
+
+    fn stiffness(&self) -> f64 {
+        self.k
+    }
+
+    fn softened_strength(&self, kappa: f64) -> f64 {
+        self.s * (-(kappa - self.u_e) / self.delta).exp() // Eq. (10)
+    }
+
+    fn kappa_from_damage(&self, damage: f64, newton: &Newton) -> Inversion {
+        if damage <= 0.0 {
+            return Inversion {
+                kappa: self.u_e,
+                iterations: 0,
+                fallback: false,
+            };
+        }
+        let (kappa, iterations, converged) = self.newton_paper(damage, newton);
+        if converged {
+            return Inversion {
+                kappa,
+                iterations,
+                fallback: false,
+            };
+        }
+        let (kappa, extra) = self.newton_log(damage);
+        Inversion {
+            kappa,
+            iterations: iterations + extra,
+            fallback: true,
+        }
+    }
+
+    /// G(κ) = (S u_e/2)(1 − e²) + S δ (1 − e), e = exp(−(κ − u_e)/δ); G(∞) = S(u_f − u_e/2) = A g_f.
+    fn dissipated(&self, kappa: f64) -> f64 {
+        let x = (kappa - self.u_e) / self.delta;
+        let one_minus_e = -(-x).exp_m1();
+        let one_minus_e2 = -(-2.0 * x).exp_m1();
+        0.5 * self.s * self.u_e * one_minus_e2 + self.s * self.delta * one_minus_e
+    }
+
+    fn is_exhausted(&self, kappa: f64) -> bool {
+        self.softened_strength(kappa) <= BREAK_STRENGTH_RATIO * self.s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table1_curve() -> ExponentialCurve {
+        // Section 3.1, α = 0: S = 35 kN, K = 33 GN/m, A g_f = 2·5e-3·1·25 J.
+        ExponentialCurve::new(35e3, 33e9, 2.0 * 5e-3 * 25.0)
+    }
+
+    #[test]
+    fn full_dissipation_is_the_prescribed_fracture_work() {
+        let c = table1_curve();
+        let g = c.dissipated(c.u_e + 60.0 * c.delta);
+        assert!((g - 0.25).abs() < 1e-12, "{g}");
+        assert_eq!(c.dissipated(c.u_e), 0.0);
+    }
+
+    #[test]
+    fn both_inversions_agree_with_the_forward_damage() {
+        let c = table1_curve();
+        let newton = Newton::default();
+        for &x in &[1e-3, 0.1, 1.0, 3.0, 8.0] {
+            let kappa = c.u_e + x * c.delta;
+            let d = c.damage(kappa);
+            let (k_paper, _, ok) = c.newton_paper(d, &newton);
+            assert!(ok);
+            let (k_log, _) = c.newton_log(d);
+            assert!(
+                (k_paper - kappa).abs() < 1e-12,
+                "paper {k_paper} vs {kappa}"
+            );
+            assert!(
+                (k_log - kappa).abs() < 1e-9 * kappa,
+                "log {k_log} vs {kappa}"
+            );
+        }
+    }
+}

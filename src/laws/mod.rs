@@ -1,0 +1,192 @@
+//! The bond laws. They know nothing of drivers, hosts or the C ABI: each is a pure function that
+//! takes a validated [`Law`], a [`BondState`] and displacement increments, and updates the state.
+//!
+//! One file per law ([`contact_bond`], [`linear_softening`], [`exponential_softening`]); the two
+//! softening laws share the yield surface and the progressive-softening algorithm of section 2.4
+//! ([`softening`]) through the [`curve::SofteningCurve`] trait. After breakage every law acts as a
+//! frictional contact ([`frictional_contact`]).
+//!
+//! Conventions: SI units; normal force and normal displacement count compression positive
+//! (paper Eq. (7)); shear is a vector in the tangent plane (2D uses its first component).
+
+pub mod contact_bond;
+pub mod curve;
+pub mod direction;
+pub mod exponential_softening;
+pub mod frictional_contact;
+pub mod linear_softening;
+pub mod softening;
+
+use crate::state::{BondState, STATE_MAGIC};
+
+/// Which law a bond follows. The discriminants are the ABI's `DEMBOND_LAW_KIND_*` values.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LawKind {
+    /// Brittle contact bond (PFC's contact bond, Fig. 2(a) dashed line).
+    ContactBond = 1,
+    /// Linear softening bond (same yield and flow as the exponential bond).
+    LinearSoftening = 2,
+    /// The paper's energy-balanced exponential softening bond.
+    ExponentialSoftening = 3,
+}
+
+impl LawKind {
+    /// All laws, in ABI order.
+    pub fn all() -> [LawKind; 3] {
+        [
+            LawKind::ContactBond,
+            LawKind::LinearSoftening,
+            LawKind::ExponentialSoftening,
+        ]
+    }
+
+    /// From the ABI value.
+    pub fn from_id(id: u32) -> Option<LawKind> {
+        LawKind::all().into_iter().find(|k| *k as u32 == id)
+    }
+
+    /// Whether the law softens (and so needs a fracture energy).
+    pub fn softens(self) -> bool {
+        self != LawKind::ContactBond
+    }
+
+    /// The key used in scene files, reports and paper_data.toml.
+    pub fn key(self) -> &'static str {
+        match self {
+            LawKind::ContactBond => "contact_bond",
+            LawKind::LinearSoftening => "linear_softening",
+            LawKind::ExponentialSoftening => "exponential_softening",
+        }
+    }
+
+    /// The value that tags a state block of this law.
+    pub fn state_tag(self) -> f64 {
+        STATE_MAGIC + self as u32 as f64
+    }
+}
+
+/// Options of the Newton–Raphson inversion of Eq. (15).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Newton {
+    /// Stop when the Newton step is below this displacement (m). The paper: 1e-6 μm.
+    pub tolerance: f64,
+    /// Iteration cap before the log-space fallback takes over.
+    pub max_iterations: u32,
+}
+
+impl Default for Newton {
+    fn default() -> Self {
+        Newton {
+            tolerance: 1e-12,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// A validated law: the parameters shared by all bonds of one type (a host's `bond_coeff`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Law {
+    /// Which law.
+    pub kind: LawKind,
+    /// Normal stiffness K_n (N/m).
+    pub kn: f64,
+    /// Shear stiffness K_s (N/m).
+    pub ks: f64,
+    /// Friction coefficient μ = tan φ (Eq. (7)).
+    pub friction: f64,
+    /// Inversion options (exponential law only).
+    pub newton: Newton,
+}
+
+/// The per-bond constants fixed at creation from the geometry (section 2.3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondStrength {
+    /// Tensile strength S_n (N).
+    pub normal: f64,
+    /// Shear strength S_s (N).
+    pub shear: f64,
+    /// Fracture work A·g_f (J); zero for the contact bond.
+    pub fracture_work: f64,
+}
+
+/// What one update did, beyond the state it wrote.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Step {
+    /// Newton–Raphson iterations of Eq. (15) used in this update.
+    pub iterations: u32,
+    /// True when the log-space fallback replaced a non-converged Newton–Raphson.
+    pub fallback: bool,
+}
+
+/// The snap-back condition of section 2.3: the regularized u_f must exceed the elastic limit
+/// u_e in every direction. Both softening laws need A·g_f > S_α²/(2K_α) for all α; S_α²/K_α is a
+/// ratio of affine functions of cos²α, so its maximum is at α = 0 or 90°.
+pub fn snap_back_margin(law: &Law, strength: &BondStrength) -> f64 {
+    let need = 0.5
+        * (strength.normal * strength.normal / law.kn)
+            .max(strength.shear * strength.shear / law.ks);
+    strength.fracture_work / need
+}
+
+/// Fill a new state. `overlap` is the geometric overlap at creation (m, negative for a gap);
+/// the bond starts with the contact force K_n·max(overlap, 0) and no shear force.
+pub fn create(law: &Law, strength: &BondStrength, overlap: f64) -> BondState {
+    BondState {
+        tag: law.kind.state_tag(),
+        force_normal: law.kn * overlap.max(0.0),
+        approach: overlap,
+        strength_normal: strength.normal,
+        strength_shear: strength.shear,
+        fracture_work: strength.fracture_work,
+        ..BondState::default()
+    }
+}
+
+/// Advance one bond by the displacement increments `du_n` (normal, m, compression positive) and
+/// `du_s` (shear, m, in the tangent plane). The caller has validated the inputs and the state.
+pub fn update(law: &Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Step {
+    st.approach += du_n;
+    if st.is_broken() {
+        frictional_contact::slide(law, st, du_s);
+        return Step::default();
+    }
+    // Elastic trial forces (section 2.4): ΔF_n = K_n Δu_n, ΔF_s = K_s Δu_s.
+    let f_n = st.force_normal + law.kn * du_n;
+    let f_s = std::array::from_fn(|i| st.force_shear[i] + law.ks * du_s[i]);
+    match law.kind {
+        LawKind::ContactBond => contact_bond::update(law, st, f_n, f_s),
+        LawKind::LinearSoftening => {
+            softening::update::<linear_softening::LinearCurve>(law, st, f_n, f_s)
+        }
+        LawKind::ExponentialSoftening => {
+            softening::update::<exponential_softening::ExponentialCurve>(law, st, f_n, f_s)
+        }
+    }
+}
+
+/// Elastic energy stored in the bond's springs (J): F_n²/(2K_n) + |F_s|²/(2K_s), which equals
+/// F_α²/(2K_α) by Eq. (6).
+pub fn elastic_energy(law: &Law, st: &BondState) -> f64 {
+    let (n, s) = elastic_energy_parts(law, st);
+    n + s
+}
+
+/// Elastic energy of the normal and of the shear spring (J).
+pub fn elastic_energy_parts(law: &Law, st: &BondState) -> (f64, f64) {
+    let s = st.shear_magnitude();
+    (
+        0.5 * st.force_normal * st.force_normal / law.kn,
+        0.5 * s * s / law.ks,
+    )
+}
+
+/// Euclidean norm of a shear vector.
+pub(crate) fn norm3(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// `v` scaled by `factor`.
+pub(crate) fn scale3(v: [f64; 3], factor: f64) -> [f64; 3] {
+    [v[0] * factor, v[1] * factor, v[2] * factor]
+}

@@ -1,0 +1,113 @@
+//! The progressive-softening algorithm of section 2.4, shared by both softening laws.
+//!
+//! Tension side (trial F_n ≤ 0): the elliptic yield surface of Eq. (7)–(8) in the direction α
+//! of the trial resultant. The previous κ is recovered from D_f (Eq. (15)); the softened strength
+//! S_sof = (1 − D_f)K_α κ (Eq. (10)) and the plastic displacement u_p = D_f κ (Eq. (11)) follow.
+//! If the trial resultant exceeds S_sof, the new κ = u_p + F_α/K_α (Eq. (16)) gives the new D_f
+//! and strength, and both forces are scaled to it, keeping their direction (Eq. (17)).
+//!
+//! Compression side (trial F_n > 0): Mohr–Coulomb, F_s = S_s + μF_n. The same algorithm runs on
+//! the shear spring with F_α replaced by |F_s| − μF_n and u_α by u_s (α = 90°), and F_n unchanged.
+//!
+//! Energy: the fracture energy dissipated in a step is the closed-form difference
+//! G(κ_new) − G(κ_old) along the curve, so a monotonic path is exact to round-off. On the tension
+//! side it is split between the springs in the ratio of their elastic energies,
+//! K_α cos²α/K_n : K_α sin²α/K_s, which is g_n : g_s of Table 1 on the paper's path.
+
+use super::curve::SofteningCurve;
+use super::direction::Direction;
+use super::{frictional_contact, norm3, scale3, Law, Step};
+use crate::state::BondState;
+
+/// A softening curve built from a bond's strength, stiffness and fracture work.
+pub trait FromBond: SofteningCurve {
+    /// Curve with strength `s` (N), stiffness `k` (N/m) and fracture work `work` = A·g_f (J).
+    fn from_bond(s: f64, k: f64, work: f64) -> Self;
+}
+
+impl FromBond for super::exponential_softening::ExponentialCurve {
+    fn from_bond(s: f64, k: f64, work: f64) -> Self {
+        Self::new(s, k, work)
+    }
+}
+
+impl FromBond for super::linear_softening::LinearCurve {
+    fn from_bond(s: f64, k: f64, work: f64) -> Self {
+        Self::new(s, k, work)
+    }
+}
+
+/// Update with trial forces `f_n`, `f_s`.
+pub fn update<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
+    if f_n <= 0.0 {
+        tension_shear::<C>(law, st, f_n, f_s)
+    } else {
+        compression_shear::<C>(law, st, f_n, f_s)
+    }
+}
+
+fn accept(st: &mut BondState, f_n: f64, f_s: [f64; 3]) {
+    st.force_normal = f_n;
+    st.force_shear = f_s;
+}
+
+fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
+    let shear = norm3(f_s);
+    let resultant = f_n.hypot(shear); // Eq. (1)
+    if resultant == 0.0 {
+        accept(st, f_n, f_s);
+        return Step::default();
+    }
+    let dir = Direction::of_force(-f_n, shear, resultant);
+    let k = dir.stiffness(law.kn, law.ks); // Eq. (6)
+    let s = dir.strength(st.strength_normal, st.strength_shear); // Eq. (8)
+    let curve = C::from_bond(s, k, st.fracture_work);
+    let old = curve.kappa_from_damage(st.damage, &law.newton); // Eq. (15)
+    let step = Step {
+        iterations: old.iterations,
+        fallback: old.fallback,
+    };
+    if resultant <= curve.softened_strength(old.kappa) {
+        accept(st, f_n, f_s); // inside the current yield surface: elastic
+        return step;
+    }
+    let kappa = curve.plastic_displacement(old.kappa) + resultant / k; // Eq. (16)
+    let g = curve.dissipated(kappa) - curve.dissipated(old.kappa);
+    let share_n = dir.normal_energy_share(law.kn, law.ks);
+    st.dissipated_normal += g * share_n;
+    st.dissipated_shear += g * (1.0 - share_n);
+    let scale = curve.softened_strength(kappa) / resultant; // Eq. (17)
+    accept(st, f_n * scale, scale3(f_s, scale));
+    st.damage = curve.damage(kappa).max(st.damage);
+    if curve.is_exhausted(kappa) {
+        frictional_contact::break_bond(law, st);
+    }
+    step
+}
+
+fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
+    let shear = norm3(f_s);
+    let friction = law.friction * f_n;
+    let excess = shear - friction; // F_s − μF_n, the ordinate of Fig. 5 in shear
+    let curve = C::from_bond(st.strength_shear, law.ks, st.fracture_work);
+    let old = curve.kappa_from_damage(st.damage, &law.newton);
+    let step = Step {
+        iterations: old.iterations,
+        fallback: old.fallback,
+    };
+    if excess <= curve.softened_strength(old.kappa) {
+        accept(st, f_n, f_s);
+        return step;
+    }
+    let slip_old = curve.plastic_displacement(old.kappa);
+    let kappa = slip_old + excess / law.ks; // Eq. (16) with u_s
+    st.dissipated_shear += curve.dissipated(kappa) - curve.dissipated(old.kappa);
+    st.friction_work += friction * (curve.plastic_displacement(kappa) - slip_old);
+    let magnitude = curve.softened_strength(kappa) + friction;
+    accept(st, f_n, scale3(f_s, magnitude / shear));
+    st.damage = curve.damage(kappa).max(st.damage);
+    if curve.is_exhausted(kappa) {
+        frictional_contact::break_bond(law, st);
+    }
+    step
+}

@@ -1,0 +1,184 @@
+//! The `dembond` command line.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use dembond::api::{Geometry, LawParams};
+use dembond::contact;
+use dembond::laws::LawKind;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "dembond",
+    version,
+    about = "Bond laws for the discrete element method"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Law {
+    ContactBond,
+    LinearSoftening,
+    ExponentialSoftening,
+}
+
+impl From<Law> for LawKind {
+    fn from(l: Law) -> LawKind {
+        match l {
+            Law::ContactBond => LawKind::ContactBond,
+            Law::LinearSoftening => LawKind::LinearSoftening,
+            Law::ExponentialSoftening => LawKind::ExponentialSoftening,
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Single-contact explorer (section 3.1): impose displacement along the direction whose
+    /// resultant force lies at angle α until the force falls below 1e-4 of its peak.
+    /// Defaults are the paper's section 3.1 case. Prints the path as CSV, or a summary with --json.
+    /// With several angles (--angle 0,30,45,60,90) it prints Table 1 instead of the path.
+    Contact {
+        /// Bond law.
+        #[arg(long, value_enum, default_value = "exponential-softening")]
+        law: Law,
+        /// Angle α of the resultant force from the tensile normal (degrees), or a comma list.
+        #[arg(long, value_delimiter = ',', default_value = "30")]
+        angle: Vec<f64>,
+        /// Normal stiffness K_n (N/m).
+        #[arg(long, default_value_t = 33e9)]
+        kn: f64,
+        /// Shear stiffness K_s (N/m).
+        #[arg(long, default_value_t = 16.5e9)]
+        ks: f64,
+        /// Tensile strength S_n (N).
+        #[arg(long, default_value_t = 35e3)]
+        tensile_strength: f64,
+        /// Shear strength S_s (N).
+        #[arg(long, default_value_t = 35e3)]
+        shear_strength: f64,
+        /// Friction coefficient μ.
+        #[arg(long, default_value_t = 0.5)]
+        friction: f64,
+        /// Fracture energy g_f (J/m² = N/m).
+        #[arg(long, default_value_t = 25.0)]
+        fracture_energy: f64,
+        /// Radius of each of the two disks (m); the bond radius is their mean.
+        #[arg(long, default_value_t = 5e-3)]
+        radius: f64,
+        /// Out-of-plane thickness t (m); the bond area is 2R̄t.
+        #[arg(long, default_value_t = 1.0)]
+        thickness: f64,
+        /// Increments up to the expected end of the curve.
+        #[arg(long, default_value_t = 2000)]
+        steps: u32,
+        /// Print a JSON summary instead of the CSV path.
+        #[arg(long)]
+        json: bool,
+        /// Write the F_α–u_α, F_n–u_n and F_s–u_s curves of Fig. 7 to this SVG file.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("dembond: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Contact {
+            law,
+            angle,
+            kn,
+            ks,
+            tensile_strength,
+            shear_strength,
+            friction,
+            fracture_energy,
+            radius,
+            thickness,
+            steps,
+            json,
+            plot,
+        } => {
+            let params = LawParams::new(
+                law.into(),
+                kn,
+                ks,
+                tensile_strength,
+                shear_strength,
+                friction,
+                fracture_energy,
+            );
+            let geometry = Geometry::disk_2d(radius, radius, thickness);
+            let runs = angle
+                .iter()
+                .map(|&alpha_deg| {
+                    contact::run(&contact::Case {
+                        params,
+                        geometry,
+                        alpha_deg,
+                        steps,
+                        stop_fraction: 1e-4,
+                    })
+                    .map_err(|e| e.to_string())
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            if let Some(file) = plot {
+                let refs: Vec<_> = runs.iter().collect();
+                dembond::plot::write_svg(&file, &contact::fig7_panels(&refs))?;
+            }
+            let mut out = std::io::stdout().lock();
+            let io = |e: std::io::Error| e.to_string();
+            if json {
+                let value = if runs.len() == 1 {
+                    serde_json::to_value(&runs[0].summary)
+                } else {
+                    serde_json::to_value(runs.iter().map(|r| &r.summary).collect::<Vec<_>>())
+                }
+                .map_err(|e| e.to_string())?;
+                writeln!(
+                    out,
+                    "{}",
+                    serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?
+                )
+                .map_err(io)?;
+            } else if runs.len() == 1 {
+                contact::write_csv(&runs[0].path, &mut out).map_err(io)?;
+            } else {
+                writeln!(
+                    out,
+                    "alpha_deg  g_n(N/m)  g_s(N/m)  g_n+g_s  g_alpha  g_f  newton_max"
+                )
+                .map_err(io)?;
+                for r in &runs {
+                    let s = &r.summary;
+                    writeln!(
+                        out,
+                        "{:9.1}  {:8.3}  {:8.3}  {:7.3}  {:7.3}  {:5.2}  {}",
+                        s.alpha_deg,
+                        s.g_n,
+                        s.g_s,
+                        s.g_sum,
+                        s.g_alpha,
+                        s.g_prescribed,
+                        s.newton_iterations_max
+                    )
+                    .map_err(io)?;
+                }
+            }
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,113 @@
+//! The per-bond state: a fixed block of [`STATE_LEN`] doubles that the caller owns.
+//!
+//! This is the one place where the history values of a bond are named (as LIGGGHTS names its
+//! contact-history values in one place). Hosts store the block in their own per-bond arrays
+//! (LAMMPS `FixBondHistory`, LIGGGHTS contact history, a plain `double[n][DEMBOND_STATE_LEN]`);
+//! the laws are pure functions over it, so they are thread-safe and restartable from a copy.
+//!
+//! Sign convention (paper Eq. (7)): the normal force and the normal displacement count
+//! **compression positive**. Tension is a negative normal force.
+
+/// Number of doubles in one bond state (`DEMBOND_STATE_LEN` in the header).
+pub const STATE_LEN: usize = 16;
+
+/// Magic added to the law id in slot [`BondState::tag`], so that a block that was never filled by
+/// `create`, or was overwritten by the host, is rejected instead of being read as a bond.
+pub const STATE_MAGIC: f64 = 14_337_000.0;
+
+/// The named layout of the state block. All fields are `f64`, so this struct has exactly the
+/// layout of `[f64; STATE_LEN]` and a `double*` block can be viewed as one.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct BondState {
+    /// [`STATE_MAGIC`] + law id (1, 2 or 3).
+    pub tag: f64,
+    /// Normal force F_n (N), compression positive.
+    pub force_normal: f64,
+    /// Shear force F_s (N), a vector in the tangent plane; 2D uses component 0 only.
+    pub force_shear: [f64; 3],
+    /// Normal approach since creation plus the geometric overlap at creation (m), compression
+    /// positive. After breakage the bond acts as a frictional contact where this is positive.
+    pub approach: f64,
+    /// Damage variable D_f of Eq. (9), in [0, 1]; the paper's state for progressive softening.
+    pub damage: f64,
+    /// 0 while intact, 1 once broken.
+    pub broken: f64,
+    /// Tensile strength S_n of this bond, as a force (N).
+    pub strength_normal: f64,
+    /// Shear strength S_s of this bond, as a force (N).
+    pub strength_shear: f64,
+    /// Fracture work A·g_f of this bond (J): the energy a full breakage dissipates (Eq. (12)).
+    pub fracture_work: f64,
+    /// Fracture energy dissipated by the normal spring so far (J) (g_n·A of Table 1).
+    pub dissipated_normal: f64,
+    /// Fracture energy dissipated by the shear spring so far (J) (g_s·A of Table 1).
+    pub dissipated_shear: f64,
+    /// Frictional work (J): Coulomb sliding after breakage, and the μF_n part of shear softening
+    /// under compression (section 2.4).
+    pub friction_work: f64,
+    /// Reserved for future laws; zero.
+    pub reserved: [f64; 2],
+}
+
+const _: () = assert!(std::mem::size_of::<BondState>() == STATE_LEN * 8);
+const _: () = assert!(std::mem::align_of::<BondState>() == std::mem::align_of::<f64>());
+
+impl BondState {
+    /// View a raw block of [`STATE_LEN`] doubles as a state.
+    pub fn from_slice(block: &[f64; STATE_LEN]) -> &BondState {
+        // SAFETY: BondState is repr(C), made only of f64, with size STATE_LEN*8 and f64 alignment.
+        unsafe { &*(block as *const [f64; STATE_LEN] as *const BondState) }
+    }
+
+    /// Mutable view of a raw block of [`STATE_LEN`] doubles.
+    pub fn from_slice_mut(block: &mut [f64; STATE_LEN]) -> &mut BondState {
+        // SAFETY: as in `from_slice`.
+        unsafe { &mut *(block as *mut [f64; STATE_LEN] as *mut BondState) }
+    }
+
+    /// The state as a raw block of doubles (what a host stores).
+    pub fn as_array(&self) -> &[f64; STATE_LEN] {
+        // SAFETY: as in `from_slice`.
+        unsafe { &*(self as *const BondState as *const [f64; STATE_LEN]) }
+    }
+
+    /// Whether the bond is broken.
+    pub fn is_broken(&self) -> bool {
+        self.broken != 0.0
+    }
+
+    /// Magnitude |F_s| of the shear force (N).
+    pub fn shear_magnitude(&self) -> f64 {
+        let [x, y, z] = self.force_shear;
+        (x * x + y * y + z * z).sqrt()
+    }
+
+    /// Total fracture energy dissipated so far (J).
+    pub fn dissipated(&self) -> f64 {
+        self.dissipated_normal + self.dissipated_shear
+    }
+}
+
+/// Slot indices of the state block, for hosts that read a value directly (exported to the header).
+pub mod slot {
+    use super::BondState;
+    use std::mem::offset_of;
+    macro_rules! slot {
+        ($name:ident, $field:ident) => {
+            pub const $name: usize = offset_of!(BondState, $field) / 8;
+        };
+    }
+    slot!(TAG, tag);
+    slot!(FORCE_NORMAL, force_normal);
+    slot!(FORCE_SHEAR, force_shear);
+    slot!(APPROACH, approach);
+    slot!(DAMAGE, damage);
+    slot!(BROKEN, broken);
+    slot!(STRENGTH_NORMAL, strength_normal);
+    slot!(STRENGTH_SHEAR, strength_shear);
+    slot!(FRACTURE_WORK, fracture_work);
+    slot!(DISSIPATED_NORMAL, dissipated_normal);
+    slot!(DISSIPATED_SHEAR, dissipated_shear);
+    slot!(FRICTION_WORK, friction_work);
+}
