@@ -6,18 +6,26 @@
  * enclosed areas of the F_n-u_n, F_s-u_s and F_alpha-u_alpha curves, N/m).
  *
  * Usage: single_contact [--law 1|2|3] [--steps N] [--dump FILE]
- *   --dump writes every step as hex floats: alpha step du_n du_s f_n f_s damage
+ *   --dump writes every step: alpha step, then du_n du_s f_n f_s damage as IEEE-754 bit patterns
  * Build: cc -std=c99 -Wall -Wextra -Werror -Iinclude c_examples/single_contact.c \
  *           target/release/libdembond.a -lm -lpthread -ldl -o single_contact
  */
 #include "dembond.h"
 
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const double PI = 3.14159265358979323846;
+
+/* The bit pattern of a double, so that a reader can compare results exactly. */
+static uint64_t bits(double x) {
+    uint64_t u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
 
 static int check(DembondStatus status, const char *what) {
     if (status != DEMBOND_STATUS_OK) {
@@ -94,8 +102,9 @@ int main(int argc, char **argv) {
             work_alpha += 0.5 * (f_alpha + fa) * (ua - u_alpha);
             if (r.newton_iterations > newton_max) newton_max = r.newton_iterations;
             if (dump)
-                fprintf(dump, "%g %ld %a %a %a %a %a\n", angles[a], step, du_n, du_s,
-                        r.force_normal, r.force_shear[0], r.damage);
+                fprintf(dump, "%g %ld %016" PRIx64 " %016" PRIx64 " %016" PRIx64 " %016" PRIx64
+                        " %016" PRIx64 "\n", angles[a], step, bits(du_n), bits(du_s),
+                        bits(r.force_normal), bits(r.force_shear[0]), bits(r.damage));
             const double previous = f_alpha;
             f_n = r.force_normal;
             f_s = r.force_shear[0];

@@ -176,7 +176,7 @@ typedef struct DembondGeometry {
   uint32_t area_kind;
   // Reserved, must be zero.
   uint32_t reserved;
-  // Out-of-plane thickness t (m) for `DEMBOND_AREA_KIND_DISK_2D`; 1 m is the paper's
+  // Out-of-plane thickness t (m) for `DEMBOND_AREA_KIND_DISK2D`; 1 m is the paper's
   // per-unit-thickness convention.
   double thickness;
   // Bond area (m²) for `DEMBOND_AREA_KIND_GIVEN`; ignored otherwise.

@@ -2,6 +2,11 @@
 //! panic (none may cross into the host), records a readable message for
 //! `dembond_last_error_message`, and returns a [`Status`]. On any error the bond state is left
 //! untouched.
+//!
+//! Pointer contract (for C callers): every pointer is either null, which is refused with
+//! `DEMBOND_STATUS_NULL_POINTER`, or points to valid memory of the documented size. The functions
+//! are plain `extern "C"` rather than `unsafe` so that the Rust tests call them as C does.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use crate::api::{self, Geometry, LawParams, Response, Status};
 use crate::state::{slot, STATE_LEN};

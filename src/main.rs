@@ -42,6 +42,7 @@ enum Command {
     /// resultant force lies at angle α until the force falls below 1e-4 of its peak.
     /// Defaults are the paper's section 3.1 case. Prints the path as CSV, or a summary with --json.
     /// With several angles (--angle 0,30,45,60,90) it prints Table 1 instead of the path.
+    #[command(allow_negative_numbers = true)]
     Contact {
         /// Bond law.
         #[arg(long, value_enum, default_value = "exponential-softening")]

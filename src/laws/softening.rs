@@ -39,6 +39,12 @@ impl FromBond for super::linear_softening::LinearCurve {
 
 /// Update with trial forces `f_n`, `f_s`.
 pub fn update<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
+    if st.damage >= 1.0 {
+        // D_f = 1 leaves no strength and Eq. (9) has no finite κ: the bond is broken.
+        accept(st, f_n, f_s);
+        frictional_contact::break_bond(law, st);
+        return Step::default();
+    }
     if f_n <= 0.0 {
         tension_shear::<C>(law, st, f_n, f_s)
     } else {

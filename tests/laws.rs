@@ -1,0 +1,376 @@
+//! Behaviour of the laws through the Rust face of the ABI: Newton–Raphson near full damage
+//! (Fig. 6), unloading and reloading (Eq. (11)), shear under compression with friction, shear
+//! reversal, 2D/3D agreement and long-run energy drift.
+
+mod common;
+
+use dembond::api::{self, Geometry, LawParams, Response};
+use dembond::laws::curve::SofteningCurve;
+use dembond::laws::exponential_softening::ExponentialCurve;
+use dembond::laws::{LawKind, Newton};
+use dembond::state::{BondState, STATE_LEN};
+
+/// The α = 0 exponential curve of section 3.1.
+fn table1_curve() -> ExponentialCurve {
+    ExponentialCurve::new(35e3, 33e9, 2.0 * 5e-3 * 1.0 * 25.0)
+}
+
+#[test]
+fn newton_raphson_iterations_against_damage_fig6() {
+    // Fig. 6: the paper's inversion from u_e, tolerance 1e-6 μm. Count iterations against D_f and
+    // find where it first needs more than 10.
+    let c = table1_curve();
+    let newton = Newton::default();
+    let mut first_over_ten = None;
+    println!("   D_f          iterations  |kappa error| (m)");
+    for i in 1..=200 {
+        // x = (κ − u_e)/(u_f − u_e) from 0.01 to 40 on a log grid.
+        let x = 0.01 * (4000.0f64).powf(i as f64 / 200.0);
+        let kappa = c.u_e + x * c.delta;
+        let d = c.damage(kappa);
+        if d >= 1.0 {
+            break;
+        }
+        let (k, it, ok) = c.newton_paper(d, &newton);
+        if i % 20 == 0 {
+            println!("{d:.15}  {it:>3}  {:.2e}", (k - kappa).abs());
+        }
+        if ok {
+            // Converged answers are right to the paper's tolerance or to the precision that D_f
+            // holds (δκ ≈ ε / D_f'(κ) once 1 − D_f is tiny).
+            let slope = c.u_e / kappa * (-(x)).exp() * (1.0 / kappa + 1.0 / c.delta);
+            let resolution = 4.0 * f64::EPSILON / slope;
+            assert!(
+                (k - kappa).abs() <= 1e-12f64.max(resolution),
+                "D {d}: {k} vs {kappa}"
+            );
+        }
+        if it > 10 && first_over_ten.is_none() {
+            first_over_ten = Some((d, x));
+        }
+    }
+    let (d, x) =
+        first_over_ten.expect("the paper's method needs more than 10 iterations near D_f = 1");
+    println!("more than 10 iterations from D_f = {d:.6} ((kappa - u_e)/(u_f - u_e) = {x:.2})");
+    // The paper's claim of ten iterations holds well into softening but not to the end.
+    assert!(d > 0.99 && d < 0.99999, "first D_f over 10 iterations: {d}");
+}
+
+#[test]
+fn newton_raphson_fails_safe_as_damage_tends_to_one() {
+    let c = table1_curve();
+    let newton = Newton::default();
+    for d in [1.0 - 1e-8, 1.0 - 1e-12, 1.0 - 1e-15, 1.0 - f64::EPSILON] {
+        let inv = c.kappa_from_damage(d, &newton);
+        assert!(inv.kappa.is_finite() && inv.kappa > c.u_e, "D {d}: {inv:?}");
+        assert!(inv.iterations <= newton.max_iterations + 64);
+        let back = c.damage(inv.kappa);
+        assert!(
+            (back - d).abs() <= 4.0 * f64::EPSILON,
+            "D {d}: D(kappa) = {back}"
+        );
+    }
+    // With a tight cap the paper's iteration gives up and the log-space solve answers.
+    let tight = Newton {
+        max_iterations: 5,
+        ..newton
+    };
+    let inv = c.kappa_from_damage(1.0 - 1e-10, &tight);
+    assert!(inv.fallback && inv.kappa.is_finite());
+    assert!((c.damage(inv.kappa) - (1.0 - 1e-10)).abs() < 1e-15);
+
+    // A bond whose state holds D_f = 1 (or within an ulp of it) updates to finite forces.
+    let (params, geometry) = common::section31(LawKind::ExponentialSoftening);
+    for d in [1.0 - f64::EPSILON, 1.0] {
+        let mut state = api::create(&params, &geometry).unwrap();
+        BondState::from_slice_mut(&mut state).damage = d;
+        let r = api::update_2d(&params, &mut state, -1e-7, 1e-8).unwrap();
+        assert!(r.force_normal.is_finite() && r.force_shear[0].is_finite());
+        assert!(
+            r.force_normal.abs() < 1e-6 * 35e3,
+            "no strength is left: {r:?}"
+        );
+        assert!(r.dissipated_normal.is_finite() && r.dissipated_shear.is_finite());
+    }
+}
+
+/// Drive a bond along the α direction of section 3.1 by increments of λ (N): u_α = λ/K_α.
+fn drive(
+    params: &LawParams,
+    state: &mut [f64; STATE_LEN],
+    alpha: f64,
+    d_lambda: f64,
+    n: usize,
+) -> Response {
+    let (c, s) = (alpha.to_radians().cos(), alpha.to_radians().sin());
+    let mut r = Response::default();
+    for _ in 0..n {
+        r = api::update_2d(
+            params,
+            state,
+            -d_lambda * c / params.kn,
+            d_lambda * s / params.ks,
+        )
+        .unwrap();
+    }
+    r
+}
+
+#[test]
+fn unload_and_reload_follow_eq11_without_extra_dissipation() {
+    let (params, geometry) = common::section31(LawKind::ExponentialSoftening);
+    let alpha = 30.0f64;
+    let k_alpha = 1.0 / (0.75 / 33e9 + 0.25 / 16.5e9);
+    let d_lambda = 35e3 / 1000.0; // 1000 steps to the elastic limit
+                                  // Monotonic reference: 3000 loading steps.
+    let mut mono = api::create(&params, &geometry).unwrap();
+    let reference = drive(&params, &mut mono, alpha, d_lambda, 3000);
+
+    // Load 2000 steps, unload to zero force, reload 2000 steps to the same displacement... then on.
+    let mut st = api::create(&params, &geometry).unwrap();
+    let loaded = drive(&params, &mut st, alpha, d_lambda, 2000);
+    assert!(
+        loaded.damage > 0.3 && loaded.damage < 0.9,
+        "partly softened: {}",
+        loaded.damage
+    );
+    let f_alpha = loaded.force_normal.hypot(loaded.force_shear[0]);
+    // Eq. (11): the force vanishes after unloading by F_α/K_α, at u_p = D_f u_α.
+    let u_alpha = 2000.0 * d_lambda / k_alpha;
+    let u_p = loaded.damage * u_alpha;
+    assert!(
+        ((u_alpha - f_alpha / k_alpha) - u_p).abs() < 1e-9 * u_alpha,
+        "Eq. (11)"
+    );
+    let back = (f_alpha / d_lambda).round() as usize;
+    let unloaded = drive(&params, &mut st, alpha, -d_lambda, back);
+    assert!(
+        unloaded.force_normal.hypot(unloaded.force_shear[0]) < 1.01 * d_lambda,
+        "unloaded"
+    );
+    assert_eq!(unloaded.damage, loaded.damage, "no damage while unloading");
+    assert_eq!(
+        unloaded.dissipated_normal, loaded.dissipated_normal,
+        "no dissipation unloading"
+    );
+    let reloaded = drive(&params, &mut st, alpha, d_lambda, back);
+    assert_eq!(
+        reloaded.damage, loaded.damage,
+        "reloading is elastic up to the curve"
+    );
+    let f_back = reloaded.force_normal.hypot(reloaded.force_shear[0]);
+    assert!(
+        (f_back - f_alpha).abs() < 1e-9 * f_alpha,
+        "back on the curve: {f_back} vs {f_alpha}"
+    );
+    let end = drive(&params, &mut st, alpha, d_lambda, 1000);
+    // Same end state as the monotonic path, and no extra dissipation.
+    let total = |r: &Response| r.dissipated_normal + r.dissipated_shear;
+    assert!((total(&end) - total(&reference)).abs() < 1e-9 * total(&reference));
+    assert!((end.damage - reference.damage).abs() < 1e-12);
+    assert!((end.force_normal - reference.force_normal).abs() < 1e-6 * 35e3 * 1e-3);
+}
+
+#[test]
+fn shear_under_compression_softens_to_friction_and_reverses() {
+    for kind in [
+        LawKind::ExponentialSoftening,
+        LawKind::LinearSoftening,
+        LawKind::ContactBond,
+    ] {
+        let (params, geometry) = common::section31(kind);
+        let mut st = api::create(&params, &geometry).unwrap();
+        // Compress to F_n = 20 kN, then shear.
+        let f_n = 20e3;
+        let r = api::update_2d(&params, &mut st, f_n / params.kn, 0.0).unwrap();
+        assert_eq!(r.force_normal, f_n);
+        let du = 35e3 / params.ks / 500.0;
+        let mut peak = 0.0f64;
+        let mut r = r;
+        let mut slip_total = 0.0;
+        for _ in 0..200_000 {
+            let before = r.force_shear[0];
+            r = api::update_2d(&params, &mut st, 0.0, du).unwrap();
+            peak = peak.max(r.force_shear[0]);
+            slip_total += du - (r.force_shear[0] - before) / params.ks;
+            if r.broken == 1 {
+                break;
+            }
+        }
+        // Mohr–Coulomb peak S_s + μF_n (Eq. (7)), compression unchanged by the shear flow.
+        // (the brittle bond breaks in the step that exceeds it, so within one increment)
+        let expected_peak = 35e3 + 0.5 * f_n;
+        assert!(peak <= expected_peak + 1e-9 * peak, "{kind:?}: peak {peak}");
+        assert!(
+            expected_peak - peak <= params.ks * du * 1.0001,
+            "{kind:?}: peak {peak}"
+        );
+        assert_eq!(r.force_normal, f_n, "{kind:?}: F_n unchanged");
+        assert_eq!(r.broken, 1, "{kind:?}: breaks");
+        // Residual Coulomb friction μF_n.
+        let r2 = api::update_2d(&params, &mut st, 0.0, du).unwrap();
+        assert!(
+            (r2.force_shear[0] - 0.5 * f_n).abs() < 1e-9 * f_n,
+            "{kind:?}: {r2:?}"
+        );
+        if kind.softens() {
+            let g = r2.dissipated_shear;
+            assert!(
+                (g - 0.25).abs() < 1e-6 * 0.25,
+                "{kind:?}: shear fracture work {g}"
+            );
+            assert!(r2.dissipated_normal.abs() < 1e-15);
+            // Friction work: μF_n times all the plastic slip (softening and sliding).
+            let slip = slip_total + du;
+            let expected = 0.5 * f_n * slip;
+            assert!(
+                (r2.friction_work - expected).abs() < 1e-6 * expected,
+                "{kind:?}: friction {} vs {expected}",
+                r2.friction_work
+            );
+        }
+        // Reverse the shear direction: elastic through zero to −μF_n, then Coulomb sliding.
+        let w_before = r2.friction_work;
+        let back = 2.0 * 0.5 * f_n / params.ks; // elastic travel from +μF_n to −μF_n
+        let n = 1000;
+        let mut r3 = r2;
+        for _ in 0..n {
+            r3 = api::update_2d(&params, &mut st, 0.0, -2.0 * back / n as f64).unwrap();
+        }
+        assert!(
+            (r3.force_shear[0] + 0.5 * f_n).abs() < 1e-9 * f_n,
+            "{kind:?}: reversed {r3:?}"
+        );
+        let slid = back; // the second half of the travel slides
+        let w = r3.friction_work - w_before;
+        assert!(
+            (w - 0.5 * f_n * slid).abs() < 2e-3 * 0.5 * f_n * slid,
+            "{kind:?}: {w}"
+        );
+    }
+}
+
+#[test]
+fn two_d_and_three_d_agree_and_3d_is_isotropic_in_the_tangent_plane() {
+    for kind in LawKind::all() {
+        let (params, geometry) = common::section31(kind);
+        let mut s2 = api::create(&params, &geometry).unwrap();
+        let mut s3 = api::create(&params, &geometry).unwrap();
+        let mut s3y = api::create(&params, &geometry).unwrap();
+        let path = (0..6000).map(|i| {
+            let t = i as f64 / 6000.0;
+            (-2e-9 * (1.0 + (9.0 * t).sin()), 1.5e-9 * (7.0 * t).cos())
+        });
+        for (dn, ds) in path {
+            let a = api::update_2d(&params, &mut s2, dn, ds).unwrap();
+            let b = api::update_3d(&params, &mut s3, dn, [ds, 0.0, 0.0]).unwrap();
+            let c = api::update_3d(&params, &mut s3y, dn, [0.0, ds, 0.0]).unwrap();
+            assert_eq!(a, b, "{kind:?}: 2D and 3D with shear on x are identical");
+            assert_eq!(a.force_normal, c.force_normal);
+            assert_eq!(a.force_shear[0], c.force_shear[1], "{kind:?}: shear on y");
+            assert_eq!(a.damage, c.damage);
+        }
+    }
+}
+
+#[test]
+fn no_energy_drift_over_a_million_elastic_cycles() {
+    // A partly softened bond cycled elastically a million times: the damage and the dissipated
+    // energy do not move, and the elastic energy returns to its value to round-off.
+    let (params, geometry) = common::section31(LawKind::ExponentialSoftening);
+    let mut st = api::create(&params, &geometry).unwrap();
+    let loaded = drive(&params, &mut st, 45.0, 35.0, 1500);
+    assert!(loaded.damage > 0.0);
+    let steps_per_cycle = 20;
+    let mut r = loaded;
+    for i in 0..1_000_000 {
+        let sign = if (i / (steps_per_cycle / 2)) % 2 == 0 {
+            -1.0
+        } else {
+            1.0
+        };
+        r = drive(&params, &mut st, 45.0, sign * 35.0, 1);
+    }
+    assert_eq!(r.damage, loaded.damage);
+    assert_eq!(r.dissipated_normal, loaded.dissipated_normal);
+    assert_eq!(r.dissipated_shear, loaded.dissipated_shear);
+    let rel = (r.elastic_energy - loaded.elastic_energy).abs() / loaded.elastic_energy;
+    assert!(rel < 1e-9, "elastic energy drift {rel:e}");
+}
+
+#[test]
+fn softening_bookkeeping_does_not_drift_over_a_million_steps() {
+    // A million monotonic steps along the exponential curve: the closed-form identity
+    // dissipated + stored + unworked tail = A g_f holds to round-off.
+    let (params, geometry) = common::section31(LawKind::ExponentialSoftening);
+    let mut st = api::create(&params, &geometry).unwrap();
+    let k = 33e9;
+    let c = ExponentialCurve::new(35e3, k, 0.25);
+    let end = c.u_e + 8.0 * c.delta;
+    let n = 1_000_000;
+    let r = drive(&params, &mut st, 0.0, end * k / n as f64, n);
+    let f = -r.force_normal;
+    let total = r.dissipated_normal + 0.5 * f * f / k + f * c.delta;
+    let rel = (total - 0.25).abs() / 0.25;
+    println!("relative error after {n} steps: {rel:e}");
+    assert!(rel < 1e-9, "relative error {rel:e}");
+}
+
+#[test]
+fn snap_back_is_refused_with_the_largest_admissible_radius() {
+    // Stresses as strengths (sections 3.2–4): a radius too large for g_f snaps back.
+    let params = LawParams::new(
+        LawKind::ExponentialSoftening,
+        19e9,
+        13.57e9,
+        6e6,
+        12e6,
+        0.5,
+        61.0,
+    )
+    .with_stress_strengths();
+    // A g_f > S²/(2K) with A = 2Rt, S = Aσ: R < K g_f/(t σ²), worst of normal and shear.
+    let r_max = (19e9 * 61.0 / 36e12f64).min(13.57e9 * 61.0 / 144e12);
+    let ok = Geometry::disk_2d(0.9 * r_max, 0.9 * r_max, 1.0);
+    assert!(api::create(&params, &ok).is_ok());
+    let bad = Geometry::disk_2d(1.1 * r_max, 1.1 * r_max, 1.0);
+    let e = api::create(&params, &bad).unwrap_err();
+    assert_eq!(e.status, api::Status::SnapBack);
+    assert!(e.message.contains(&format!("{r_max:.6e}")), "{}", e.message);
+    assert!(
+        e.message.contains("largest admissible bond radius"),
+        "{}",
+        e.message
+    );
+    let (lo, hi) = api::admissible_radius(&params, &bad).unwrap();
+    assert_eq!(lo, 0.0);
+    assert!((hi - r_max).abs() < 1e-12 * r_max);
+    // The linear law has the same limit; the contact bond has none.
+    let mut linear = params;
+    linear.law = LawKind::LinearSoftening as u32;
+    assert_eq!(
+        api::create(&linear, &bad).unwrap_err().status,
+        api::Status::SnapBack
+    );
+    let mut brittle = params;
+    brittle.law = LawKind::ContactBond as u32;
+    assert!(api::create(&brittle, &bad).is_ok());
+    // Forces as strengths: the limit is a smallest radius.
+    let forces = LawParams::new(
+        LawKind::ExponentialSoftening,
+        33e9,
+        16.5e9,
+        35e3,
+        35e3,
+        0.5,
+        25.0,
+    );
+    let tiny = Geometry::disk_2d(1e-5, 1e-5, 1.0);
+    let e = api::create(&forces, &tiny).unwrap_err();
+    assert_eq!(e.status, api::Status::SnapBack);
+    assert!(
+        e.message.contains("smallest admissible bond radius"),
+        "{}",
+        e.message
+    );
+}
