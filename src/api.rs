@@ -508,6 +508,7 @@ fn checked_state<'a>(
     let finite = st.force_normal.is_finite()
         && st.force_shear.iter().all(|f| f.is_finite())
         && st.approach.is_finite()
+        && st.approach_reference.is_finite()
         && st.dissipated_normal.is_finite()
         && st.dissipated_shear.is_finite()
         && st.friction_work.is_finite();
@@ -542,6 +543,18 @@ pub fn update_validated(
     du_n: f64,
     du_s: [f64; 3],
 ) -> Result<Response> {
+    let step = step_validated(law, block, du_n, du_s)?;
+    Ok(response(law, BondState::from_slice(block), step))
+}
+
+/// One update with a validated law, without building the response. The state is untouched on
+/// error.
+fn step_validated(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
     if !(du_n.is_finite() && du_s.iter().all(|d| d.is_finite())) {
         return Err(Error::new(
             Status::NonFiniteInput,
@@ -549,8 +562,7 @@ pub fn update_validated(
         ));
     }
     let st = checked_state(law, block)?;
-    let step = laws::update(law, st, du_n, du_s);
-    Ok(response(law, st, step))
+    Ok(laws::update(law, st, du_n, du_s))
 }
 
 /// Update a 2D bond by the normal increment `du_n` and the scalar shear increment `du_s` (m).
@@ -597,10 +609,10 @@ pub fn update_batch<const DIM: usize>(
     for (i, block) in states.iter_mut().enumerate() {
         let mut s = [0.0; 3];
         s[..DIM].copy_from_slice(&du_s[i * DIM..(i + 1) * DIM]);
-        match update_validated(&law, block, du_n[i], s) {
-            Ok(r) => {
+        match step_validated(&law, block, du_n[i], s) {
+            Ok(step) => {
                 if let Some(o) = out.as_deref_mut() {
-                    o[i] = r;
+                    o[i] = response(&law, BondState::from_slice(block), step);
                 }
             }
             Err(e) => {

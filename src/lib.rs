@@ -18,6 +18,7 @@
 
 pub mod api;
 pub mod contact;
+pub mod driver;
 pub mod ffi;
 pub mod laws;
 pub mod plot;

@@ -36,8 +36,54 @@ impl From<Law> for LawKind {
     }
 }
 
+#[derive(clap::Args)]
+struct RunFlags {
+    /// Output folder (summary.json, curve.csv, charts).
+    #[arg(long)]
+    out: PathBuf,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+    /// Write DIR/checkpoint.bin every N steps.
+    #[arg(long, value_name = "N")]
+    checkpoint_every: Option<u64>,
+    /// Resume from a checkpoint written by --checkpoint-every (same scene).
+    #[arg(long, value_name = "FILE")]
+    resume: Option<PathBuf>,
+    /// Stop after N loading steps.
+    #[arg(long, value_name = "N")]
+    max_steps: Option<u64>,
+    /// Write the model at the start of loading for other hosts (the C harness reads it).
+    #[arg(long, value_name = "FILE")]
+    export_packing: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PaperCase {
+    /// Uniaxial tension, section 3.2.
+    Tension,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Run a scene file (scenes/*.toml).
+    Run {
+        /// The scene file.
+        scene: PathBuf,
+        #[command(flatten)]
+        flags: RunFlags,
+    },
+    /// Run one of the paper's cases on its embedded defaults.
+    Paper {
+        /// Which case.
+        #[arg(value_enum)]
+        case: PaperCase,
+        /// The quick variant for CI (see README).
+        #[arg(long)]
+        quick: bool,
+        #[command(flatten)]
+        flags: RunFlags,
+    },
     /// Single-contact explorer (section 3.1): impose displacement along the direction whose
     /// resultant force lies at angle α until the force falls below 1e-4 of its peak.
     /// Defaults are the paper's section 3.1 case. Prints the path as CSV, or a summary with --json.
@@ -96,8 +142,39 @@ fn main() -> ExitCode {
     }
 }
 
+fn run_scene(text: &str, flags: RunFlags) -> Result<(), String> {
+    let scene = dembond::driver::scene::Scene::parse(text).map_err(|e| e.to_string())?;
+    let opts = dembond::driver::tension::RunOptions {
+        out: flags.out,
+        quiet: flags.quiet,
+        checkpoint_every: flags.checkpoint_every,
+        resume: flags.resume,
+        max_steps: flags.max_steps,
+        export_packing: flags.export_packing,
+    };
+    dembond::driver::tension::run(text, &scene, &opts)?;
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
+        Command::Run { scene, flags } => {
+            let text =
+                std::fs::read_to_string(&scene).map_err(|e| format!("{}: {e}", scene.display()))?;
+            run_scene(&text, flags)
+        }
+        Command::Paper {
+            case: PaperCase::Tension,
+            quick,
+            flags,
+        } => {
+            let text = if quick {
+                dembond::driver::scene::quick(dembond::driver::scene::UNIAXIAL_TENSION)
+            } else {
+                dembond::driver::scene::UNIAXIAL_TENSION.to_string()
+            };
+            run_scene(&text, flags)
+        }
         Command::Contact {
             law,
             angle,

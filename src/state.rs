@@ -46,8 +46,11 @@ pub struct BondState {
     /// Frictional work (J): Coulomb sliding after breakage, and the μF_n part of shear softening
     /// under compression (section 2.4).
     pub friction_work: f64,
+    /// Approach (m) at which the intact bond carries no normal force: min(overlap at creation, 0).
+    /// A damaged bond never pushes harder than K_n·(approach − this), the intact bond's force.
+    pub approach_reference: f64,
     /// Reserved for future laws; zero.
-    pub reserved: [f64; 2],
+    pub reserved: f64,
 }
 
 const _: () = assert!(std::mem::size_of::<BondState>() == STATE_LEN * 8);

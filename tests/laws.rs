@@ -142,7 +142,7 @@ fn unload_and_reload_follow_eq11_without_extra_dissipation() {
         ((u_alpha - f_alpha / k_alpha) - u_p).abs() < 1e-9 * u_alpha,
         "Eq. (11)"
     );
-    let back = (f_alpha / d_lambda).round() as usize;
+    let back = (f_alpha / d_lambda).floor() as usize; // stay on the tension side
     let unloaded = drive(&params, &mut st, alpha, -d_lambda, back);
     assert!(
         unloaded.force_normal.hypot(unloaded.force_shear[0]) < 1.01 * d_lambda,

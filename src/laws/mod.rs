@@ -136,6 +136,7 @@ pub fn create(law: &Law, strength: &BondStrength, overlap: f64) -> BondState {
         tag: law.kind.state_tag(),
         force_normal: law.kn * overlap.max(0.0),
         approach: overlap,
+        approach_reference: overlap.min(0.0),
         strength_normal: strength.normal,
         strength_shear: strength.shear,
         fracture_work: strength.fracture_work,

@@ -39,16 +39,50 @@ impl FromBond for super::linear_softening::LinearCurve {
 
 /// Update with trial forces `f_n`, `f_s`.
 pub fn update<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
+    let f_n = close_crack(law, st, f_n);
     if st.damage >= 1.0 {
         // D_f = 1 leaves no strength and Eq. (9) has no finite κ: the bond is broken.
         accept(st, f_n, f_s);
         frictional_contact::break_bond(law, st);
         return Step::default();
     }
+    if st.damage == 0.0 && inside_initial_surface(law, st, f_n, f_s) {
+        accept(st, f_n, f_s); // the common elastic case, without the directional quantities
+        return Step::default();
+    }
     if f_n <= 0.0 {
         tension_shear::<C>(law, st, f_n, f_s)
     } else {
         compression_shear::<C>(law, st, f_n, f_s)
+    }
+}
+
+/// Crack closure (the paper is silent on it): the incremental normal force of a damaged bond
+/// restarts from its plastic state, so a bond whose crack is still open could push. It is capped by
+/// the intact bond's force at the same approach, K_n·(approach − reference), so that an open crack
+/// carries no compression; the elastic energy the cap removes is counted as normal dissipation.
+fn close_crack(law: &Law, st: &mut BondState, f_n: f64) -> f64 {
+    if st.damage == 0.0 || f_n <= 0.0 {
+        return f_n;
+    }
+    let cap = (law.kn * (st.approach - st.approach_reference)).max(0.0);
+    if f_n <= cap {
+        return f_n;
+    }
+    st.dissipated_normal += 0.5 * (f_n * f_n - cap * cap) / law.kn;
+    cap
+}
+
+/// The initial yield surface of Eq. (7): F_n²/S_n² + F_s²/S_s² ≤ 1 in tension (F_n ≤ 0),
+/// |F_s| ≤ S_s + μF_n in compression.
+fn inside_initial_surface(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
+    let s2 = f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
+    if f_n <= 0.0 {
+        let (a, b) = (f_n / st.strength_normal, 1.0 / st.strength_shear);
+        a * a + s2 * b * b <= 1.0
+    } else {
+        let cap = st.strength_shear + law.friction * f_n;
+        s2 <= cap * cap
     }
 }
 
@@ -78,6 +112,10 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
         return step;
     }
     let kappa = curve.plastic_displacement(old.kappa) + resultant / k; // Eq. (16)
+    if kappa <= old.kappa {
+        accept(st, f_n, f_s); // on the surface to round-off
+        return step;
+    }
     let g = curve.dissipated(kappa) - curve.dissipated(old.kappa);
     let share_n = dir.normal_energy_share(law.kn, law.ks);
     st.dissipated_normal += g * share_n;
@@ -107,6 +145,10 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
     }
     let slip_old = curve.plastic_displacement(old.kappa);
     let kappa = slip_old + excess / law.ks; // Eq. (16) with u_s
+    if kappa <= old.kappa {
+        accept(st, f_n, f_s);
+        return step;
+    }
     st.dissipated_shear += curve.dissipated(kappa) - curve.dissipated(old.kappa);
     st.friction_work += friction * (curve.plastic_displacement(kappa) - slip_old);
     let magnitude = curve.softened_strength(kappa) + friction;

@@ -1,0 +1,16 @@
+//! A minimal bundled 2D DEM driver: bonded disks in the plane, PFC-like explicit integration, and
+//! the paper's cases. It uses the bond laws only through [`crate::api`], as a host code does.
+//!
+//! - [`scene`]: every parameter of a case, from a TOML file;
+//! - [`packing`]: Potyondy–Cundall specimen generation and the neighbour grid;
+//! - [`model`]: particles, bonds, the central-difference cycle with local damping, energies;
+//! - [`tension`]: the uniaxial tension case (section 3.2);
+//! - [`checkpoint`], [`export`], [`output`]: restart files, model export, charts.
+
+pub mod checkpoint;
+pub mod export;
+pub mod model;
+pub mod output;
+pub mod packing;
+pub mod scene;
+pub mod tension;

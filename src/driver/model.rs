@@ -1,0 +1,472 @@
+//! The 2D DEM model: disks with translation and rotation, bonds between them, and the explicit
+//! central-difference cycle of PFC with local non-viscous damping.
+//!
+//! The driver knows the bond laws only through [`crate::api`] (the Rust face of the C ABI): it
+//! creates each bond with `api::create`, advances all bonds with `api::update_batch`, and reads the
+//! forces and energies from the caller-owned state blocks, exactly as a host code does.
+
+use crate::api::{self, Geometry, LawParams};
+use crate::laws::LawKind;
+use crate::state::{BondState, STATE_LEN};
+use rayon::prelude::*;
+
+/// Bonds per parallel work item.
+const CHUNK: usize = 2048;
+
+/// Default of [`Model::parallel_min_bonds`]: below this many bonds the serial pass is as fast as two
+/// threads (measured on the tension
+/// specimen, 8,028 bonds: 20.8 M bond updates/s with one thread or two), so stay serial.
+const PARALLEL_MIN_BONDS: usize = 16 * CHUNK;
+
+/// Run `chunk` serially over all bonds, CHUNK at a time (the same items as the parallel path).
+fn chunk_all<F>(
+    states: &mut [[f64; STATE_LEN]],
+    du_n: &mut [f64],
+    du_s: &mut [f64],
+    contrib: &mut [[f64; 3]],
+    chunk: &F,
+) -> api::Result<()>
+where
+    F: Fn(
+        usize,
+        &mut [[f64; STATE_LEN]],
+        &mut [f64],
+        &mut [f64],
+        &mut [[f64; 3]],
+    ) -> api::Result<()>,
+{
+    for (c, (((st, dn), ds), f)) in states
+        .chunks_mut(CHUNK)
+        .zip(du_n.chunks_mut(CHUNK))
+        .zip(du_s.chunks_mut(CHUNK))
+        .zip(contrib.chunks_mut(CHUNK))
+        .enumerate()
+    {
+        chunk(c, st, dn, ds, f)?;
+    }
+    Ok(())
+}
+
+/// How a particle moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Fixity {
+    /// Free: moved by its forces.
+    Free = 0,
+    /// Translation prescribed (velocity `v` kept), rotation fixed.
+    Driven = 1,
+}
+
+/// Disks, as structure of arrays. Positions and velocities in m and m/s, per unit thickness
+/// masses in kg (mass = ρπr²t).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Particles {
+    /// Centre (m).
+    pub x: Vec<[f64; 2]>,
+    /// Velocity (m/s) at the half step.
+    pub v: Vec<[f64; 2]>,
+    /// Angular velocity (rad/s) at the half step.
+    pub omega: Vec<f64>,
+    /// Rotation (rad).
+    pub theta: Vec<f64>,
+    /// Radius (m).
+    pub r: Vec<f64>,
+    /// Mass (kg).
+    pub mass: Vec<f64>,
+    /// Moment of inertia (kg·m²).
+    pub inertia: Vec<f64>,
+    /// Force at the current step (N).
+    pub force: Vec<[f64; 2]>,
+    /// Torque at the current step (N·m).
+    pub torque: Vec<f64>,
+    /// Fixity of each particle.
+    pub fixity: Vec<Fixity>,
+}
+
+impl Particles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Add a free disk at rest.
+    pub fn push(&mut self, x: [f64; 2], r: f64, density: f64, thickness: f64) {
+        let m = density * std::f64::consts::PI * r * r * thickness;
+        self.x.push(x);
+        self.v.push([0.0; 2]);
+        self.omega.push(0.0);
+        self.theta.push(0.0);
+        self.r.push(r);
+        self.mass.push(m);
+        self.inertia.push(0.5 * m * r * r);
+        self.force.push([0.0; 2]);
+        self.torque.push(0.0);
+        self.fixity.push(Fixity::Free);
+    }
+
+    /// Keep only the particles for which `keep` is true; returns the old → new index map.
+    pub fn retain(&mut self, keep: &[bool]) -> Vec<Option<usize>> {
+        let mut map = vec![None; self.len()];
+        let mut next = 0;
+        for (i, k) in keep.iter().enumerate() {
+            if *k {
+                map[i] = Some(next);
+                next += 1;
+            }
+        }
+        macro_rules! filter {
+            ($($f:ident),*) => {$(
+                let old = std::mem::take(&mut self.$f);
+                self.$f = old.into_iter().zip(keep).filter(|(_, k)| **k).map(|(v, _)| v).collect();
+            )*};
+        }
+        filter!(x, v, omega, theta, r, mass, inertia, force, torque, fixity);
+        map
+    }
+
+    /// Kinetic energy (J), translational and rotational, from the half-step velocities.
+    pub fn kinetic_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|i| {
+                let [vx, vy] = self.v[i];
+                0.5 * self.mass[i] * (vx * vx + vy * vy)
+                    + 0.5 * self.inertia[i] * self.omega[i] * self.omega[i]
+            })
+            .sum()
+    }
+}
+
+/// Bonds between particles: pairs and their caller-owned state blocks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bonds {
+    /// The law parameters shared by all bonds (one bond type).
+    pub params: LawParams,
+    /// First particle of each bond.
+    pub i: Vec<u32>,
+    /// Second particle of each bond.
+    pub j: Vec<u32>,
+    /// One state block per bond.
+    pub states: Vec<[f64; STATE_LEN]>,
+    du_n: Vec<f64>,
+    du_s: Vec<f64>,
+    /// Force on particle j (x, y) and the shear force, per bond, for the scatter.
+    contrib: Vec<[f64; 3]>,
+}
+
+impl Bonds {
+    /// No bonds yet, of one type.
+    pub fn new(params: LawParams) -> Self {
+        Bonds {
+            params,
+            i: vec![],
+            j: vec![],
+            states: vec![],
+            du_n: vec![],
+            du_s: vec![],
+            contrib: vec![],
+        }
+    }
+
+    /// Number of bonds.
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.i.is_empty()
+    }
+
+    /// Create a bond between particles `a` and `b` of `p` (2D disks of thickness `t`).
+    pub fn add(&mut self, p: &Particles, a: usize, b: usize, t: f64) -> api::Result<()> {
+        let [dx, dy] = [p.x[b][0] - p.x[a][0], p.x[b][1] - p.x[a][1]];
+        let mut geometry = Geometry::disk_2d(p.r[a], p.r[b], t);
+        geometry.overlap = p.r[a] + p.r[b] - dx.hypot(dy);
+        let state = api::create(&self.params, &geometry)?;
+        self.push_raw(a as u32, b as u32, state);
+        Ok(())
+    }
+
+    /// Append a bond with an existing state block (from a checkpoint or an export).
+    pub fn push_raw(&mut self, a: u32, b: u32, state: [f64; STATE_LEN]) {
+        self.i.push(a);
+        self.j.push(b);
+        self.states.push(state);
+        self.du_n.push(0.0);
+        self.du_s.push(0.0);
+        self.contrib.push([0.0; 3]);
+    }
+
+    /// Law of these bonds.
+    pub fn law(&self) -> LawKind {
+        self.params.kind().expect("validated at creation")
+    }
+
+    /// The typed view of bond `k`'s state.
+    pub fn state(&self, k: usize) -> &BondState {
+        BondState::from_slice(&self.states[k])
+    }
+}
+
+/// Accumulated energies of the model (J, per the model's thickness).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energy {
+    /// Work of the forces on driven particles (boundary work W).
+    pub external_work: f64,
+    /// Work dissipated by local damping.
+    pub damping_work: f64,
+}
+
+/// Bond totals read from the states.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BondTotals {
+    /// Elastic energy of all bonds U (J).
+    pub elastic: f64,
+    /// Fracture energy dissipated by all bonds G_micro (J), partially softened ones included.
+    pub fracture: f64,
+    /// Friction work of all bonds (J).
+    pub friction: f64,
+    /// Broken bonds.
+    pub broken: usize,
+    /// Partially softened bonds (0 < D_f, not broken).
+    pub softened: usize,
+}
+
+/// The model: particles, bonds and the cycle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// The disks.
+    pub particles: Particles,
+    /// The bonds.
+    pub bonds: Bonds,
+    /// Time step (s).
+    pub dt: f64,
+    /// Local damping coefficient.
+    pub damping: f64,
+    /// Steps done.
+    pub step: u64,
+    /// Energy accumulators.
+    pub energy: Energy,
+    /// Run the bond pass on the rayon pool when there are at least this many bonds.
+    pub parallel_min_bonds: usize,
+    /// Force on the driven particles from the bonds at the last step, summed per particle (N).
+    driven_force_prev: Vec<[f64; 2]>,
+}
+
+impl Model {
+    /// A model with particles, bonds, time step and damping; forces are computed at once.
+    pub fn new(particles: Particles, bonds: Bonds, dt: f64, damping: f64) -> Self {
+        let n = particles.len();
+        let mut m = Model {
+            particles,
+            bonds,
+            dt,
+            damping,
+            step: 0,
+            energy: Energy::default(),
+            parallel_min_bonds: PARALLEL_MIN_BONDS,
+            driven_force_prev: vec![[0.0; 2]; n],
+        };
+        m.bond_forces(false).expect("no update, no error");
+        m.driven_force_prev = m.particles.force.clone();
+        m
+    }
+
+    /// Bond forces on each particle at the previous step (used for the boundary work).
+    pub fn driven_force_prev(&self) -> &[[f64; 2]] {
+        &self.driven_force_prev
+    }
+
+    /// Restore the previous-step forces (from a checkpoint).
+    pub fn set_driven_force_prev(&mut self, f: Vec<[f64; 2]>) {
+        self.driven_force_prev = f;
+    }
+
+    /// Reset the time-step bookkeeping: step count, energies and the previous forces.
+    pub fn reset_accounting(&mut self) {
+        self.step = 0;
+        self.energy = Energy::default();
+        self.driven_force_prev = self.particles.force.clone();
+    }
+
+    /// The critical time step of central differences, estimated per particle as
+    /// min(√(m/Σ(K_n + K_s)), √(I/Σ K_s r²)) over its bonds (the stiffnesses the API reports).
+    pub fn critical_timestep(&self) -> f64 {
+        let p = &self.particles;
+        let mut k_t = vec![0.0; p.len()];
+        let mut k_r = vec![0.0; p.len()];
+        let (kn, ks) = (self.bonds.params.kn, self.bonds.params.ks);
+        for (&a, &b) in self.bonds.i.iter().zip(&self.bonds.j) {
+            for (q, r) in [(a as usize, p.r[a as usize]), (b as usize, p.r[b as usize])] {
+                k_t[q] += kn + ks;
+                k_r[q] += ks * r * r;
+            }
+        }
+        (0..p.len())
+            .filter(|&q| k_t[q] > 0.0)
+            .map(|q| {
+                (p.mass[q] / k_t[q])
+                    .sqrt()
+                    .min((p.inertia[q] / k_r[q]).sqrt())
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The bond pass at the current positions and half-step velocities: when `advance`, the
+    /// increments Δu_n = −(v_rel·n)Δt (approach positive) and Δu_s = (v_rel·t)Δt and the bond laws;
+    /// then the bond forces, summed into the particles. The per-bond work runs in parallel chunks
+    /// (bonds are independent, so the result does not depend on the number of threads); the sum
+    /// into the particles is serial, in bond order.
+    fn bond_forces(&mut self, advance: bool) -> api::Result<()> {
+        let dt = self.dt;
+        let p = &self.particles;
+        let b = &mut self.bonds;
+        let (bi, bj, params) = (&b.i, &b.j, &b.params);
+        let chunk = |c: usize,
+                     states: &mut [[f64; STATE_LEN]],
+                     du_n: &mut [f64],
+                     du_s: &mut [f64],
+                     contrib: &mut [[f64; 3]]|
+         -> api::Result<()> {
+            let base = c * CHUNK;
+            for k in 0..states.len() {
+                let (a, q) = (bi[base + k] as usize, bj[base + k] as usize);
+                let [dx, dy] = [p.x[q][0] - p.x[a][0], p.x[q][1] - p.x[a][1]];
+                let inv = 1.0 / (dx * dx + dy * dy).sqrt();
+                let (nx, ny) = (dx * inv, dy * inv);
+                let spin = p.omega[a] * p.r[a] + p.omega[q] * p.r[q];
+                let vx = p.v[q][0] - p.v[a][0] + spin * ny; // v_rel − spin·t, t = (−n_y, n_x)
+                let vy = p.v[q][1] - p.v[a][1] - spin * nx;
+                du_n[k] = -(vx * nx + vy * ny) * dt;
+                du_s[k] = (-vx * ny + vy * nx) * dt;
+                contrib[k] = [nx, ny, 0.0];
+            }
+            if advance {
+                api::update_batch::<1>(params, states, du_n, du_s, None).map_err(|(_, e)| e)?;
+            }
+            for k in 0..states.len() {
+                let st = BondState::from_slice(&states[k]);
+                let (f_n, f_s) = (st.force_normal, st.force_shear[0]);
+                let [nx, ny, _] = contrib[k];
+                // Force on j: F_n n − F_s t, t = (−n_y, n_x); compression positive pushes apart.
+                contrib[k] = [f_n * nx + f_s * ny, f_n * ny - f_s * nx, f_s];
+            }
+            Ok(())
+        };
+        if rayon::current_num_threads() > 1 && b.states.len() >= self.parallel_min_bonds {
+            b.states
+                .par_chunks_mut(CHUNK)
+                .zip(b.du_n.par_chunks_mut(CHUNK))
+                .zip(b.du_s.par_chunks_mut(CHUNK))
+                .zip(b.contrib.par_chunks_mut(CHUNK))
+                .enumerate()
+                .try_for_each(|(c, (((st, dn), ds), f))| chunk(c, st, dn, ds, f))?;
+        } else {
+            chunk_all(
+                &mut b.states,
+                &mut b.du_n,
+                &mut b.du_s,
+                &mut b.contrib,
+                &chunk,
+            )?;
+        }
+        let p = &mut self.particles;
+        p.force.iter_mut().for_each(|f| *f = [0.0; 2]);
+        p.torque.iter_mut().for_each(|t| *t = 0.0);
+        for k in 0..b.i.len() {
+            let (a, c) = (b.i[k] as usize, b.j[k] as usize);
+            let [fx, fy, f_s] = b.contrib[k];
+            p.force[c][0] += fx;
+            p.force[c][1] += fy;
+            p.force[a][0] -= fx;
+            p.force[a][1] -= fy;
+            p.torque[a] += p.r[a] * f_s;
+            p.torque[c] += p.r[c] * f_s;
+        }
+        Ok(())
+    }
+
+    /// One cycle: law of motion (central differences, local damping), then the bond laws.
+    pub fn cycle(&mut self) -> api::Result<()> {
+        let dt = self.dt;
+        let alpha = self.damping;
+        let p = &mut self.particles;
+        let mut damping_work = 0.0;
+        for q in 0..p.len() {
+            if p.fixity[q] == Fixity::Driven {
+                p.x[q][0] += p.v[q][0] * dt;
+                p.x[q][1] += p.v[q][1] * dt;
+                continue;
+            }
+            // Local non-viscous damping (PFC): F_d = −α|F| sign(v), per degree of freedom.
+            let m = p.mass[q];
+            for d in 0..2 {
+                let (f, v) = (p.force[q][d], p.v[q][d]);
+                let fd = -alpha * f.abs() * v.signum() * (v != 0.0) as u8 as f64;
+                let v_new = v + (f + fd) / m * dt;
+                damping_work -= fd * 0.5 * (v + v_new) * dt;
+                p.v[q][d] = v_new;
+                p.x[q][d] += v_new * dt;
+            }
+            let (t, w) = (p.torque[q], p.omega[q]);
+            let td = -alpha * t.abs() * w.signum() * (w != 0.0) as u8 as f64;
+            let w_new = w + (t + td) / p.inertia[q] * dt;
+            damping_work -= td * 0.5 * (w + w_new) * dt;
+            p.omega[q] = w_new;
+            p.theta[q] += w_new * dt;
+        }
+        self.energy.damping_work += damping_work;
+
+        self.bond_forces(true)?;
+        // Boundary work on the driven particles, trapezoidal: the external force balances the
+        // bond force there (their velocity is prescribed).
+        let p = &self.particles;
+        let mut work = 0.0;
+        for q in 0..p.len() {
+            if p.fixity[q] == Fixity::Driven {
+                for d in 0..2 {
+                    let f_ext = -0.5 * (p.force[q][d] + self.driven_force_prev[q][d]);
+                    work += f_ext * p.v[q][d] * dt;
+                }
+                self.driven_force_prev[q] = p.force[q];
+            }
+        }
+        self.energy.external_work += work;
+        self.step += 1;
+        Ok(())
+    }
+
+    /// Totals over all bonds, from their states.
+    pub fn bond_totals(&self) -> BondTotals {
+        let mut t = BondTotals::default();
+        let (kn, ks) = (self.bonds.params.kn, self.bonds.params.ks);
+        for block in &self.bonds.states {
+            let st = BondState::from_slice(block);
+            let s = st.shear_magnitude();
+            t.elastic += 0.5 * st.force_normal * st.force_normal / kn + 0.5 * s * s / ks;
+            t.fracture += st.dissipated();
+            t.friction += st.friction_work;
+            if st.is_broken() {
+                t.broken += 1;
+            } else if st.damage > 0.0 {
+                t.softened += 1;
+            }
+        }
+        t
+    }
+
+    /// Sum of the bond forces on the particles selected by `select` (N).
+    pub fn force_on(&self, select: impl Fn(usize) -> bool) -> [f64; 2] {
+        let p = &self.particles;
+        (0..p.len())
+            .filter(|&q| select(q))
+            .fold([0.0; 2], |acc, q| {
+                [acc[0] + p.force[q][0], acc[1] + p.force[q][1]]
+            })
+    }
+}

@@ -1,0 +1,572 @@
+//! The uniaxial tension case of section 3.2: a bonded disk specimen pulled by its two loading
+//! ends (grips) at a prescribed velocity until the force falls below a fraction of its peak, with
+//! the energy balance W = U + G + friction + damping + kinetic recorded at every output step.
+
+use super::checkpoint::Checkpoint;
+use super::model::{Bonds, Fixity, Model};
+use super::output;
+use super::packing::{self, PackingReport, PackingSpec};
+use super::scene::{Scene, SceneError};
+use crate::plot::Series;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Gap (as a fraction of the smaller radius) under which two disks count as touching at bonding.
+pub const BOND_GAP_FRACTION: f64 = 1e-3;
+
+/// Columns of `curve.csv`.
+pub const CURVE_COLUMNS: [&str; 13] = [
+    "step",
+    "time_s",
+    "displacement_m",
+    "force_n",
+    "stress_pa",
+    "external_work_j",
+    "elastic_energy_j",
+    "g_micro_j",
+    "friction_work_j",
+    "damping_work_j",
+    "kinetic_energy_j",
+    "broken_bonds",
+    "softened_bonds",
+];
+
+/// How to run.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Output folder.
+    pub out: PathBuf,
+    /// No progress bar.
+    pub quiet: bool,
+    /// Write a checkpoint every this many steps.
+    pub checkpoint_every: Option<u64>,
+    /// Resume from this checkpoint instead of generating the specimen.
+    pub resume: Option<PathBuf>,
+    /// Stop after this many loading steps (for tests of checkpoint and restart).
+    pub max_steps: Option<u64>,
+    /// Write the loading-start state for the C harness to this file.
+    pub export_packing: Option<PathBuf>,
+}
+
+/// The specimen, ready for loading.
+pub struct Specimen {
+    /// The model at the start of loading.
+    pub model: Model,
+    /// Generation report.
+    pub packing: PackingReport,
+    /// Estimated critical time step (s).
+    pub critical_dt: f64,
+}
+
+/// Generate the specimen of a scene: packing, bonds, grips, relaxation.
+pub fn build(scene: &Scene, progress: &mut dyn FnMut(&str)) -> Result<Specimen, String> {
+    let s = &scene.specimen;
+    let pk = &scene.packing;
+    let b = &scene.bond;
+    let spec = PackingSpec {
+        size: [s.length_m, s.width_m],
+        radius_min: pk.radius_min_m,
+        radius_max: pk.radius_max_m,
+        porosity: pk.porosity,
+        density: pk.density_kg_per_m3,
+        thickness: b.thickness_m,
+        stiffness: b.kn_n_per_m,
+        locked_in_stress: pk.locked_in_stress_pa,
+        seed: pk.seed,
+    };
+    let (particles, report) = packing::generate(&spec, &mut *progress);
+    let params = scene.law_params().map_err(|e| e.to_string())?;
+    let mut bonds = Bonds::new(params);
+    let mut grid = packing::Grid::new(spec.size, 2.0 * spec.radius_max);
+    for (a, c) in packing::contacts(&particles, &mut grid, BOND_GAP_FRACTION * spec.radius_min) {
+        bonds
+            .add(&particles, a, c, b.thickness_m)
+            .map_err(|e| format!("bond {a}-{c}: {e}"))?;
+    }
+    progress(&format!(
+        "{} particles, {} bonds",
+        particles.len(),
+        bonds.len()
+    ));
+    let mut model = Model::new(particles, bonds, 1.0, scene.integration.damping);
+    let critical_dt = model.critical_timestep();
+    model.dt = scene.integration.timestep_safety * critical_dt;
+    // Without the vessel walls the locked-in contact forces relax freely; then start from rest.
+    for _ in 0..3000 {
+        model.cycle().map_err(|e| e.to_string())?;
+    }
+    let p = &mut model.particles;
+    for q in 0..p.len() {
+        let x = p.x[q][0];
+        if x < s.loading_end_length_m || x > s.length_m - s.loading_end_length_m {
+            p.fixity[q] = Fixity::Driven;
+        }
+    }
+    p.v.iter_mut().for_each(|v| *v = [0.0; 2]);
+    p.omega.iter_mut().for_each(|w| *w = 0.0);
+    // Grips at ±v; inside, the linear velocity field of uniform stretching (no start-up wave).
+    let v = scene.loading.velocity_m_per_s;
+    let (mid, half) = (0.5 * s.length_m, 0.5 * s.length_m - s.loading_end_length_m);
+    for q in 0..p.len() {
+        let x = p.x[q][0];
+        p.v[q][0] = match p.fixity[q] {
+            Fixity::Driven => v * (x - mid).signum(),
+            Fixity::Free => v * ((x - mid) / half).clamp(-1.0, 1.0),
+        };
+    }
+    model.reset_accounting();
+    Ok(Specimen {
+        model,
+        packing: report,
+        critical_dt,
+    })
+}
+
+/// The state of a tension run between steps.
+struct Run {
+    model: Model,
+    rows: Vec<[f64; 13]>,
+    peak_force: f64,
+    peak_displacement: f64,
+    elastic0: f64,
+    kinetic0: f64,
+    velocity: f64,
+    width: f64,
+    thickness: f64,
+    mid: f64,
+}
+
+impl Run {
+    fn scalars(&self) -> Vec<f64> {
+        vec![
+            self.peak_force,
+            self.peak_displacement,
+            self.elastic0,
+            self.kinetic0,
+        ]
+    }
+
+    /// Tensile force on the specimen (N): the mean of the two grips' external forces along x.
+    fn force(&self) -> f64 {
+        let p = &self.model.particles;
+        let mid = self.mid;
+        let right = self
+            .model
+            .force_on(|q| p.fixity[q] == Fixity::Driven && p.x[q][0] > mid);
+        let left = self
+            .model
+            .force_on(|q| p.fixity[q] == Fixity::Driven && p.x[q][0] < mid);
+        0.5 * (-right[0] + left[0])
+    }
+
+    fn displacement(&self) -> f64 {
+        2.0 * self.velocity * self.model.step as f64 * self.model.dt
+    }
+
+    fn row(&self, force: f64) -> [f64; 13] {
+        let t = self.model.bond_totals();
+        let m = &self.model;
+        [
+            m.step as f64,
+            m.step as f64 * m.dt,
+            self.displacement(),
+            force,
+            force / (self.width * self.thickness),
+            m.energy.external_work,
+            t.elastic,
+            t.fracture,
+            t.friction,
+            m.energy.damping_work,
+            m.particles.kinetic_energy(),
+            t.broken as f64,
+            t.softened as f64,
+        ]
+    }
+}
+
+/// The summary of a tension run (`summary.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    /// Case name.
+    pub case: String,
+    /// Law key.
+    pub law: String,
+    /// External work W of the grips (J per thickness t).
+    pub external_work_j: f64,
+    /// Elastic energy U of all bonds at the end (J).
+    pub elastic_energy_j: f64,
+    /// Elastic energy locked in at the start of loading (J).
+    pub elastic_energy_initial_j: f64,
+    /// Fracture energy dissipated by all bonds G_micro (J).
+    pub g_micro_j: f64,
+    /// G_macro = W − (U − U_0) (J).
+    pub g_macro_j: f64,
+    /// |G_macro − G_micro| / G_macro.
+    pub energy_balance_gap_rel: f64,
+    /// |G_macro − (G_micro + friction)| / G_macro: the gap when the bonds' friction work (crack
+    /// faces sliding under compression) is counted with their fracture energy.
+    pub energy_balance_gap_with_friction_rel: f64,
+    /// Friction work (J).
+    pub friction_work_j: f64,
+    /// Local damping work (J).
+    pub damping_work_j: f64,
+    /// Kinetic energy at the end (J).
+    pub kinetic_energy_j: f64,
+    /// (W + U_0 + K_0 − U − G − friction − damping − K) / W.
+    pub full_balance_residual_rel: f64,
+    /// Largest kinetic / elastic energy ratio over the pre-peak rows (quasi-static check).
+    pub kinetic_over_elastic_max_prepeak: f64,
+    /// Peak stress F/(width·t) (Pa).
+    pub peak_stress_pa: f64,
+    /// Grip separation at the peak (m).
+    pub peak_displacement_m: f64,
+    /// Grip separation at the end (m).
+    pub final_displacement_m: f64,
+    /// Force at the end over the peak.
+    pub final_force_fraction: f64,
+    /// Particles.
+    pub n_particles: usize,
+    /// Bonds.
+    pub n_bonds: usize,
+    /// Broken bonds at the end.
+    pub broken_bonds: usize,
+    /// Partially softened bonds at the end.
+    pub softened_bonds: usize,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Estimated critical time step (s).
+    pub critical_dt_s: f64,
+    /// Grip velocity (m/s).
+    pub velocity_m_per_s: f64,
+    /// Loading steps.
+    pub steps: u64,
+    /// Wall-clock time of the loading (s).
+    pub wall_s: f64,
+    /// Bond updates per second of the loading loop.
+    pub bond_updates_per_s: f64,
+    /// Whether the stop criterion (force below the fraction of its peak) was reached.
+    pub completed: bool,
+    /// Packing generation report.
+    pub packing: Option<PackingReport>,
+    /// The paper's figures for comparison (W, U, G_macro, G_micro in N·m).
+    pub paper: PaperTension,
+}
+
+/// The paper's section 3.2 figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct PaperTension {
+    /// W (N·m).
+    pub external_work_j: f64,
+    /// U (N·m).
+    pub elastic_energy_j: f64,
+    /// G_macro (N·m).
+    pub g_macro_j: f64,
+    /// G_micro (N·m).
+    pub g_micro_j: f64,
+}
+
+impl Default for PaperTension {
+    fn default() -> Self {
+        PaperTension {
+            external_work_j: 7.048,
+            elastic_energy_j: 0.191,
+            g_macro_j: 6.857,
+            g_micro_j: 6.862,
+        }
+    }
+}
+
+fn csv(rows: &[[f64; 13]]) -> String {
+    let mut s = CURVE_COLUMNS.join(",");
+    s.push('\n');
+    for r in rows {
+        let line: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if [0, 11, 12].contains(&i) {
+                    format!("{v}")
+                } else {
+                    format!("{v:.9e}")
+                }
+            })
+            .collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// Run a tension scene into `opts.out`. Returns the summary. Every output file is written
+/// atomically at the end, so a failed run leaves nothing half-written in the folder.
+pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary, String> {
+    let law = scene.law_kind().map_err(|e: SceneError| e.to_string())?;
+    if opts.checkpoint_every == Some(0) {
+        return Err("--checkpoint-every must be positive".into());
+    }
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let say = |m: &str| {
+        if !opts.quiet {
+            eprintln!("dembond: {m}");
+        }
+    };
+    let (mut run, packing_report, critical_dt) = if let Some(path) = &opts.resume {
+        let ck = Checkpoint::read(path)?;
+        if ck.scene != scene_text {
+            return Err(format!(
+                "{}: the checkpoint was made from another scene",
+                path.display()
+            ));
+        }
+        let rows = ck
+            .rows
+            .chunks_exact(13)
+            .map(|c| c.try_into().expect("13"))
+            .collect();
+        let s = &ck.scalars;
+        if s.len() != 5 {
+            return Err(format!(
+                "{}: checkpoint scalars have the wrong length",
+                path.display()
+            ));
+        }
+        say(&format!("resuming at step {}", ck.model.step));
+        let run = Run {
+            model: ck.model,
+            rows,
+            peak_force: s[0],
+            peak_displacement: s[1],
+            elastic0: s[2],
+            kinetic0: s[3],
+            velocity: scene.loading.velocity_m_per_s,
+            width: scene.specimen.width_m,
+            thickness: scene.bond.thickness_m,
+            mid: 0.5 * scene.specimen.length_m,
+        };
+        (run, None, s[4])
+    } else {
+        let mut progress = |m: &str| say(m);
+        let specimen = build(scene, &mut progress)?;
+        let elastic0 = specimen.model.bond_totals().elastic;
+        let kinetic0 = specimen.model.particles.kinetic_energy();
+        let run = Run {
+            model: specimen.model,
+            rows: vec![],
+            peak_force: 0.0,
+            peak_displacement: 0.0,
+            elastic0,
+            kinetic0,
+            velocity: scene.loading.velocity_m_per_s,
+            width: scene.specimen.width_m,
+            thickness: scene.bond.thickness_m,
+            mid: 0.5 * scene.specimen.length_m,
+        };
+        (run, Some(specimen.packing), specimen.critical_dt)
+    };
+    if let Some(path) = &opts.export_packing {
+        super::export::write(path, &run.model, run.mid, run.velocity)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if run.rows.is_empty() {
+        let f = run.force();
+        run.rows.push(run.row(f));
+    }
+
+    let every = scene.integration.output_every;
+    let max_d = scene.loading.max_displacement_m;
+    let stop_fraction = scene.loading.stop_force_fraction;
+    let bar = if opts.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(1000)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {msg}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    let start = Instant::now();
+    let start_step = run.model.step;
+    let mut completed = false;
+    loop {
+        run.model
+            .cycle()
+            .map_err(|e| format!("step {}: {e}", run.model.step))?;
+        let f = run.force();
+        if f > run.peak_force {
+            run.peak_force = f;
+            run.peak_displacement = run.displacement();
+        }
+        let post_peak = run.displacement() > 1.5 * run.peak_displacement && run.peak_force > 0.0;
+        let done = post_peak && f < stop_fraction * run.peak_force;
+        let too_far = run.displacement() >= max_d;
+        let step = run.model.step;
+        if step.is_multiple_of(every) || done || too_far {
+            run.rows.push(run.row(f));
+            let frac = (run.displacement() / max_d).min(1.0);
+            bar.set_position((frac * 1000.0) as u64);
+            bar.set_message(format!(
+                "u = {:.3} mm, F = {:.0} N ({:.0}% of peak)",
+                run.displacement() * 1e3,
+                f,
+                100.0 * f / run.peak_force.max(f64::MIN_POSITIVE)
+            ));
+        }
+        if let Some(n) = opts.checkpoint_every {
+            if step.is_multiple_of(n) {
+                let ck = Checkpoint {
+                    scene: scene_text.to_string(),
+                    model: run.model.clone(),
+                    scalars: [run.scalars(), vec![critical_dt]].concat(),
+                    rows: run.rows.iter().flatten().copied().collect(),
+                    row_len: 13,
+                };
+                ck.write(&opts.out.join("checkpoint.bin"))
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        if done {
+            completed = true;
+            break;
+        }
+        if too_far || opts.max_steps.is_some_and(|m| step >= m) {
+            break;
+        }
+    }
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    let steps_run = run.model.step - start_step;
+
+    // Summary and balance.
+    let last = *run.rows.last().expect("rows");
+    let (w, u, g, fr, damp, k) = (last[5], last[6], last[7], last[8], last[9], last[10]);
+    let g_macro = w - (u - run.elastic0);
+    let totals = run.model.bond_totals();
+    let kinetic_ratio = run
+        .rows
+        .iter()
+        .filter(|r| r[2] <= run.peak_displacement && r[6] > 0.0)
+        .map(|r| r[10] / r[6])
+        .fold(0.0, f64::max);
+    let summary = Summary {
+        case: scene.case.clone(),
+        law: law.key().into(),
+        external_work_j: w,
+        elastic_energy_j: u,
+        elastic_energy_initial_j: run.elastic0,
+        g_micro_j: g,
+        g_macro_j: g_macro,
+        energy_balance_gap_rel: (g_macro - g).abs() / g_macro.abs().max(f64::MIN_POSITIVE),
+        energy_balance_gap_with_friction_rel: (g_macro - g - fr).abs()
+            / g_macro.abs().max(f64::MIN_POSITIVE),
+        friction_work_j: fr,
+        damping_work_j: damp,
+        kinetic_energy_j: k,
+        full_balance_residual_rel: (w + run.elastic0 + run.kinetic0 - u - g - fr - damp - k)
+            / w.abs().max(f64::MIN_POSITIVE),
+        kinetic_over_elastic_max_prepeak: kinetic_ratio,
+        peak_stress_pa: run.peak_force / (run.width * run.thickness),
+        peak_displacement_m: run.peak_displacement,
+        final_displacement_m: run.displacement(),
+        final_force_fraction: last[3] / run.peak_force.max(f64::MIN_POSITIVE),
+        n_particles: run.model.particles.len(),
+        n_bonds: run.model.bonds.len(),
+        broken_bonds: totals.broken,
+        softened_bonds: totals.softened,
+        dt_s: run.model.dt,
+        critical_dt_s: critical_dt,
+        velocity_m_per_s: run.velocity,
+        steps: run.model.step,
+        wall_s: wall,
+        bond_updates_per_s: (steps_run as f64 * run.model.bonds.len() as f64) / wall.max(1e-9),
+        completed,
+        packing: packing_report,
+        paper: PaperTension::default(),
+    };
+    write_outputs(&opts.out, &run, &summary)?;
+    say(&format!(
+        "W = {:.4} J, U = {:.4} J, G_micro = {:.4} J, G_macro = {:.4} J, gap {:.4}%, peak {:.3} MPa",
+        w,
+        u,
+        g,
+        g_macro,
+        100.0 * summary.energy_balance_gap_rel,
+        summary.peak_stress_pa * 1e-6
+    ));
+    Ok(summary)
+}
+
+fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String> {
+    let io = |e: std::io::Error| e.to_string();
+    let json = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())?;
+    let col = |i: usize, scale: f64| -> Vec<(f64, f64)> {
+        run.rows
+            .iter()
+            .map(|r| (r[2] * 1e3, r[i] * scale))
+            .collect()
+    };
+    // Charts first (into temporary names), so that a failure leaves no partial set.
+    let charts = [
+        ("stress_displacement.svg", 0),
+        ("energies.svg", 1),
+        ("cracks.svg", 2),
+    ];
+    for (name, which) in charts {
+        let tmp = dir.join(format!(".{name}.tmp.svg"));
+        match which {
+            0 => output::line_chart(
+                &tmp,
+                "Uniaxial tension: stress against displacement (Fig. 9)",
+                "grip displacement (mm)",
+                "stress F/(width·t) (MPa)",
+                vec![Series {
+                    label: format!("dembond, {}", summary.law),
+                    points: col(4, 1e-6),
+                }],
+            )?,
+            1 => output::line_chart(
+                &tmp,
+                "Energies (J per m of thickness)",
+                "grip displacement (mm)",
+                "energy (J)",
+                vec![
+                    Series {
+                        label: "W external work".into(),
+                        points: col(5, 1.0),
+                    },
+                    Series {
+                        label: "U elastic".into(),
+                        points: col(6, 1.0),
+                    },
+                    Series {
+                        label: "G_micro fracture".into(),
+                        points: col(7, 1.0),
+                    },
+                    Series {
+                        label: "damping".into(),
+                        points: col(9, 1.0),
+                    },
+                    Series {
+                        label: "kinetic".into(),
+                        points: col(10, 1.0),
+                    },
+                    Series {
+                        label: "friction".into(),
+                        points: col(8, 1.0),
+                    },
+                ],
+            )?,
+            _ => output::crack_picture(
+                &tmp,
+                &run.model,
+                "Cracks at the end of loading (Fig. 10): broken red, partially softened magenta",
+            )?,
+        }
+        std::fs::rename(&tmp, dir.join(name)).map_err(io)?;
+    }
+    output::write_atomic(&dir.join("curve.csv"), csv(&run.rows).as_bytes()).map_err(io)?;
+    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)?;
+    Ok(())
+}
