@@ -1,12 +1,18 @@
 //! Driver throughput on the paper's tension specimen: particle-steps and bond updates per second,
-//! one thread and two. Run with `cargo bench --bench driver` (prints figures; no assertions).
+//! one thread and two. Run with `cargo bench --bench driver [-- SCENE.toml]` (prints figures; no
+//! assertions). Without a scene it uses the embedded paper scene.
 
 use dembond::driver::scene::Scene;
 use dembond::driver::tension;
 use std::time::Instant;
 
 fn main() {
-    let scene = Scene::uniaxial_tension();
+    let scene = match std::env::args().skip(1).find(|a| a.ends_with(".toml")) {
+        Some(path) => {
+            Scene::parse(&std::fs::read_to_string(&path).expect("scene file")).expect("scene")
+        }
+        None => Scene::uniaxial_tension(),
+    };
     let mut quiet = |_: &str| {};
     let specimen = tension::build(&scene, &mut quiet).expect("specimen");
     let steps = 5000;

@@ -396,3 +396,38 @@ fn quick_paper_tension_balances_energy_and_the_c_host_matches_it() {
     println!("compared {compared} curve points of {steps} steps");
     assert!(compared as u64 >= steps / every, "compared {compared}");
 }
+
+#[test]
+fn the_parallel_passes_give_the_serial_bits() {
+    let scene = Scene::parse(SMALL).unwrap();
+    let mut quiet = |_: &str| {};
+    let specimen = tension::build(&scene, &mut quiet).unwrap();
+    let run = |threads: usize, force_parallel: bool| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut m = specimen.model.clone();
+        if force_parallel {
+            m.parallel_min_bonds = 0;
+        }
+        pool.install(|| {
+            for _ in 0..8000 {
+                m.cycle().unwrap();
+            }
+        });
+        m
+    };
+    let serial = run(1, false);
+    let parallel = run(2, true);
+    assert!(
+        serial.bond_totals().softened > 0,
+        "the comparison covers softening bonds"
+    );
+    assert_eq!(serial.particles, parallel.particles);
+    assert_eq!(serial.bonds.states, parallel.bonds.states);
+    assert_eq!(
+        serial.energy.external_work.to_bits(),
+        parallel.energy.external_work.to_bits()
+    );
+}

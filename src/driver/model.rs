@@ -13,6 +13,9 @@ use rayon::prelude::*;
 /// Bonds per parallel work item.
 const CHUNK: usize = 2048;
 
+/// Particles per parallel work item.
+const PARTICLE_CHUNK: usize = 2048;
+
 /// Default of [`Model::parallel_min_bonds`]: below this many bonds the serial pass is as fast as two
 /// threads (measured on the tension
 /// specimen, 8,028 bonds: 20.8 M bond updates/s with one thread or two), so stay serial.
@@ -252,8 +255,12 @@ pub struct Model {
     pub step: u64,
     /// Energy accumulators.
     pub energy: Energy,
-    /// Run the bond pass on the rayon pool when there are at least this many bonds.
+    /// Use the rayon pool when there are at least this many bonds.
     pub parallel_min_bonds: usize,
+    /// For each particle, its bonds in ascending order, as `2·bond + role` (role 1: it is the
+    /// bond's second particle); `adjacency_start[q]..adjacency_start[q + 1]` indexes `adjacency`.
+    adjacency_start: Vec<u32>,
+    adjacency: Vec<u32>,
     /// Force on the driven particles from the bonds at the last step, summed per particle (N).
     driven_force_prev: Vec<[f64; 2]>,
 }
@@ -270,8 +277,11 @@ impl Model {
             step: 0,
             energy: Energy::default(),
             parallel_min_bonds: PARALLEL_MIN_BONDS,
+            adjacency_start: vec![],
+            adjacency: vec![],
             driven_force_prev: vec![[0.0; 2]; n],
         };
+        m.build_adjacency();
         m.bond_forces(false).expect("no update, no error");
         m.driven_force_prev = m.particles.force.clone();
         m
@@ -319,11 +329,11 @@ impl Model {
 
     /// The bond pass at the current positions and half-step velocities: when `advance`, the
     /// increments Δu_n = −(v_rel·n)Δt (approach positive) and Δu_s = (v_rel·t)Δt and the bond laws;
-    /// then the bond forces, summed into the particles. The per-bond work runs in parallel chunks
-    /// (bonds are independent, so the result does not depend on the number of threads); the sum
-    /// into the particles is serial, in bond order.
+    /// then the bond forces, gathered into the particles. Bonds are independent and each particle
+    /// sums its bonds in ascending order, so the result does not depend on the number of threads.
     fn bond_forces(&mut self, advance: bool) -> api::Result<()> {
         let dt = self.dt;
+        let parallel = self.parallel();
         let p = &self.particles;
         let b = &mut self.bonds;
         let (bi, bj, params) = (&b.i, &b.j, &b.params);
@@ -358,7 +368,7 @@ impl Model {
             }
             Ok(())
         };
-        if rayon::current_num_threads() > 1 && b.states.len() >= self.parallel_min_bonds {
+        if parallel {
             b.states
                 .par_chunks_mut(CHUNK)
                 .zip(b.du_n.par_chunks_mut(CHUNK))
@@ -375,52 +385,153 @@ impl Model {
                 &chunk,
             )?;
         }
-        let p = &mut self.particles;
-        p.force.iter_mut().for_each(|f| *f = [0.0; 2]);
-        p.torque.iter_mut().for_each(|t| *t = 0.0);
-        for k in 0..b.i.len() {
-            let (a, c) = (b.i[k] as usize, b.j[k] as usize);
-            let [fx, fy, f_s] = b.contrib[k];
-            p.force[c][0] += fx;
-            p.force[c][1] += fy;
-            p.force[a][0] -= fx;
-            p.force[a][1] -= fy;
-            p.torque[a] += p.r[a] * f_s;
-            p.torque[c] += p.r[c] * f_s;
-        }
+        self.gather_forces(parallel);
         Ok(())
+    }
+
+    fn parallel(&self) -> bool {
+        rayon::current_num_threads() > 1 && self.bonds.len() >= self.parallel_min_bonds
+    }
+
+    /// Build the particle → bonds adjacency (ascending bond order).
+    fn build_adjacency(&mut self) {
+        let n = self.particles.len();
+        let mut start = vec![0u32; n + 1];
+        for (&a, &c) in self.bonds.i.iter().zip(&self.bonds.j) {
+            start[a as usize + 1] += 1;
+            start[c as usize + 1] += 1;
+        }
+        for q in 0..n {
+            start[q + 1] += start[q];
+        }
+        let mut fill = start.clone();
+        let mut adjacency = vec![0u32; start[n] as usize];
+        for k in 0..self.bonds.len() {
+            for (q, role) in [(self.bonds.i[k], 0), (self.bonds.j[k], 1)] {
+                adjacency[fill[q as usize] as usize] = 2 * k as u32 + role;
+                fill[q as usize] += 1;
+            }
+        }
+        self.adjacency_start = start;
+        self.adjacency = adjacency;
+    }
+
+    /// Sum the bond forces into each particle, its bonds in ascending order: the same sums, to the
+    /// bit, as a serial scatter over the bonds, and free of write conflicts, so it runs in parallel.
+    fn gather_forces(&mut self, parallel: bool) {
+        let (start, adjacency, contrib) =
+            (&self.adjacency_start, &self.adjacency, &self.bonds.contrib);
+        let Particles {
+            force, torque, r, ..
+        } = &mut self.particles;
+        let r = &*r;
+        let chunk = |c: usize, force: &mut [[f64; 2]], torque: &mut [f64]| {
+            for k in 0..force.len() {
+                let q = c * PARTICLE_CHUNK + k;
+                let (mut f, mut t) = ([0.0f64; 2], 0.0f64);
+                for &e in &adjacency[start[q] as usize..start[q + 1] as usize] {
+                    let [fx, fy, f_s] = contrib[(e >> 1) as usize];
+                    if e & 1 == 1 {
+                        f[0] += fx;
+                        f[1] += fy;
+                    } else {
+                        f[0] -= fx;
+                        f[1] -= fy;
+                    }
+                    t += r[q] * f_s;
+                }
+                force[k] = f;
+                torque[k] = t;
+            }
+        };
+        if parallel {
+            force
+                .par_chunks_mut(PARTICLE_CHUNK)
+                .zip(torque.par_chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+                .for_each(|(c, (f, t))| chunk(c, f, t));
+        } else {
+            for (c, (f, t)) in force
+                .chunks_mut(PARTICLE_CHUNK)
+                .zip(torque.chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+            {
+                chunk(c, f, t);
+            }
+        }
+    }
+
+    /// Law of motion for all particles: central differences with local non-viscous damping (PFC),
+    /// F_d = −α|F| sign(v) per degree of freedom; driven particles keep their velocity. Returns the
+    /// work of the damping forces, summed per chunk in a fixed order.
+    fn motion(&mut self, parallel: bool) -> f64 {
+        let (dt, alpha) = (self.dt, self.damping);
+        let Particles {
+            x,
+            v,
+            omega,
+            theta,
+            mass,
+            inertia,
+            force,
+            torque,
+            fixity,
+            ..
+        } = &mut self.particles;
+        let (mass, inertia, force, torque, fixity) =
+            (&*mass, &*inertia, &*force, &*torque, &*fixity);
+        let chunk =
+            |c: usize, x: &mut [[f64; 2]], v: &mut [[f64; 2]], w: &mut [f64], th: &mut [f64]| {
+                let mut work = 0.0;
+                for k in 0..x.len() {
+                    let q = c * PARTICLE_CHUNK + k;
+                    if fixity[q] == Fixity::Driven {
+                        x[k][0] += v[k][0] * dt;
+                        x[k][1] += v[k][1] * dt;
+                        continue;
+                    }
+                    for d in 0..2 {
+                        let (f, vel) = (force[q][d], v[k][d]);
+                        let fd = -alpha * f.abs() * vel.signum() * (vel != 0.0) as u8 as f64;
+                        let v_new = vel + (f + fd) / mass[q] * dt;
+                        work -= fd * 0.5 * (vel + v_new) * dt;
+                        v[k][d] = v_new;
+                        x[k][d] += v_new * dt;
+                    }
+                    let (t, om) = (torque[q], w[k]);
+                    let td = -alpha * t.abs() * om.signum() * (om != 0.0) as u8 as f64;
+                    let w_new = om + (t + td) / inertia[q] * dt;
+                    work -= td * 0.5 * (om + w_new) * dt;
+                    w[k] = w_new;
+                    th[k] += w_new * dt;
+                }
+                work
+            };
+        let partial: Vec<f64> = if parallel {
+            x.par_chunks_mut(PARTICLE_CHUNK)
+                .zip(v.par_chunks_mut(PARTICLE_CHUNK))
+                .zip(omega.par_chunks_mut(PARTICLE_CHUNK))
+                .zip(theta.par_chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+                .map(|(c, (((x, v), w), th))| chunk(c, x, v, w, th))
+                .collect()
+        } else {
+            x.chunks_mut(PARTICLE_CHUNK)
+                .zip(v.chunks_mut(PARTICLE_CHUNK))
+                .zip(omega.chunks_mut(PARTICLE_CHUNK))
+                .zip(theta.chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+                .map(|(c, (((x, v), w), th))| chunk(c, x, v, w, th))
+                .collect()
+        };
+        partial.iter().sum()
     }
 
     /// One cycle: law of motion (central differences, local damping), then the bond laws.
     pub fn cycle(&mut self) -> api::Result<()> {
         let dt = self.dt;
-        let alpha = self.damping;
-        let p = &mut self.particles;
-        let mut damping_work = 0.0;
-        for q in 0..p.len() {
-            if p.fixity[q] == Fixity::Driven {
-                p.x[q][0] += p.v[q][0] * dt;
-                p.x[q][1] += p.v[q][1] * dt;
-                continue;
-            }
-            // Local non-viscous damping (PFC): F_d = −α|F| sign(v), per degree of freedom.
-            let m = p.mass[q];
-            for d in 0..2 {
-                let (f, v) = (p.force[q][d], p.v[q][d]);
-                let fd = -alpha * f.abs() * v.signum() * (v != 0.0) as u8 as f64;
-                let v_new = v + (f + fd) / m * dt;
-                damping_work -= fd * 0.5 * (v + v_new) * dt;
-                p.v[q][d] = v_new;
-                p.x[q][d] += v_new * dt;
-            }
-            let (t, w) = (p.torque[q], p.omega[q]);
-            let td = -alpha * t.abs() * w.signum() * (w != 0.0) as u8 as f64;
-            let w_new = w + (t + td) / p.inertia[q] * dt;
-            damping_work -= td * 0.5 * (w + w_new) * dt;
-            p.omega[q] = w_new;
-            p.theta[q] += w_new * dt;
-        }
-        self.energy.damping_work += damping_work;
+        let parallel = self.parallel();
+        self.energy.damping_work += self.motion(parallel);
 
         self.bond_forces(true)?;
         // Boundary work on the driven particles, trapezoidal: the external force balances the
