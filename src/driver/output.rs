@@ -33,7 +33,7 @@ pub fn line_chart(
 }
 
 /// The crack picture (Fig. 10 / Fig. 16): particles in grey, broken bonds in red, partially
-/// softened bonds in magenta.
+/// softened bonds in magenta, more opaque the larger their damage D_f.
 pub fn crack_picture(path: &Path, model: &Model, title: &str) -> Result<(), String> {
     let p = &model.particles;
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -71,9 +71,12 @@ pub fn crack_picture(path: &Path, model: &Model, title: &str) -> Result<(), Stri
     let magenta = RGBColor(220, 0, 220);
     let softened = (0..b.len()).filter(|&k| !b.state(k).is_broken() && b.state(k).damage > 0.0);
     chart
-        .draw_series(softened.map(|k| PathElement::new(segment(k), magenta.stroke_width(2))))
+        .draw_series(softened.map(|k| {
+            let d = b.state(k).damage;
+            PathElement::new(segment(k), magenta.mix(0.15 + 0.85 * d).stroke_width(2))
+        }))
         .map_err(|e| e.to_string())?
-        .label("partially softened")
+        .label("partially softened (opacity ~ D_f)")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], magenta));
     let broken = (0..b.len()).filter(|&k| b.state(k).is_broken());
     chart
