@@ -20,6 +20,7 @@ pub mod api;
 pub mod contact;
 pub mod driver;
 pub mod ffi;
+pub mod fracture;
 pub mod laws;
 pub mod plot;
 pub mod state;
