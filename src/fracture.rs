@@ -37,5 +37,8 @@ pub fn nominal_strength(peak_load: f64, depth: f64, thickness: f64) -> f64 {
 pub fn average_peak_error(simulated: &[Vec<f64>], experiment: &[Vec<f64>]) -> f64 {
     let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len() as f64;
     let n = simulated.len().min(experiment.len());
-    (0..n).map(|h| (mean(&simulated[h]) - mean(&experiment[h])).abs()).sum::<f64>() / n as f64
+    (0..n)
+        .map(|h| (mean(&simulated[h]) - mean(&experiment[h])).abs())
+        .sum::<f64>()
+        / n as f64
 }

@@ -136,6 +136,8 @@ struct Run {
     width: f64,
     thickness: f64,
     mid: f64,
+    /// Driven particles of the left and of the right grip.
+    grips: [Vec<usize>; 2],
 }
 
 impl Run {
@@ -150,15 +152,19 @@ impl Run {
 
     /// Tensile force on the specimen (N): the mean of the two grips' external forces along x.
     fn force(&self) -> f64 {
+        let f = &self.model.particles.force;
+        let sum = |g: &[usize]| g.iter().fold(0.0, |acc, &q| acc + f[q][0]);
+        0.5 * (-sum(&self.grips[1]) + sum(&self.grips[0]))
+    }
+
+    fn find_grips(&mut self) {
         let p = &self.model.particles;
-        let mid = self.mid;
-        let right = self
-            .model
-            .force_on(|q| p.fixity[q] == Fixity::Driven && p.x[q][0] > mid);
-        let left = self
-            .model
-            .force_on(|q| p.fixity[q] == Fixity::Driven && p.x[q][0] < mid);
-        0.5 * (-right[0] + left[0])
+        let driven = |right: bool| {
+            (0..p.len())
+                .filter(|&q| p.fixity[q] == Fixity::Driven && (p.x[q][0] > self.mid) == right)
+                .collect::<Vec<_>>()
+        };
+        self.grips = [driven(false), driven(true)];
     }
 
     fn displacement(&self) -> f64 {
@@ -344,6 +350,7 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
             width: scene.specimen.width_m,
             thickness: scene.bond.thickness_m,
             mid: 0.5 * scene.specimen.length_m,
+            grips: [vec![], vec![]],
         };
         (run, None, s[4])
     } else {
@@ -362,9 +369,11 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
             width: scene.specimen.width_m,
             thickness: scene.bond.thickness_m,
             mid: 0.5 * scene.specimen.length_m,
+            grips: [vec![], vec![]],
         };
         (run, Some(specimen.packing), specimen.critical_dt)
     };
+    run.find_grips();
     if let Some(path) = &opts.export_packing {
         super::export::write(path, &run.model, run.mid, run.velocity)
             .map_err(|e| format!("{}: {e}", path.display()))?;
