@@ -431,3 +431,49 @@ fn the_parallel_passes_give_the_serial_bits() {
         parallel.energy.external_work.to_bits()
     );
 }
+
+#[test]
+fn a_run_killed_after_its_checkpoint_resumes_to_the_same_curve() {
+    let whole = out_dir("kill_whole");
+    let out = dembond(&["run", "tests/data/small_tension.toml", "--out", whole.to_str().unwrap(), "--quiet"]);
+    assert!(out.status.success());
+    let dir = out_dir("kill_run");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dembond"))
+        .args([
+            "run",
+            "tests/data/small_tension.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--quiet",
+            "--checkpoint-every",
+            "2000",
+        ])
+        .spawn()
+        .expect("dembond starts");
+    let ck = dir.join("checkpoint.bin");
+    let t0 = std::time::Instant::now();
+    while !ck.exists() {
+        assert!(t0.elapsed().as_secs() < 60, "no checkpoint written");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(150));
+    child.kill().expect("SIGKILL"); // Child::kill sends SIGKILL on Unix
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "killed part-way");
+    // Nothing but the (atomically written) checkpoint is there: no half-written summary.
+    assert!(!dir.join("summary.json").exists());
+    let resumed = out_dir("kill_resumed");
+    let out = dembond(&[
+        "run",
+        "tests/data/small_tension.toml",
+        "--out",
+        resumed.to_str().unwrap(),
+        "--quiet",
+        "--resume",
+        ck.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let a = std::fs::read_to_string(whole.join("curve.csv")).unwrap();
+    let b = std::fs::read_to_string(resumed.join("curve.csv")).unwrap();
+    assert_eq!(a, b, "killed and resumed: the same curve, bit for bit");
+}

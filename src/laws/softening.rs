@@ -60,7 +60,8 @@ pub fn update<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3
 /// Crack closure (the paper is silent on it): the incremental normal force of a damaged bond
 /// restarts from its plastic state, so a bond whose crack is still open could push. It is capped by
 /// the intact bond's force at the same approach, K_n·(approach − reference), so that an open crack
-/// carries no compression; the elastic energy the cap removes is counted as normal dissipation.
+/// carries no compression. The work the cap withholds over the step (trapezoidal, from the old
+/// force F_0 to the capped one) is counted as normal dissipation: ½(F_0 + F_cap)(F_trial − F_cap)/K_n.
 fn close_crack(law: &Law, st: &mut BondState, f_n: f64) -> f64 {
     if st.damage == 0.0 || f_n <= 0.0 {
         return f_n;
@@ -69,7 +70,8 @@ fn close_crack(law: &Law, st: &mut BondState, f_n: f64) -> f64 {
     if f_n <= cap {
         return f_n;
     }
-    st.dissipated_normal += 0.5 * (f_n * f_n - cap * cap) / law.kn;
+    let f0 = st.force_normal.max(0.0);
+    st.dissipated_normal += 0.5 * (f0 + cap) * (f_n - cap) / law.kn;
     cap
 }
 
