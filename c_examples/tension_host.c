@@ -183,6 +183,13 @@ static double grip_force(const Model *md) {
     return 0.5 * (-right + left);
 }
 
+static void free_model(Model *md) {
+    void *blocks[] = {md->x, md->y, md->vx, md->vy, md->w, md->r, md->m, md->inertia, md->fx, md->fy,
+                      md->torque, md->driven, md->bi, md->bj, md->states, md->du_n, md->du_s,
+                      md->cfx, md->cfy, md->cfs};
+    for (size_t k = 0; k < sizeof blocks / sizeof blocks[0]; ++k) free(blocks[k]);
+}
+
 int main(int argc, char **argv) {
     if (argc != 4) {
         fprintf(stderr, "usage: %s MODEL STEPS EVERY\n", argv[0]);
@@ -194,16 +201,20 @@ int main(int argc, char **argv) {
     }
     Model md;
     memset(&md, 0, sizeof md);
-    if (read_model(argv[1], &md)) return 1;
+    if (read_model(argv[1], &md)) {
+        free_model(&md);
+        return 1;
+    }
     const long steps = strtol(argv[2], NULL, 10), every = strtol(argv[3], NULL, 10);
-    if (bonds(&md, 0)) return 1;
-    printf("%d %.17g %.17g\n", 0, 0.0, grip_force(&md));
-    for (long step = 1; step <= steps; ++step) {
+    int failed = bonds(&md, 0);
+    if (!failed) printf("%d %.17g %.17g\n", 0, 0.0, grip_force(&md));
+    for (long step = 1; step <= steps && !failed; ++step) {
         motion(&md);
-        if (bonds(&md, 1)) return 1;
-        if (step % every == 0 || step == steps)
+        failed = bonds(&md, 1);
+        if (!failed && (step % every == 0 || step == steps))
             printf("%ld %.17g %.17g\n", step, 2.0 * md.velocity * (double)step * md.dt,
                    grip_force(&md));
     }
-    return 0;
+    free_model(&md);
+    return failed;
 }

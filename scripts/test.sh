@@ -5,3 +5,4 @@ cd "$(dirname "$0")/.."
 cargo fmt --check
 cargo clippy --release --all-targets -- -D warnings
 cargo test --release
+bash scripts/sanitize.sh --quick

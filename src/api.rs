@@ -561,8 +561,24 @@ fn step_validated(
             format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
         ));
     }
+    let backup = *block;
     let st = checked_state(law, block)?;
-    Ok(laws::update(law, st, du_n, du_s))
+    let step = laws::update(law, st, du_n, du_s);
+    let finite = st.force_normal.is_finite()
+        && st.force_shear.iter().all(|f| f.is_finite())
+        && st.approach.is_finite()
+        && (st.force_normal * st.force_normal + st.shear_magnitude().powi(2)).is_finite()
+        && st.dissipated_normal.is_finite()
+        && st.dissipated_shear.is_finite()
+        && st.friction_work.is_finite();
+    if !finite {
+        *block = backup;
+        return Err(Error::new(
+            Status::NonFiniteInput,
+            format!("increment: du_n = {du_n}, du_s = {du_s:?} (m) overflows the bond forces"),
+        ));
+    }
+    Ok(step)
 }
 
 /// Update a 2D bond by the normal increment `du_n` and the scalar shear increment `du_s` (m).

@@ -114,6 +114,13 @@ fn non_finite_increments_leave_the_state_untouched() {
             assert_eq!(common::bits(&state), before);
         }
         assert!(last_error().contains("finite"));
+        // Finite but absurd increments whose forces overflow: refused the same way.
+        for (dn, ds) in [(1e300, 0.0), (0.0, -1e300), (1e160, 1e160)] {
+            let s = dembond_bond_update_2d(&p, state.as_mut_ptr(), dn, ds, &mut r);
+            assert_eq!(s, Status::NonFiniteInput, "{kind:?}: {dn} {ds}");
+            assert_eq!(common::bits(&state), before, "{kind:?}: state untouched");
+        }
+        assert!(last_error().contains("overflows"));
     }
 }
 

@@ -32,14 +32,32 @@ fn rust_side() -> BTreeMap<String, u64> {
     put("DEMBOND_SLOT_FORCE_SHEAR", DEMBOND_SLOT_FORCE_SHEAR);
     put("DEMBOND_SLOT_DAMAGE", DEMBOND_SLOT_DAMAGE);
     put("DEMBOND_SLOT_BROKEN", DEMBOND_SLOT_BROKEN);
-    put("DEMBOND_SLOT_DISSIPATED_NORMAL", DEMBOND_SLOT_DISSIPATED_NORMAL);
-    put("DEMBOND_SLOT_DISSIPATED_SHEAR", DEMBOND_SLOT_DISSIPATED_SHEAR);
+    put(
+        "DEMBOND_SLOT_DISSIPATED_NORMAL",
+        DEMBOND_SLOT_DISSIPATED_NORMAL,
+    );
+    put(
+        "DEMBOND_SLOT_DISSIPATED_SHEAR",
+        DEMBOND_SLOT_DISSIPATED_SHEAR,
+    );
     put("DEMBOND_SLOT_FRICTION_WORK", DEMBOND_SLOT_FRICTION_WORK);
-    put("DEMBOND_LAW_KIND_CONTACT_BOND", LawKind::ContactBond as usize);
-    put("DEMBOND_LAW_KIND_LINEAR_SOFTENING", LawKind::LinearSoftening as usize);
-    put("DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING", LawKind::ExponentialSoftening as usize);
+    put(
+        "DEMBOND_LAW_KIND_CONTACT_BOND",
+        LawKind::ContactBond as usize,
+    );
+    put(
+        "DEMBOND_LAW_KIND_LINEAR_SOFTENING",
+        LawKind::LinearSoftening as usize,
+    );
+    put(
+        "DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING",
+        LawKind::ExponentialSoftening as usize,
+    );
     put("DEMBOND_STRENGTH_UNIT_FORCE", StrengthUnit::Force as usize);
-    put("DEMBOND_STRENGTH_UNIT_STRESS", StrengthUnit::Stress as usize);
+    put(
+        "DEMBOND_STRENGTH_UNIT_STRESS",
+        StrengthUnit::Stress as usize,
+    );
     put("DEMBOND_AREA_KIND_DISK2D", AreaKind::Disk2d as usize);
     put("DEMBOND_AREA_KIND_SPHERE", AreaKind::Sphere as usize);
     put("DEMBOND_AREA_KIND_GIVEN", AreaKind::Given as usize);
@@ -65,24 +83,65 @@ fn rust_side() -> BTreeMap<String, u64> {
             $( put(concat!("offsetof(", $c, ".", stringify!($f), ")"), offset_of!($t, $f)); )*
         };
     }
-    fields!("DembondLawParams", LawParams, law, strength_unit, kn, ks, tensile_strength,
-        shear_strength, friction, fracture_energy, newton_tolerance, newton_max_iterations, reserved);
-    fields!("DembondGeometry", Geometry, radius_1, radius_2, area_kind, reserved, thickness, area,
-        overlap);
-    fields!("DembondResponse", Response, force_normal, force_shear, damage, elastic_energy,
-        dissipated_normal, dissipated_shear, friction_work, stiffness_normal, stiffness_shear, broken,
-        newton_iterations, newton_fallback, reserved);
+    fields!(
+        "DembondLawParams",
+        LawParams,
+        law,
+        strength_unit,
+        kn,
+        ks,
+        tensile_strength,
+        shear_strength,
+        friction,
+        fracture_energy,
+        newton_tolerance,
+        newton_max_iterations,
+        reserved
+    );
+    fields!(
+        "DembondGeometry",
+        Geometry,
+        radius_1,
+        radius_2,
+        area_kind,
+        reserved,
+        thickness,
+        area,
+        overlap
+    );
+    fields!(
+        "DembondResponse",
+        Response,
+        force_normal,
+        force_shear,
+        damage,
+        elastic_energy,
+        dissipated_normal,
+        dissipated_shear,
+        friction_work,
+        stiffness_normal,
+        stiffness_shear,
+        broken,
+        newton_iterations,
+        newton_fallback,
+        reserved
+    );
     m
 }
 
 #[test]
 fn header_rust_and_the_frozen_table_agree() {
     let exe = common::build_c_example("abi_layout");
-    let out = std::process::Command::new(&exe).output().expect("abi_layout runs");
+    let out = std::process::Command::new(&exe)
+        .output()
+        .expect("abi_layout runs");
     assert!(out.status.success());
     let c = parse(&String::from_utf8(out.stdout).unwrap());
     let rust = rust_side();
-    let table_path = format!("{}/tests/data/abi_v{ABI_VERSION}.txt", env!("CARGO_MANIFEST_DIR"));
+    let table_path = format!(
+        "{}/tests/data/abi_v{ABI_VERSION}.txt",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let table = parse(&std::fs::read_to_string(&table_path).unwrap_or_else(|_| {
         panic!("no frozen table {table_path}: a new ABI version needs its own table")
     }));

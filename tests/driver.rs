@@ -435,7 +435,13 @@ fn the_parallel_passes_give_the_serial_bits() {
 #[test]
 fn a_run_killed_after_its_checkpoint_resumes_to_the_same_curve() {
     let whole = out_dir("kill_whole");
-    let out = dembond(&["run", "tests/data/small_tension.toml", "--out", whole.to_str().unwrap(), "--quiet"]);
+    let out = dembond(&[
+        "run",
+        "tests/data/small_tension.toml",
+        "--out",
+        whole.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(out.status.success());
     let dir = out_dir("kill_run");
     let mut child = Command::new(env!("CARGO_BIN_EXE_dembond"))
@@ -472,7 +478,11 @@ fn a_run_killed_after_its_checkpoint_resumes_to_the_same_curve() {
         "--resume",
         ck.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let a = std::fs::read_to_string(whole.join("curve.csv")).unwrap();
     let b = std::fs::read_to_string(resumed.join("curve.csv")).unwrap();
     assert_eq!(a, b, "killed and resumed: the same curve, bit for bit");

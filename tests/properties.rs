@@ -57,13 +57,20 @@ fn capacity(params: &LawParams, st: &BondState, r: &Response) -> f64 {
             return (st.strength_normal / dir.cos.max(1e-300))
                 .min(st.strength_shear / dir.sin.max(1e-300));
         }
-        sof(dir.strength(st.strength_normal, st.strength_shear), dir.stiffness(law.kn, law.ks))
+        sof(
+            dir.strength(st.strength_normal, st.strength_shear),
+            dir.stiffness(law.kn, law.ks),
+        )
     } else {
         sof(st.strength_shear, law.ks) + law.friction * r.force_normal
     }
 }
 
-fn check_path(kind: LawKind, segments: &[((f64, f64), usize)], angle: f64) -> Result<(), TestCaseError> {
+fn check_path(
+    kind: LawKind,
+    segments: &[((f64, f64), usize)],
+    angle: f64,
+) -> Result<(), TestCaseError> {
     let (params, geometry) = common::section31(kind);
     let mut s2 = api::create(&params, &geometry).unwrap();
     let mut s3 = api::create(&params, &geometry).unwrap();
@@ -98,10 +105,24 @@ fn check_path(kind: LawKind, segments: &[((f64, f64), usize)], angle: f64) -> Re
                 prop_assert!(shear <= params.friction * r.force_normal * (1.0 + 1e-12) + 1e-9);
             } else {
                 let cap = capacity(&params, &st, &r);
-                let f = if r.force_normal <= 0.0 { r.force_normal.hypot(shear) } else { shear };
-                prop_assert!(f <= cap * (1.0 + 1e-9) + 1e-6, "force {} outside the surface {}", f, cap);
+                let f = if r.force_normal <= 0.0 {
+                    r.force_normal.hypot(shear)
+                } else {
+                    shear
+                };
+                prop_assert!(
+                    f <= cap * (1.0 + 1e-9) + 1e-6,
+                    "force {} outside the surface {}",
+                    f,
+                    cap
+                );
             }
-            for e in [r.elastic_energy, r.dissipated_normal, r.dissipated_shear, r.friction_work] {
+            for e in [
+                r.elastic_energy,
+                r.dissipated_normal,
+                r.dissipated_shear,
+                r.friction_work,
+            ] {
                 prop_assert!(e >= -1e-12, "energy term {} negative", e);
             }
             // Work on the bond (trapezoidal) and its error bound ½|ΔF·Δu| per step.
@@ -113,13 +134,15 @@ fn check_path(kind: LawKind, segments: &[((f64, f64), usize)], angle: f64) -> Re
             if r.broken == 1 && prev.broken == 0 {
                 // Breakage inside the step: the force rose to the strength before it dropped, which
                 // the trapezoid does not see; bound that by the strength times the increment.
-                let s_max = st.strength_normal + st.strength_shear + params.friction * r.force_normal.abs();
+                let s_max =
+                    st.strength_normal + st.strength_shear + params.friction * r.force_normal.abs();
                 bound += s_max * (du_n.abs() + du_s.abs());
             }
             prev = r;
         }
     }
-    let balance = prev.elastic_energy + prev.dissipated_normal + prev.dissipated_shear + prev.friction_work;
+    let balance =
+        prev.elastic_energy + prev.dissipated_normal + prev.dissipated_shear + prev.friction_work;
     prop_assert!(
         (work - balance).abs() <= bound + 1e-9 * balance.abs() + 1e-12,
         "W {} vs U + G + friction {} (bound {})",
@@ -154,8 +177,12 @@ fn batched_updates_from_several_threads_match_the_serial_run() {
     let (params, geometry) = common::section31(LawKind::ExponentialSoftening);
     let n = 4000;
     let one = api::create(&params, &geometry).unwrap();
-    let du_n: Vec<f64> = (0..n).map(|i| -U_E * (0.02 + 0.3 * ((i * 7919) % 97) as f64 / 97.0)).collect();
-    let du_s: Vec<f64> = (0..n).map(|i| U_E * 0.2 * (((i * 104729) % 89) as f64 / 89.0 - 0.5)).collect();
+    let du_n: Vec<f64> = (0..n)
+        .map(|i| -U_E * (0.02 + 0.3 * ((i * 7919) % 97) as f64 / 97.0))
+        .collect();
+    let du_s: Vec<f64> = (0..n)
+        .map(|i| U_E * 0.2 * (((i * 104729) % 89) as f64 / 89.0 - 0.5))
+        .collect();
     let run = |states: &mut [[f64; STATE_LEN]], range: std::ops::Range<usize>| {
         for _ in 0..30 {
             let s = dembond::ffi::dembond_bond_update_batch_2d(
@@ -180,6 +207,9 @@ fn batched_updates_from_several_threads_match_the_serial_run() {
             scope.spawn(move || run(chunk, range));
         }
     });
-    assert_eq!(serial, threaded, "disjoint state arrays: same bits from four threads");
+    assert_eq!(
+        serial, threaded,
+        "disjoint state arrays: same bits from four threads"
+    );
     assert!(serial.iter().any(|s| BondState::from_slice(s).damage > 0.0));
 }
