@@ -132,7 +132,7 @@ pub enum AreaKind {
 
 /// Parameters of one bond type (a host's `bond_coeff`). Plain data.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LawParams {
     /// One of `DEMBOND_LAW_KIND_*` (1 contact bond, 2 linear softening, 3 exponential softening).
     pub law: u32,

@@ -17,6 +17,19 @@ fn dembond(args: &[&str]) -> std::process::Output {
         .expect("dembond runs")
 }
 
+/// `dembond run tests/data/small_tension.toml --out DIR --quiet EXTRA...`
+fn run_small(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "run",
+        "tests/data/small_tension.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    dembond(&args)
+}
+
 fn out_dir(name: &str) -> PathBuf {
     let d = common::target_dir().join("test_out").join(name);
     let _ = std::fs::remove_dir_all(&d);
@@ -158,17 +171,10 @@ fn a_resumed_run_continues_bit_identically() {
     ]);
     assert!(out.status.success());
     let part = out_dir("ck_part");
-    let out = dembond(&[
-        "run",
-        "tests/data/small_tension.toml",
-        "--out",
-        part.to_str().unwrap(),
-        "--quiet",
-        "--checkpoint-every",
-        "5000",
-        "--max-steps",
-        "20000",
-    ]);
+    let out = run_small(
+        &part,
+        &["--checkpoint-every", "5000", "--max-steps", "20000"],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -176,15 +182,7 @@ fn a_resumed_run_continues_bit_identically() {
     );
     let resumed = out_dir("ck_resumed");
     let ck = part.join("checkpoint.bin");
-    let out = dembond(&[
-        "run",
-        "tests/data/small_tension.toml",
-        "--out",
-        resumed.to_str().unwrap(),
-        "--quiet",
-        "--resume",
-        ck.to_str().unwrap(),
-    ]);
+    let out = run_small(&resumed, &["--resume", ck.to_str().unwrap()]);
     assert!(
         out.status.success(),
         "{}",
@@ -218,15 +216,7 @@ fn a_resumed_run_continues_bit_identically() {
         let bad = part.join(format!("{name}.bin"));
         std::fs::write(&bad, bytes).unwrap();
         let dir = out_dir(&format!("ck_{name}"));
-        let out = dembond(&[
-            "run",
-            "tests/data/small_tension.toml",
-            "--out",
-            dir.to_str().unwrap(),
-            "--quiet",
-            "--resume",
-            bad.to_str().unwrap(),
-        ]);
+        let out = run_small(&dir, &["--resume", bad.to_str().unwrap()]);
         assert!(!out.status.success(), "{name}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
@@ -469,15 +459,7 @@ fn a_run_killed_after_its_checkpoint_resumes_to_the_same_curve() {
     // Nothing but the (atomically written) checkpoint is there: no half-written summary.
     assert!(!dir.join("summary.json").exists());
     let resumed = out_dir("kill_resumed");
-    let out = dembond(&[
-        "run",
-        "tests/data/small_tension.toml",
-        "--out",
-        resumed.to_str().unwrap(),
-        "--quiet",
-        "--resume",
-        ck.to_str().unwrap(),
-    ]);
+    let out = run_small(&resumed, &["--resume", ck.to_str().unwrap()]);
     assert!(
         out.status.success(),
         "{}",

@@ -150,7 +150,8 @@ impl Checkpoint {
                 .collect::<Vec<_>>()
                 .into_iter(),
         );
-        let params = serde_json::to_vec(&ParamsRepr::from(&b.params)).expect("params serialize");
+        // JSON is exact here: serde_json writes floats that round-trip.
+        let params = serde_json::to_vec(&b.params).expect("params serialize");
         w.bytes(&params);
         w.f64s(self.scalars.iter().copied());
         w.u64(self.row_len);
@@ -194,7 +195,7 @@ impl Checkpoint {
         let bi: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();
         let bj: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();
         let flat = r.f64s()?;
-        let params: ParamsRepr =
+        let params: crate::api::LawParams =
             serde_json::from_slice(&r.bytes()?).map_err(|e| format!("checkpoint params: {e}"))?;
         let scalars = r.f64s()?;
         let row_len = r.u64()?;
@@ -229,7 +230,7 @@ impl Checkpoint {
             torque: vec![0.0; n],
             fixity,
         };
-        let mut bonds = Bonds::new(params.into());
+        let mut bonds = Bonds::new(params);
         for (k, (&a, &b)) in bi.iter().zip(&bj).enumerate() {
             let mut s = [0.0; STATE_LEN];
             s.copy_from_slice(&flat[k * STATE_LEN..(k + 1) * STATE_LEN]);
@@ -260,55 +261,5 @@ impl Checkpoint {
     pub fn read(path: &Path) -> Result<Checkpoint, String> {
         let data = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
         Checkpoint::from_bytes(&data).map_err(|e| format!("{}: {e}", path.display()))
-    }
-}
-
-/// Law parameters as JSON (exact: serde_json writes floats that round-trip).
-#[derive(serde::Serialize, serde::Deserialize)]
-struct ParamsRepr {
-    law: u32,
-    strength_unit: u32,
-    kn: f64,
-    ks: f64,
-    tensile_strength: f64,
-    shear_strength: f64,
-    friction: f64,
-    fracture_energy: f64,
-    newton_tolerance: f64,
-    newton_max_iterations: u32,
-}
-
-impl From<&crate::api::LawParams> for ParamsRepr {
-    fn from(p: &crate::api::LawParams) -> Self {
-        ParamsRepr {
-            law: p.law,
-            strength_unit: p.strength_unit,
-            kn: p.kn,
-            ks: p.ks,
-            tensile_strength: p.tensile_strength,
-            shear_strength: p.shear_strength,
-            friction: p.friction,
-            fracture_energy: p.fracture_energy,
-            newton_tolerance: p.newton_tolerance,
-            newton_max_iterations: p.newton_max_iterations,
-        }
-    }
-}
-
-impl From<ParamsRepr> for crate::api::LawParams {
-    fn from(p: ParamsRepr) -> Self {
-        crate::api::LawParams {
-            law: p.law,
-            strength_unit: p.strength_unit,
-            kn: p.kn,
-            ks: p.ks,
-            tensile_strength: p.tensile_strength,
-            shear_strength: p.shear_strength,
-            friction: p.friction,
-            fracture_energy: p.fracture_energy,
-            newton_tolerance: p.newton_tolerance,
-            newton_max_iterations: p.newton_max_iterations,
-            reserved: 0,
-        }
     }
 }
