@@ -124,6 +124,7 @@ fn tension_energy_balance_closes_and_the_run_is_quasi_static() {
     assert!(gap < 0.02, "gap {gap}");
     for f in [
         "curve.csv",
+        "report.md",
         "stress_displacement.svg",
         "energies.svg",
         "cracks.svg",

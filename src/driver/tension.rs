@@ -507,6 +507,85 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
     Ok(summary)
 }
 
+/// A Markdown report: our figures beside the paper's (section 3.2), and the charts.
+fn report(s: &Summary) -> String {
+    let p = &s.paper;
+    let pct = |x: f64| format!("{:.3} %", 100.0 * x);
+    let rows = [
+        (
+            "external work W (J per m of thickness)",
+            format!("{:.3}", p.external_work_j),
+            format!("{:.4}", s.external_work_j),
+        ),
+        (
+            "elastic energy U at the end (J)",
+            format!("{:.3}", p.elastic_energy_j),
+            format!("{:.4}", s.elastic_energy_j),
+        ),
+        (
+            "G_macro = W − (U − U_0) (J)",
+            format!("{:.3}", p.g_macro_j),
+            format!("{:.4}", s.g_macro_j),
+        ),
+        (
+            "G_micro, fracture energy of all bonds (J)",
+            format!("{:.3}", p.g_micro_j),
+            format!("{:.4}", s.g_micro_j),
+        ),
+        (
+            "\\|G_macro − G_micro\\| / G_macro",
+            "0.07 %".into(),
+            pct(s.energy_balance_gap_rel),
+        ),
+        (
+            "same, bond friction counted with G_micro",
+            "–".into(),
+            pct(s.energy_balance_gap_with_friction_rel),
+        ),
+        (
+            "friction / damping / kinetic (J)",
+            "–".into(),
+            format!(
+                "{:.2e} / {:.2e} / {:.2e}",
+                s.friction_work_j, s.damping_work_j, s.kinetic_energy_j
+            ),
+        ),
+        (
+            "full balance residual / W",
+            "–".into(),
+            format!("{:.1e}", s.full_balance_residual_rel),
+        ),
+        (
+            "peak stress (MPa)",
+            "Fig. 9".into(),
+            format!(
+                "{:.3} at {:.4} mm",
+                s.peak_stress_pa * 1e-6,
+                s.peak_displacement_m * 1e3
+            ),
+        ),
+        (
+            "broken / softened bonds at the end",
+            "Fig. 10".into(),
+            format!("{} / {}", s.broken_bonds, s.softened_bonds),
+        ),
+    ];
+    let mut out = format!(
+        "# Uniaxial tension (paper section 3.2): {}\n\n{} particles, {} bonds, grips at {} m/s, \
+         {} steps of {:.3e} s, loading wall time {:.1} s, completed: {}.\n\n\
+         | quantity | paper | dembond |\n| --- | ---: | ---: |\n",
+        s.law, s.n_particles, s.n_bonds, s.velocity_m_per_s, s.steps, s.dt_s, s.wall_s, s.completed
+    );
+    for (q, a, b) in rows {
+        out.push_str(&format!("| {q} | {a} | {b} |\n"));
+    }
+    out.push_str(
+        "\n![stress against displacement](stress_displacement.svg)\n\n\
+         ![energies](energies.svg)\n\n![cracks](cracks.svg)\n",
+    );
+    out
+}
+
 fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String> {
     let io = |e: std::io::Error| e.to_string();
     let json = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())?;
@@ -576,6 +655,7 @@ fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String>
         std::fs::rename(&tmp, dir.join(name)).map_err(io)?;
     }
     output::write_atomic(&dir.join("curve.csv"), csv(&run.rows).as_bytes()).map_err(io)?;
+    output::write_atomic(&dir.join("report.md"), report(summary).as_bytes()).map_err(io)?;
     output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)?;
     Ok(())
 }
