@@ -50,6 +50,14 @@ fn contact_bond_broken_bond_energy_is_the_papers_1_64_n_per_m() {
     println!("contact bond g_alpha = {g} N/m (paper {expected})");
     assert!((g - expected).abs() <= 0.01, "g_alpha {g}");
     assert_eq!(s["broken"], true);
+    // The law releases the elastic energy at the strength itself: S_n²/(2K_n) per area 2R̄t,
+    // exact to round-off whatever the step.
+    let exact = 7900.0f64 * 7900.0 / (2.0 * 19e9) / (2.0 * 0.5e-3);
+    let law = s["g_n_law"].as_f64().unwrap();
+    assert!(
+        (law - exact).abs() <= 1e-12 * exact,
+        "bookkeeping {law} vs {exact}"
+    );
 }
 
 #[test]

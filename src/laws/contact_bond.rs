@@ -2,22 +2,74 @@
 //!
 //! Elastic springs F_n = K_n u_n and F_s = K_s u_s until the normal tension exceeds S_n or the
 //! shear force exceeds S_s + μ·max(F_n, 0) (the shear strength grows with compression and is
-//! unaffected by tension). Then the bond breaks in that step: the elastic energy released is its
-//! fracture energy (S_n²/(2K_n) in pure tension: 1.64 N/m for the limestone of Table 3 with
-//! R̄ = 0.5 mm), and only Coulomb friction in compression remains.
+//! unaffected by tension). The bond breaks where the step's elastic path meets that surface: the
+//! elastic energy released there is its fracture energy (S_n²/(2K_n) in pure tension, exactly:
+//! 1.64 N/m for the limestone of Table 3 with R̄ = 0.5 mm), and the rest of the step is taken by
+//! the frictional contact that remains (Coulomb friction in compression, nothing in tension).
 
 use super::{frictional_contact, norm3, Law, Step};
 use crate::state::BondState;
 
-/// Update with trial forces `f_n`, `f_s`.
-pub fn update(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
-    st.force_normal = f_n;
-    st.force_shear = f_s;
-    let tension_failure = -f_n > st.strength_normal;
-    let shear_failure = norm3(f_s) > st.strength_shear + law.friction * f_n.max(0.0);
-    if tension_failure || shear_failure {
-        st.damage = 1.0;
-        frictional_contact::break_bond(law, st);
+/// Points sampled along a failing step to find where it first leaves the surface (the safe region
+/// is not convex in compression, so a segment can leave it and come back).
+const SAMPLES: usize = 16;
+
+fn fails(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
+    -f_n > st.strength_normal || norm3(f_s) > st.strength_shear + law.friction * f_n.max(0.0)
+}
+
+/// Update with trial forces `f_n`, `f_s` reached by the increments `du_n`, `du_s` (the state's
+/// approach already includes `du_n`).
+pub fn update(
+    law: &Law,
+    st: &mut BondState,
+    f_n: f64,
+    f_s: [f64; 3],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Step {
+    if !fails(law, st, f_n, f_s) {
+        st.force_normal = f_n;
+        st.force_shear = f_s;
+        return Step::default();
     }
+    // The elastic path F(λ) = F_0 + λ(F_trial − F_0), λ in [0, 1]: its first failing point.
+    let (n0, s0) = (st.force_normal, st.force_shear);
+    let at = |l: f64| -> (f64, [f64; 3]) {
+        (
+            n0 + l * (f_n - n0),
+            std::array::from_fn(|i| s0[i] + l * (f_s[i] - s0[i])),
+        )
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    if fails(law, st, n0, s0) {
+        hi = 0.0; // already outside (a host-made state): break at the start of the step
+    } else {
+        for k in 1..=SAMPLES {
+            let l = k as f64 / SAMPLES as f64;
+            let (a, b) = at(l);
+            if fails(law, st, a, b) {
+                hi = l;
+                break;
+            }
+            lo = l;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let (a, b) = at(mid);
+            if fails(law, st, a, b) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+    }
+    // Break at the surface, then finish the step as a frictional contact.
+    let rest = 1.0 - hi;
+    (st.force_normal, st.force_shear) = at(hi);
+    st.approach -= rest * du_n;
+    frictional_contact::break_bond(law, st);
+    st.approach += rest * du_n;
+    frictional_contact::slide(law, st, std::array::from_fn(|i| rest * du_s[i]));
     Step::default()
 }

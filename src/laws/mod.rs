@@ -156,7 +156,7 @@ pub fn update(law: &Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Step 
     let f_n = st.force_normal + law.kn * du_n;
     let f_s = std::array::from_fn(|i| st.force_shear[i] + law.ks * du_s[i]);
     match law.kind {
-        LawKind::ContactBond => contact_bond::update(law, st, f_n, f_s),
+        LawKind::ContactBond => contact_bond::update(law, st, f_n, f_s, du_n, du_s),
         LawKind::LinearSoftening => {
             softening::update::<linear_softening::LinearCurve>(law, st, f_n, f_s)
         }
