@@ -80,13 +80,7 @@ fn same_seed_same_specimen_and_bonds_at_every_contact() {
 #[test]
 fn tension_energy_balance_closes_and_the_run_is_quasi_static() {
     let fast = out_dir("balance_fast");
-    let out = dembond(&[
-        "run",
-        "tests/data/small_tension.toml",
-        "--out",
-        fast.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let out = run_small(&fast, &[]);
     assert!(
         out.status.success(),
         "{}",
@@ -163,13 +157,7 @@ fn tension_energy_balance_closes_and_the_run_is_quasi_static() {
 #[test]
 fn a_resumed_run_continues_bit_identically() {
     let whole = out_dir("ck_whole");
-    let out = dembond(&[
-        "run",
-        "tests/data/small_tension.toml",
-        "--out",
-        whole.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let out = run_small(&whole, &[]);
     assert!(out.status.success());
     let part = out_dir("ck_part");
     let out = run_small(
@@ -426,13 +414,7 @@ fn the_parallel_passes_give_the_serial_bits() {
 #[test]
 fn a_run_killed_after_its_checkpoint_resumes_to_the_same_curve() {
     let whole = out_dir("kill_whole");
-    let out = dembond(&[
-        "run",
-        "tests/data/small_tension.toml",
-        "--out",
-        whole.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let out = run_small(&whole, &[]);
     assert!(out.status.success());
     let dir = out_dir("kill_run");
     let mut child = Command::new(env!("CARGO_BIN_EXE_dembond"))
