@@ -272,6 +272,7 @@ pub fn fig7_panels(runs: &[&Run]) -> Vec<crate::plot::Panel> {
             .map(|r| Series {
                 label: format!("{} α={}°", r.summary.law, r.summary.alpha_deg),
                 points: r.path.iter().map(f).collect(),
+                markers: false,
             })
             .collect()
     };

@@ -143,6 +143,13 @@ fn main() -> ExitCode {
 }
 
 fn run_scene(text: &str, flags: RunFlags) -> Result<(), String> {
+    let case = text
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|t| t.get("case").and_then(|c| c.as_str()).map(String::from));
+    if case.as_deref() == Some("three_point_bending") {
+        return run_bending(text, flags);
+    }
     let scene = dembond::driver::scene::Scene::parse(text).map_err(|e| e.to_string())?;
     let opts = dembond::driver::tension::RunOptions {
         out: flags.out,
@@ -153,6 +160,36 @@ fn run_scene(text: &str, flags: RunFlags) -> Result<(), String> {
         export_packing: flags.export_packing,
     };
     dembond::driver::tension::run(text, &scene, &opts)?;
+    Ok(())
+}
+
+fn run_bending(text: &str, flags: RunFlags) -> Result<(), String> {
+    use dembond::driver::bending;
+    if flags.checkpoint_every.is_some() || flags.resume.is_some() || flags.export_packing.is_some()
+    {
+        return Err(
+            "--checkpoint-every, --resume and --export-packing are for the tension case only"
+                .into(),
+        );
+    }
+    let scene = bending::BendingScene::parse(text).map_err(|e| e.to_string())?;
+    let quiet = flags.quiet;
+    let mut say = |m: &str| {
+        if !quiet {
+            eprintln!("dembond: {m}");
+        }
+    };
+    let f = bending::run(&scene, &mut say)?;
+    bending::write_run(&flags.out, &f)?;
+    let r = &f.result;
+    say(&format!(
+        "peak {:.1} N at CMOD {:.4} mm, K_IC {:.3} MPa√m, {} steps, {:.1} s",
+        r.peak_load_n,
+        r.peak_cmod_m * 1e3,
+        r.kic_mpa_sqrt_m,
+        r.steps,
+        r.wall_s
+    ));
     Ok(())
 }
 

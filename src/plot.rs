@@ -9,6 +9,28 @@ pub struct Series {
     pub label: String,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
+    /// Draw the points as markers instead of joining them.
+    pub markers: bool,
+}
+
+impl Series {
+    /// A curve through the points.
+    pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            markers: false,
+        }
+    }
+
+    /// The points as markers.
+    pub fn markers(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            markers: true,
+        }
+    }
 }
 
 /// One chart panel.
@@ -83,6 +105,18 @@ pub fn write_svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         for (i, s) in panel.series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
+            if s.markers {
+                chart
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .map(|&p| Circle::new(p, 4, color.filled())),
+                    )
+                    .map_err(|e| e.to_string())?
+                    .label(s.label.as_str())
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
+                continue;
+            }
             chart
                 .draw_series(LineSeries::new(
                     s.points.iter().copied(),

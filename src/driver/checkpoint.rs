@@ -183,14 +183,8 @@ impl Checkpoint {
         let fixity = r
             .f64s()?
             .into_iter()
-            .map(|f| {
-                if f == 1.0 {
-                    Fixity::Driven
-                } else {
-                    Fixity::Free
-                }
-            })
-            .collect();
+            .map(|f| Fixity::from_code(f).ok_or_else(|| format!("checkpoint: unknown fixity code {f}")))
+            .collect::<Result<Vec<_>, _>>()?;
         let driven_prev = pairs(r.f64s()?)?;
         let bi: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();
         let bj: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();

@@ -7,6 +7,7 @@
 //! - [`tension`]: the uniaxial tension case (section 3.2);
 //! - [`checkpoint`], [`export`], [`output`]: restart files, model export, charts.
 
+pub mod bending;
 pub mod checkpoint;
 pub mod export;
 pub mod model;

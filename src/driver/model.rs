@@ -58,6 +58,27 @@ pub enum Fixity {
     Free = 0,
     /// Translation prescribed (velocity `v` kept), rotation fixed.
     Driven = 1,
+    /// Vertical velocity `v[1]` prescribed; horizontal motion and rotation free: a particle of
+    /// a frictionless flat platen or support glued to the specimen (three-point bending).
+    DrivenY = 2,
+}
+
+impl Fixity {
+    /// Whether degree of freedom `d` (0: x, 1: y) has a prescribed velocity.
+    pub fn prescribes(self, d: usize) -> bool {
+        match self {
+            Fixity::Free => false,
+            Fixity::Driven => true,
+            Fixity::DrivenY => d == 1,
+        }
+    }
+
+    /// The fixity stored as `code` (its discriminant), if any.
+    pub fn from_code(code: f64) -> Option<Fixity> {
+        [Fixity::Free, Fixity::Driven, Fixity::DrivenY]
+            .into_iter()
+            .find(|f| *f as u8 as f64 == code)
+    }
 }
 
 /// Disks, as structure of arrays. Positions and velocities in m and m/s, per unit thickness
@@ -485,12 +506,17 @@ impl Model {
                 let mut work = 0.0;
                 for k in 0..x.len() {
                     let q = c * PARTICLE_CHUNK + k;
-                    if fixity[q] == Fixity::Driven {
+                    let fix = fixity[q];
+                    if fix == Fixity::Driven {
                         x[k][0] += v[k][0] * dt;
                         x[k][1] += v[k][1] * dt;
                         continue;
                     }
                     for d in 0..2 {
+                        if fix.prescribes(d) {
+                            x[k][d] += v[k][d] * dt;
+                            continue;
+                        }
                         let (f, vel) = (force[q][d], v[k][d]);
                         let fd = -alpha * f.abs() * vel.signum() * (vel != 0.0) as u8 as f64;
                         let v_new = vel + (f + fd) / mass[q] * dt;
@@ -539,8 +565,8 @@ impl Model {
         let p = &self.particles;
         let mut work = 0.0;
         for q in 0..p.len() {
-            if p.fixity[q] == Fixity::Driven {
-                for d in 0..2 {
+            if p.fixity[q] != Fixity::Free {
+                for d in (0..2).filter(|&d| p.fixity[q].prescribes(d)) {
                     let f_ext = -0.5 * (p.force[q][d] + self.driven_force_prev[q][d]);
                     work += f_ext * p.v[q][d] * dt;
                 }

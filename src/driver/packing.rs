@@ -148,17 +148,44 @@ struct Vessel<'a> {
     p: Particles,
     grid: Grid,
     dt: f64,
+    /// Verlet list: the pairs within reach plus `skin` when it was built.
+    pairs: Vec<[u32; 2]>,
+    /// Positions and radii when the list was built.
+    x_ref: Vec<[f64; 2]>,
+    r_ref: Vec<f64>,
+    skin: f64,
 }
 
 impl Vessel<'_> {
+    /// Rebuild the Verlet list if a particle moved or grew by more than half the skin since the
+    /// last build (then no pair can have come into contact unseen).
+    fn update_pairs(&mut self) {
+        let p = &self.p;
+        let fresh = self.x_ref.len() == p.len()
+            && (0..p.len()).all(|q| {
+                let [dx, dy] = [p.x[q][0] - self.x_ref[q][0], p.x[q][1] - self.x_ref[q][1]];
+                (dx * dx + dy * dy).sqrt() + (p.r[q] - self.r_ref[q]).max(0.0) < 0.5 * self.skin
+            });
+        if fresh {
+            return;
+        }
+        self.pairs = contacts(p, &mut self.grid, self.skin)
+            .into_iter()
+            .map(|(a, b)| [a as u32, b as u32])
+            .collect();
+        self.x_ref = p.x.clone();
+        self.r_ref = p.r.clone();
+    }
+
     /// Frictionless linear contact forces between disks and with the walls.
     fn forces(&mut self) {
+        self.update_pairs();
         let p = &mut self.p;
         p.force.iter_mut().for_each(|f| *f = [0.0; 2]);
         let k = self.spec.stiffness;
-        self.grid.fill(&p.x);
         let (x, r, force) = (&p.x, &p.r, &mut p.force);
-        self.grid.pairs(|a, b| {
+        for &[a, b] in &self.pairs {
+            let (a, b) = (a as usize, b as usize);
             let [dx, dy] = [x[b][0] - x[a][0], x[b][1] - x[a][1]];
             let d2 = dx * dx + dy * dy;
             let reach = r[a] + r[b];
@@ -170,7 +197,7 @@ impl Vessel<'_> {
                 force[a][0] -= f * dx;
                 force[a][1] -= f * dy;
             }
-        });
+        }
         let [w, h] = self.spec.size;
         for q in 0..p.len() {
             let (x, r) = (p.x[q], p.r[q]);
@@ -295,6 +322,20 @@ pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particle
             }
         }
     }
+    // Number the disks row by row of grid cells, so that neighbours in space are near in memory
+    // (the generation's and the model's loops then hit the cache).
+    let cell = 2.0 * spec.radius_max;
+    let mut order: Vec<usize> = (0..placed_x.len()).collect();
+    let key = |q: usize| {
+        let x = placed_x[q];
+        ((x[1] / cell).floor() as i64, x[0])
+    };
+    order.sort_by(|&a, &b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+    });
+    let placed_x: Vec<[f64; 2]> = order.iter().map(|&q| placed_x[q]).collect();
+    let placed_r: Vec<f64> = order.iter().map(|&q| placed_r[q]).collect();
     for (x, r) in placed_x.iter().zip(&placed_r) {
         p.push(*x, *r, spec.density, spec.thickness);
     }
@@ -306,8 +347,12 @@ pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particle
     let mut vessel = Vessel {
         spec,
         p,
-        grid: Grid::new(spec.size, 2.0 * spec.radius_max),
+        grid: Grid::new(spec.size, 2.0 * spec.radius_max + 0.5 * spec.radius_min),
         dt,
+        pairs: vec![],
+        x_ref: vec![],
+        r_ref: vec![],
+        skin: 0.5 * spec.radius_min,
     };
     let mut report = PackingReport {
         placed: final_r.len(),

@@ -131,7 +131,7 @@ impl std::fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-fn check(ok: bool, key: &str, what: &str, value: impl std::fmt::Display) -> Result<(), SceneError> {
+pub(crate) fn check(ok: bool, key: &str, what: &str, value: impl std::fmt::Display) -> Result<(), SceneError> {
     if ok {
         Ok(())
     } else {
@@ -139,7 +139,7 @@ fn check(ok: bool, key: &str, what: &str, value: impl std::fmt::Display) -> Resu
     }
 }
 
-fn positive(key: &str, v: f64) -> Result<(), SceneError> {
+pub(crate) fn positive(key: &str, v: f64) -> Result<(), SceneError> {
     check(
         v.is_finite() && v > 0.0,
         key,
@@ -163,31 +163,12 @@ impl Scene {
 
     /// The law these bonds follow.
     pub fn law_kind(&self) -> Result<LawKind, SceneError> {
-        LawKind::all()
-            .into_iter()
-            .find(|k| k.key() == self.bond.law)
-            .ok_or_else(|| {
-                SceneError(format!(
-                    "scene key `bond.law` must be contact_bond, linear_softening or \
-                 exponential_softening, got {:?}",
-                    self.bond.law
-                ))
-            })
+        law_kind(&self.bond)
     }
 
     /// The bond parameters for the ABI.
     pub fn law_params(&self) -> Result<LawParams, SceneError> {
-        let b = &self.bond;
-        Ok(LawParams::new(
-            self.law_kind()?,
-            b.kn_n_per_m,
-            b.ks_n_per_m,
-            b.tensile_strength_pa,
-            b.shear_strength_pa,
-            b.friction,
-            b.fracture_energy_n_per_m,
-        )
-        .with_stress_strengths())
+        bond_params(&self.bond)
     }
 
     /// Check every value and the consistency between them.
@@ -208,64 +189,15 @@ impl Scene {
             "must be less than half of specimen.length_m",
             s.loading_end_length_m,
         )?;
+        validate_packing(&self.packing, s.width_m)?;
         let p = &self.packing;
-        positive("packing.radius_min_m", p.radius_min_m)?;
-        positive("packing.radius_max_m", p.radius_max_m)?;
         check(
-            p.radius_max_m >= p.radius_min_m,
+            2.0 * p.radius_max_m < s.loading_end_length_m,
             "packing.radius_max_m",
-            "must be >= packing.radius_min_m",
+            "is too large for the specimen (need 2 R_max < loading end)",
             p.radius_max_m,
         )?;
-        check(
-            8.0 * p.radius_max_m < s.width_m && 2.0 * p.radius_max_m < s.loading_end_length_m,
-            "packing.radius_max_m",
-            "is too large for the specimen (need 8 R_max < width and 2 R_max < loading end)",
-            p.radius_max_m,
-        )?;
-        check(
-            p.porosity > 0.08 && p.porosity < 0.5,
-            "packing.porosity",
-            "must be within 0.08 and 0.5 for 2D disks",
-            p.porosity,
-        )?;
-        positive("packing.density_kg_per_m3", p.density_kg_per_m3)?;
-        check(
-            p.locked_in_stress_pa.is_finite() && p.locked_in_stress_pa >= 0.0,
-            "packing.locked_in_stress_pa",
-            "must be >= 0",
-            p.locked_in_stress_pa,
-        )?;
-        let b = &self.bond;
-        let kind = self.law_kind()?;
-        positive("bond.kn_n_per_m", b.kn_n_per_m)?;
-        positive("bond.ks_n_per_m", b.ks_n_per_m)?;
-        positive("bond.tensile_strength_pa", b.tensile_strength_pa)?;
-        positive("bond.shear_strength_pa", b.shear_strength_pa)?;
-        check(
-            b.friction.is_finite() && b.friction >= 0.0,
-            "bond.friction",
-            "must be >= 0",
-            b.friction,
-        )?;
-        if kind.softens() {
-            positive("bond.fracture_energy_n_per_m", b.fracture_energy_n_per_m)?;
-        }
-        positive("bond.thickness_m", b.thickness_m)?;
-        // Snap-back: the largest bond radius is R_max.
-        let params = self.law_params()?;
-        let geometry = Geometry::disk_2d(p.radius_max_m, p.radius_max_m, b.thickness_m);
-        let (_, r_ok) =
-            api::admissible_radius(&params, &geometry).map_err(|e| SceneError(e.message))?;
-        check(
-            p.radius_max_m < r_ok,
-            "packing.radius_max_m",
-            &format!(
-                "snaps back with these bond parameters (the largest admissible bond radius is \
-                 {r_ok:.6e} m)"
-            ),
-            p.radius_max_m,
-        )?;
+        validate_bond(&self.bond, p)?;
         let l = &self.loading;
         positive("loading.velocity_m_per_s", l.velocity_m_per_s)?;
         check(
@@ -275,25 +207,119 @@ impl Scene {
             l.stop_force_fraction,
         )?;
         positive("loading.max_displacement_m", l.max_displacement_m)?;
-        let i = &self.integration;
-        check(
-            i.damping.is_finite() && (0.0..1.0).contains(&i.damping),
-            "integration.damping",
-            "must be within 0 and 1",
-            i.damping,
-        )?;
-        check(
-            i.timestep_safety > 0.0 && i.timestep_safety <= 1.0,
-            "integration.timestep_safety",
-            "must be a positive fraction of the critical time step (0 < f <= 1)",
-            i.timestep_safety,
-        )?;
-        check(
-            i.output_every > 0,
-            "integration.output_every",
-            "must be positive",
-            i.output_every,
-        )?;
-        Ok(())
+        validate_integration(&self.integration)
     }
+}
+
+/// The law of a `[bond]` table.
+pub fn law_kind(b: &Bond) -> Result<LawKind, SceneError> {
+    LawKind::all()
+        .into_iter()
+        .find(|k| k.key() == b.law)
+        .ok_or_else(|| {
+            SceneError(format!(
+                "scene key `bond.law` must be contact_bond, linear_softening or \
+                 exponential_softening, got {:?}",
+                b.law
+            ))
+        })
+}
+
+/// The ABI parameters of a `[bond]` table (strengths as stresses).
+pub fn bond_params(b: &Bond) -> Result<LawParams, SceneError> {
+    Ok(LawParams::new(
+        law_kind(b)?,
+        b.kn_n_per_m,
+        b.ks_n_per_m,
+        b.tensile_strength_pa,
+        b.shear_strength_pa,
+        b.friction,
+        b.fracture_energy_n_per_m,
+    )
+    .with_stress_strengths())
+}
+
+/// Check a `[packing]` table for a specimen whose smallest dimension is `min_dimension` (m).
+pub fn validate_packing(p: &Packing, min_dimension: f64) -> Result<(), SceneError> {
+    positive("packing.radius_min_m", p.radius_min_m)?;
+    positive("packing.radius_max_m", p.radius_max_m)?;
+    check(
+        p.radius_max_m >= p.radius_min_m,
+        "packing.radius_max_m",
+        "must be >= packing.radius_min_m",
+        p.radius_max_m,
+    )?;
+    check(
+        8.0 * p.radius_max_m < min_dimension,
+        "packing.radius_max_m",
+        "is too large for the specimen (need 8 R_max < its smallest dimension)",
+        p.radius_max_m,
+    )?;
+    check(
+        p.porosity > 0.08 && p.porosity < 0.5,
+        "packing.porosity",
+        "must be within 0.08 and 0.5 for 2D disks",
+        p.porosity,
+    )?;
+    positive("packing.density_kg_per_m3", p.density_kg_per_m3)?;
+    check(
+        p.locked_in_stress_pa.is_finite() && p.locked_in_stress_pa >= 0.0,
+        "packing.locked_in_stress_pa",
+        "must be >= 0",
+        p.locked_in_stress_pa,
+    )
+}
+
+/// Check a `[bond]` table, including snap-back at the largest radius of the packing.
+pub fn validate_bond(b: &Bond, p: &Packing) -> Result<(), SceneError> {
+    let kind = law_kind(b)?;
+    positive("bond.kn_n_per_m", b.kn_n_per_m)?;
+    positive("bond.ks_n_per_m", b.ks_n_per_m)?;
+    positive("bond.tensile_strength_pa", b.tensile_strength_pa)?;
+    positive("bond.shear_strength_pa", b.shear_strength_pa)?;
+    check(
+        b.friction.is_finite() && b.friction >= 0.0,
+        "bond.friction",
+        "must be >= 0",
+        b.friction,
+    )?;
+    if kind.softens() {
+        positive("bond.fracture_energy_n_per_m", b.fracture_energy_n_per_m)?;
+    }
+    positive("bond.thickness_m", b.thickness_m)?;
+    // Snap-back: the largest bond radius is R_max.
+    let params = bond_params(b)?;
+    let geometry = Geometry::disk_2d(p.radius_max_m, p.radius_max_m, b.thickness_m);
+    let (_, r_ok) = api::admissible_radius(&params, &geometry).map_err(|e| SceneError(e.message))?;
+    check(
+        p.radius_max_m < r_ok,
+        "packing.radius_max_m",
+        &format!(
+            "snaps back with these bond parameters (the largest admissible bond radius is \
+             {r_ok:.6e} m)"
+        ),
+        p.radius_max_m,
+    )
+}
+
+/// Check an `[integration]` table.
+pub fn validate_integration(i: &Integration) -> Result<(), SceneError> {
+    check(
+        i.damping.is_finite() && (0.0..1.0).contains(&i.damping),
+        "integration.damping",
+        "must be within 0 and 1",
+        i.damping,
+    )?;
+    check(
+        i.timestep_safety > 0.0 && i.timestep_safety <= 1.0,
+        "integration.timestep_safety",
+        "must be a positive fraction of the critical time step (0 < f <= 1)",
+        i.timestep_safety,
+    )?;
+    check(
+        i.output_every > 0,
+        "integration.output_every",
+        "must be positive",
+        i.output_every,
+    )
 }

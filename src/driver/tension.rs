@@ -112,7 +112,7 @@ pub fn build(scene: &Scene, progress: &mut dyn FnMut(&str)) -> Result<Specimen, 
     for q in 0..p.len() {
         let x = p.x[q][0];
         p.v[q][0] = match p.fixity[q] {
-            Fixity::Driven => v * (x - mid).signum(),
+            Fixity::Driven | Fixity::DrivenY => v * (x - mid).signum(),
             Fixity::Free => v * ((x - mid) / half).clamp(-1.0, 1.0),
         };
     }
@@ -612,6 +612,7 @@ fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String>
                 vec![Series {
                     label: format!("dembond, {}", summary.law),
                     points: col(4, 1e-6),
+                    markers: false,
                 }],
             )?,
             1 => output::line_chart(
@@ -623,26 +624,32 @@ fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String>
                     Series {
                         label: "W external work".into(),
                         points: col(5, 1.0),
+                        markers: false,
                     },
                     Series {
                         label: "U elastic".into(),
                         points: col(6, 1.0),
+                        markers: false,
                     },
                     Series {
                         label: "G_micro fracture".into(),
                         points: col(7, 1.0),
+                        markers: false,
                     },
                     Series {
                         label: "damping".into(),
                         points: col(9, 1.0),
+                        markers: false,
                     },
                     Series {
                         label: "kinetic".into(),
                         points: col(10, 1.0),
+                        markers: false,
                     },
                     Series {
                         label: "friction".into(),
                         points: col(8, 1.0),
+                        markers: false,
                     },
                 ],
             )?,

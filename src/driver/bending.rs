@@ -1,0 +1,684 @@
+//! The notched three-point-bending beam of sections 3.3 and 4 (Fig. 11): a bonded disk beam of
+//! depth D, length 4.5D, span 4D and notch 0.4D, loaded at mid-span by a platen at constant
+//! velocity. Measures the load, the platen deflection and the crack mouth opening (CMOD).
+//!
+//! Modelling choices (the paper does not give them):
+//! - **Notch**: the bonds that cross the mid-span plane below the notch tip are deleted; no
+//!   particle is removed. The notch then has zero width and the same length whatever the particle
+//!   size, which is what a study of particle-size dependence needs (a slot of removed particles
+//!   would be about 2R̄ wide and its tip radius would change with R̄).
+//! - **Platen and supports**: the specimen's own boundary particles under (over) each load point,
+//!   over a width `platen_width_over_depth`·D, have a prescribed vertical velocity (platen −v,
+//!   supports 0) and free horizontal motion and rotation ([`Fixity::DrivenY`]): frictionless flat
+//!   punches glued to the beam. No contact law beyond the bonds is needed, and the platen's work
+//!   is counted like the tension grips'.
+//! - **Loads** are per unit thickness in the 2D model (t = 1 m, like the stiffnesses) and are
+//!   reported for the specimen thickness `report_thickness_m` (13 mm), the paper's convention.
+
+use super::model::{Bonds, Fixity, Model, Particles};
+use super::packing::{self, PackingReport, PackingSpec};
+use super::scene::{self, SceneError};
+use crate::fracture;
+use serde::{Deserialize, Serialize};
+
+/// Columns of a bending run's curve.
+pub const CURVE_COLUMNS: [&str; 13] = [
+    "step",
+    "deflection_m",
+    "cmod_m",
+    "load_n",
+    "load_per_thickness_n_per_m",
+    "external_work_j",
+    "elastic_energy_j",
+    "g_micro_j",
+    "friction_work_j",
+    "damping_work_j",
+    "kinetic_energy_j",
+    "broken_bonds",
+    "softened_bonds",
+];
+
+/// A three-point-bending scene (`case = "three_point_bending"`).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BendingScene {
+    /// `three_point_bending`.
+    pub case: String,
+    /// Beam geometry.
+    pub specimen: Beam,
+    /// Particle generation.
+    pub packing: scene::Packing,
+    /// Bond law and parameters.
+    pub bond: scene::Bond,
+    /// Platen loading.
+    pub loading: BendingLoading,
+    /// Time integration.
+    pub integration: scene::Integration,
+}
+
+/// Beam geometry, in multiples of the depth D (Fig. 11(a)).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Beam {
+    /// Depth (height) D (m).
+    pub depth_m: f64,
+    /// Length / D (4.5).
+    pub length_over_depth: f64,
+    /// Span between the supports / D (4.0).
+    pub span_over_depth: f64,
+    /// Notch length a / D (0.4).
+    pub notch_over_depth: f64,
+    /// Width of the platen and of each support / D.
+    pub platen_width_over_depth: f64,
+    /// Thickness the loads are reported for (m); the 2D model itself is per unit thickness.
+    pub report_thickness_m: f64,
+}
+
+/// Platen loading and stop criteria.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BendingLoading {
+    /// Platen velocity (m/s), downwards.
+    pub velocity_m_per_s: f64,
+    /// Steps over which the platen velocity ramps up linearly from 0 (no start-up wave).
+    pub ramp_steps: u64,
+    /// Stop once the load, past its peak, falls below this fraction of the peak.
+    pub stop_force_fraction: f64,
+    /// Stop at this platen deflection in any case (m).
+    pub max_deflection_m: f64,
+}
+
+impl BendingScene {
+    /// Parse and validate.
+    pub fn parse(text: &str) -> Result<BendingScene, SceneError> {
+        let s: BendingScene =
+            toml::from_str(text).map_err(|e| SceneError(format!("scene: {e}")))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The bond parameters for the ABI.
+    pub fn law_params(&self) -> Result<crate::api::LawParams, SceneError> {
+        scene::bond_params(&self.bond)
+    }
+
+    /// Check every value.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        scene::check(
+            self.case == "three_point_bending",
+            "case",
+            "must be three_point_bending",
+            &self.case,
+        )?;
+        let b = &self.specimen;
+        scene::positive("specimen.depth_m", b.depth_m)?;
+        scene::positive("specimen.report_thickness_m", b.report_thickness_m)?;
+        scene::check(
+            b.span_over_depth > 0.0 && b.span_over_depth < b.length_over_depth,
+            "specimen.span_over_depth",
+            "must be positive and less than specimen.length_over_depth",
+            b.span_over_depth,
+        )?;
+        scene::check(
+            b.notch_over_depth >= 0.0 && b.notch_over_depth < 0.8,
+            "specimen.notch_over_depth",
+            "must be within 0 and 0.8",
+            b.notch_over_depth,
+        )?;
+        scene::check(
+            b.platen_width_over_depth > 0.0 && b.platen_width_over_depth < 0.5,
+            "specimen.platen_width_over_depth",
+            "must be within 0 and 0.5",
+            b.platen_width_over_depth,
+        )?;
+        scene::validate_packing(&self.packing, b.depth_m)?;
+        scene::validate_bond(&self.bond, &self.packing)?;
+        let l = &self.loading;
+        scene::positive("loading.velocity_m_per_s", l.velocity_m_per_s)?;
+        scene::check(
+            l.stop_force_fraction > 0.0 && l.stop_force_fraction < 1.0,
+            "loading.stop_force_fraction",
+            "must be within 0 and 1",
+            l.stop_force_fraction,
+        )?;
+        scene::positive("loading.max_deflection_m", l.max_deflection_m)?;
+        scene::validate_integration(&self.integration)
+    }
+
+    /// Beam length (m).
+    pub fn length(&self) -> f64 {
+        self.specimen.length_over_depth * self.specimen.depth_m
+    }
+
+    /// Notch length a (m).
+    pub fn notch(&self) -> f64 {
+        self.specimen.notch_over_depth * self.specimen.depth_m
+    }
+}
+
+/// The beam, ready for loading.
+pub struct Beam2d {
+    /// The model at the start of loading.
+    pub model: Model,
+    /// Generation report.
+    pub packing: PackingReport,
+    /// Estimated critical time step (s).
+    pub critical_dt: f64,
+    /// Platen particles.
+    pub platen: Vec<usize>,
+    /// Support particles (left, then right).
+    pub supports: Vec<usize>,
+    /// The two bottom particles either side of the notch mouth (left, right).
+    pub mouth: [usize; 2],
+    /// Bonds deleted to make the notch.
+    pub notch_bonds_removed: usize,
+}
+
+/// The packing of a scene's beam (Potyondy–Cundall generation in the 4.5D × D vessel).
+pub fn generate_packing(
+    scene: &BendingScene,
+    progress: &mut dyn FnMut(&str),
+) -> (Particles, PackingReport) {
+    packing::generate(&packing_spec(scene), progress)
+}
+
+fn packing_spec(scene: &BendingScene) -> PackingSpec {
+    let pk = &scene.packing;
+    PackingSpec {
+        size: [scene.length(), scene.specimen.depth_m],
+        radius_min: pk.radius_min_m,
+        radius_max: pk.radius_max_m,
+        porosity: pk.porosity,
+        density: pk.density_kg_per_m3,
+        thickness: scene.bond.thickness_m,
+        stiffness: scene.bond.kn_n_per_m,
+        locked_in_stress: pk.locked_in_stress_pa,
+        seed: pk.seed,
+    }
+}
+
+/// A packing scaled by `factor` (positions and radii; masses follow from the density). With
+/// linear contacts of a fixed stiffness the generation is scale-free (forces ∝ size, masses ∝
+/// size², the locked-in stress unchanged), so this is the packing of the scaled vessel.
+pub fn scale_packing(p: &Particles, factor: f64, density: f64, thickness: f64) -> Particles {
+    let mut out = Particles::default();
+    for (x, r) in p.x.iter().zip(&p.r) {
+        out.push([x[0] * factor, x[1] * factor], r * factor, density, thickness);
+    }
+    out
+}
+
+/// Generate the beam: packing, bonds, notch, platen and supports, relaxation.
+pub fn build(scene: &BendingScene, progress: &mut dyn FnMut(&str)) -> Result<Beam2d, String> {
+    let (particles, report) = generate_packing(scene, &mut *progress);
+    assemble(scene, particles, report, progress)
+}
+
+/// Make the beam from a packing of the scene's vessel: bonds, notch, platen and supports,
+/// relaxation.
+pub fn assemble(
+    scene: &BendingScene,
+    particles: Particles,
+    report: PackingReport,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Beam2d, String> {
+    let (d, l) = (scene.specimen.depth_m, scene.length());
+    let pk = &scene.packing;
+    let b = &scene.bond;
+    let spec = packing_spec(scene);
+    let params = scene.law_params().map_err(|e| e.to_string())?;
+    let mut bonds = Bonds::new(params);
+    let mut grid = packing::Grid::new(spec.size, 2.0 * spec.radius_max);
+    let (mid, a) = (0.5 * l, scene.notch());
+    let mut removed = 0;
+    for (p, q) in packing::contacts(
+        &particles,
+        &mut grid,
+        super::tension::BOND_GAP_FRACTION * spec.radius_min,
+    ) {
+        let (xp, xq) = (particles.x[p], particles.x[q]);
+        if (xp[0] < mid) != (xq[0] < mid) {
+            // Height where the centre-to-centre segment crosses the mid-span plane.
+            let s = (mid - xp[0]) / (xq[0] - xp[0]);
+            if xp[1] + s * (xq[1] - xp[1]) < a {
+                removed += 1;
+                continue;
+            }
+        }
+        bonds
+            .add(&particles, p, q, b.thickness_m)
+            .map_err(|e| format!("bond {p}-{q}: {e}"))?;
+    }
+    progress(&format!(
+        "{} particles, {} bonds ({} removed for the notch)",
+        particles.len(),
+        bonds.len(),
+        removed
+    ));
+    let mut model = Model::new(particles, bonds, 1.0, scene.integration.damping);
+    let critical_dt = model.critical_timestep();
+    model.dt = scene.integration.timestep_safety * critical_dt;
+    for _ in 0..3000 {
+        model.cycle().map_err(|e| e.to_string())?;
+    }
+    // Platen over mid-span on top, supports at mid ± span/2 below.
+    let p = &mut model.particles;
+    let half_w = (0.5 * scene.specimen.platen_width_over_depth * d).max(2.0 * pk.radius_max_m);
+    // The surface particles of a window: in each slice of width R_min, the one whose outer edge
+    // is outermost (the surface of a disk packing is rough; the punch is glued to all of them).
+    let glued = |centre: f64, upper: bool| -> Vec<usize> {
+        let ext = |q: usize| {
+            if upper {
+                p.x[q][1] + p.r[q]
+            } else {
+                -(p.x[q][1] - p.r[q])
+            }
+        };
+        let slices = ((2.0 * half_w / pk.radius_min_m).ceil() as usize).max(1);
+        let mut best: Vec<Option<usize>> = vec![None; slices];
+        for q in 0..p.len() {
+            let u = (p.x[q][0] - (centre - half_w)) / (2.0 * half_w);
+            if !(0.0..1.0).contains(&u) {
+                continue;
+            }
+            let k = ((u * slices as f64) as usize).min(slices - 1);
+            if best[k].is_none_or(|b| ext(q) > ext(b)) {
+                best[k] = Some(q);
+            }
+        }
+        let mut set: Vec<usize> = best.into_iter().flatten().collect();
+        set.sort_unstable();
+        set.dedup();
+        set
+    };
+    let bottom = (0..p.len())
+        .map(|q| p.x[q][1] - p.r[q])
+        .fold(f64::INFINITY, f64::min);
+    let span = scene.specimen.span_over_depth * d;
+    let platen = glued(mid, true);
+    let mut supports = glued(mid - 0.5 * span, false);
+    supports.extend(glued(mid + 0.5 * span, false));
+    if platen.len() < 2 || supports.len() < 4 {
+        return Err(format!(
+            "platen or supports too narrow for the particles: {} platen and {} support \
+             particles (raise specimen.platen_width_over_depth)",
+            platen.len(),
+            supports.len()
+        ));
+    }
+    for &q in platen.iter().chain(&supports) {
+        p.fixity[q] = Fixity::DrivenY;
+    }
+    // Notch mouth: the bottom-layer particles nearest the mid-span plane on each side.
+    let bottom_layer = |q: usize| p.x[q][1] - p.r[q] < bottom + 2.0 * pk.radius_max_m;
+    let nearest = |left: bool| {
+        (0..p.len())
+            .filter(|&q| bottom_layer(q) && (p.x[q][0] < mid) == left)
+            .min_by(|&u, &v| {
+                (p.x[u][0] - mid)
+                    .abs()
+                    .total_cmp(&(p.x[v][0] - mid).abs())
+            })
+    };
+    let mouth = match (nearest(true), nearest(false)) {
+        (Some(u), Some(v)) => [u, v],
+        _ => return Err("no particles beside the notch mouth".into()),
+    };
+    p.v.iter_mut().for_each(|v| *v = [0.0; 2]);
+    p.omega.iter_mut().for_each(|w| *w = 0.0);
+    if scene.loading.ramp_steps == 0 {
+        // Start in the velocity field of the static elastic deflection of a simply supported
+        // beam under a central load, w(ξ)/w_mid = ξ(3S² − 4ξ²)/S³ with ξ the distance from the
+        // nearer support (overhangs: the rigid rotation 3ξ/S, ξ < 0), so that no wave starts.
+        let v = scene.loading.velocity_m_per_s;
+        for q in 0..p.len() {
+            let xi = 0.5 * span - (p.x[q][0] - mid).abs();
+            let shape = if xi >= 0.0 {
+                xi * (3.0 * span * span - 4.0 * xi * xi) / span.powi(3)
+            } else {
+                3.0 * xi / span
+            };
+            p.v[q][1] = -v * shape;
+        }
+        for &q in &supports {
+            p.v[q][1] = 0.0;
+        }
+    }
+    model.reset_accounting();
+    Ok(Beam2d {
+        model,
+        packing: report,
+        critical_dt,
+        platen,
+        supports,
+        mouth,
+        notch_bonds_removed: removed,
+    })
+}
+
+/// Bond states and positions at one instant (for the picture at the peak).
+#[derive(Clone, Debug, Default)]
+pub struct Snapshot {
+    /// Particle centres (m).
+    pub x: Vec<[f64; 2]>,
+    /// Bond state blocks.
+    pub states: Vec<[f64; crate::state::STATE_LEN]>,
+}
+
+/// The crack and the fracture process zone above the notch tip (Fig. 16), relative to D.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct CrackExtent {
+    /// Broken crack length above the notch tip / D (L_c/D).
+    pub crack_over_depth: f64,
+    /// Length of the band of softened, unbroken bonds beyond the broken crack / D (L_p/D).
+    pub process_zone_over_depth: f64,
+    /// Broken bonds.
+    pub broken: usize,
+    /// Softened, unbroken bonds.
+    pub softened: usize,
+}
+
+/// Result of one bending run.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct BendingResult {
+    /// Law key.
+    pub law: String,
+    /// Depth D (m).
+    pub depth_m: f64,
+    /// Mean particle radius R̄ (m).
+    pub mean_radius_m: f64,
+    /// Packing seed.
+    pub seed: u64,
+    /// Peak load for the report thickness (N).
+    pub peak_load_n: f64,
+    /// Platen deflection at the peak (m).
+    pub peak_deflection_m: f64,
+    /// CMOD at the peak (m).
+    pub peak_cmod_m: f64,
+    /// K_IC from the peak load, Eq. (19) (MPa·√m).
+    pub kic_mpa_sqrt_m: f64,
+    /// Nominal strength σ_N = F_max/(D t), Eq. (21) (MPa).
+    pub nominal_strength_mpa: f64,
+    /// Crack and process zone at the peak.
+    pub at_peak: CrackExtent,
+    /// External work of the platen (J per m of thickness).
+    pub external_work_j: f64,
+    /// Fracture energy dissipated by the bonds (J per m).
+    pub g_micro_j: f64,
+    /// Largest kinetic/elastic energy ratio before the peak, over the rows whose load is above a
+    /// tenth of the peak (quasi-static check).
+    pub kinetic_over_elastic_max_prepeak: f64,
+    /// Whether the load fell below the stop fraction of its peak.
+    pub completed: bool,
+    /// Particles.
+    pub n_particles: usize,
+    /// Bonds.
+    pub n_bonds: usize,
+    /// Loading steps.
+    pub steps: u64,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Wall-clock time of generation and loading (s).
+    pub wall_s: f64,
+    /// Curve rows, see [`CURVE_COLUMNS`].
+    #[serde(skip)]
+    pub rows: Vec<[f64; 13]>,
+}
+
+/// The crack extent of the bonds in `states` at the positions `x`.
+pub fn crack_extent(model: &Model, x: &[[f64; 2]], states: &[[f64; 16]], mid: f64, a: f64, d: f64) -> CrackExtent {
+    let mut e = CrackExtent::default();
+    let (mut top_broken, mut top_soft) = (a, a);
+    for (k, block) in states.iter().enumerate() {
+        let st = crate::state::BondState::from_slice(block);
+        if st.damage <= 0.0 {
+            continue;
+        }
+        let (p, q) = (model.bonds.i[k] as usize, model.bonds.j[k] as usize);
+        let c = [0.5 * (x[p][0] + x[q][0]), 0.5 * (x[p][1] + x[q][1])];
+        // The ligament band: within D/4 of mid-span, below the platen's zone.
+        let in_band = (c[0] - mid).abs() < 0.25 * d && c[1] < 0.85 * d;
+        if st.is_broken() {
+            e.broken += 1;
+            if in_band {
+                top_broken = top_broken.max(c[1]);
+            }
+        } else {
+            e.softened += 1;
+            if in_band {
+                top_soft = top_soft.max(c[1]);
+            }
+        }
+    }
+    e.crack_over_depth = (top_broken - a) / d;
+    e.process_zone_over_depth = (top_soft - top_broken).max(0.0) / d;
+    e
+}
+
+/// A finished run: the result, the model at the end and the snapshot at the peak.
+pub struct Finished {
+    /// Figures and curve.
+    pub result: BendingResult,
+    /// The model at the end.
+    pub model: Model,
+    /// Positions and bond states at the output row of the peak.
+    pub at_peak: Snapshot,
+}
+
+/// Build and load a beam until the stop criterion. `progress` receives short status lines.
+pub fn run(scene: &BendingScene, progress: &mut dyn FnMut(&str)) -> Result<Finished, String> {
+    let start = std::time::Instant::now();
+    let beam = build(scene, progress)?;
+    load(scene, beam, start, progress)
+}
+
+/// Load a built beam until the stop criterion; `start` is when its generation began.
+pub fn load(
+    scene: &BendingScene,
+    beam: Beam2d,
+    start: std::time::Instant,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Finished, String> {
+    let mut model = beam.model;
+    let d = scene.specimen.depth_m;
+    let (mid, a) = (0.5 * scene.length(), scene.notch());
+    let t_report = scene.specimen.report_thickness_m / scene.bond.thickness_m;
+    let l = &scene.loading;
+    let every = scene.integration.output_every;
+    let x0 = [
+        model.particles.x[beam.mouth[0]][0],
+        model.particles.x[beam.mouth[1]][0],
+    ];
+    let elastic0 = model.bond_totals().elastic;
+    let mut deflection = 0.0;
+    let mut rows: Vec<[f64; 13]> = vec![];
+    let (mut peak, mut peak_defl, mut peak_cmod) = (0.0f64, 0.0, 0.0);
+    let mut snapshot = Snapshot::default();
+    let mut snapshot_load = -1.0;
+    let mut completed = false;
+    let load_of = |m: &Model| beam.platen.iter().map(|&q| m.particles.force[q][1]).sum::<f64>();
+    let row = |m: &Model, deflection: f64, load: f64| -> [f64; 13] {
+        let t = m.bond_totals();
+        let p = &m.particles;
+        let cmod = (p.x[beam.mouth[1]][0] - p.x[beam.mouth[0]][0]) - (x0[1] - x0[0]);
+        [
+            m.step as f64,
+            deflection,
+            cmod,
+            load * t_report,
+            load,
+            m.energy.external_work,
+            t.elastic - elastic0,
+            t.fracture,
+            t.friction,
+            m.energy.damping_work,
+            p.kinetic_energy(),
+            t.broken as f64,
+            t.softened as f64,
+        ]
+    };
+    rows.push(row(&model, 0.0, load_of(&model)));
+    loop {
+        let ramp = if l.ramp_steps == 0 {
+            1.0
+        } else {
+            ((model.step + 1) as f64 / l.ramp_steps as f64).min(1.0)
+        };
+        let v = -l.velocity_m_per_s * ramp;
+        for &q in &beam.platen {
+            model.particles.v[q][1] = v;
+        }
+        model
+            .cycle()
+            .map_err(|e| format!("step {}: {e}", model.step))?;
+        deflection -= v * model.dt;
+        let load = load_of(&model);
+        if load > peak {
+            peak = load;
+            peak_defl = deflection;
+        }
+        // Past the peak, and below the stop fraction: checked at the output rows, where the
+        // bond totals are at hand, and only once bonds have failed (an early dip of the load
+        // while the beam gathers speed is not a peak).
+        let post = deflection > 1.2 * peak_defl && peak > 0.0 && load < l.stop_force_fraction * peak;
+        let too_far = deflection >= l.max_deflection_m;
+        let mut done = false;
+        if model.step.is_multiple_of(every) || too_far {
+            let r = row(&model, deflection, load);
+            done = post && r[11] + r[12] > 0.0;
+            if load >= snapshot_load {
+                snapshot_load = load;
+                peak_cmod = r[2];
+                snapshot = Snapshot {
+                    x: model.particles.x.clone(),
+                    states: model.bonds.states.clone(),
+                };
+            }
+            rows.push(r);
+            if model.step.is_multiple_of(20 * every) {
+                progress(&format!(
+                    "step {}: deflection {:.4} mm, load {:.1} N ({:.0} % of peak)",
+                    model.step,
+                    deflection * 1e3,
+                    load * t_report,
+                    100.0 * load / peak.max(f64::MIN_POSITIVE)
+                ));
+            }
+        }
+        if done {
+            completed = true;
+            break;
+        }
+        if too_far {
+            break;
+        }
+    }
+    let peak_load = peak * t_report;
+    let report_t = scene.specimen.report_thickness_m;
+    let kinetic_ratio = rows
+        .iter()
+        .filter(|r| r[1] <= peak_defl && r[4] > 0.1 * peak && r[6] > 0.0)
+        .map(|r| r[10] / r[6])
+        .fold(0.0, f64::max);
+    let last = *rows.last().expect("rows");
+    let at_peak = crack_extent(&model, &snapshot.x, &snapshot.states, mid, a, d);
+    let result = BendingResult {
+        law: scene.bond.law.clone(),
+        depth_m: d,
+        mean_radius_m: 0.5 * (scene.packing.radius_min_m + scene.packing.radius_max_m),
+        seed: scene.packing.seed,
+        peak_load_n: peak_load,
+        peak_deflection_m: peak_defl,
+        peak_cmod_m: peak_cmod,
+        kic_mpa_sqrt_m: 1e-6 * fracture::kic_three_point_bending(peak_load, report_t, d, a),
+        nominal_strength_mpa: 1e-6 * fracture::nominal_strength(peak_load, d, report_t),
+        at_peak,
+        external_work_j: last[5],
+        g_micro_j: last[7],
+        kinetic_over_elastic_max_prepeak: kinetic_ratio,
+        completed,
+        n_particles: model.particles.len(),
+        n_bonds: model.bonds.len(),
+        steps: model.step,
+        dt_s: model.dt,
+        wall_s: start.elapsed().as_secs_f64(),
+        rows,
+    };
+    Ok(Finished {
+        result,
+        model,
+        at_peak: snapshot,
+    })
+}
+
+/// The curve as CSV.
+pub fn csv(rows: &[[f64; 13]]) -> String {
+    let mut s = CURVE_COLUMNS.join(",");
+    s.push('\n');
+    for r in rows {
+        let line: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if [0, 11, 12].contains(&i) {
+                    format!("{v}")
+                } else {
+                    format!("{v:.9e}")
+                }
+            })
+            .collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// The model with the particles and bonds of the snapshot at the peak (for pictures).
+pub fn model_at_peak(f: &Finished) -> Model {
+    let mut m = f.model.clone();
+    if !f.at_peak.x.is_empty() {
+        m.particles.x = f.at_peak.x.clone();
+        m.bonds.states = f.at_peak.states.clone();
+    }
+    m
+}
+
+/// Write one run's files into `dir`: `summary.json`, `curve.csv`, `cmod_load.svg` and
+/// `cracks_at_peak.svg` (Fig. 16 style), each atomically.
+pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
+    use super::output;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let io = |e: std::io::Error| e.to_string();
+    let r = &f.result;
+    let tmp = dir.join(".cmod_load.tmp.svg");
+    output::line_chart(
+        &tmp,
+        &format!(
+            "Three-point bending, D = {:.1} mm, R̄ = {:.3} mm, {}",
+            r.depth_m * 1e3,
+            r.mean_radius_m * 1e3,
+            r.law
+        ),
+        "CMOD (mm)",
+        "load F (N, t = 13 mm)",
+        vec![crate::plot::Series {
+            label: format!("seed {}", r.seed),
+            points: r.rows.iter().map(|w| (w[2] * 1e3, w[3])).collect(),
+            markers: false,
+        }],
+    )?;
+    std::fs::rename(&tmp, dir.join("cmod_load.svg")).map_err(io)?;
+    let tmp = dir.join(".cracks_at_peak.tmp.svg");
+    output::crack_picture(
+        &tmp,
+        &model_at_peak(f),
+        &format!(
+            "At the peak: broken red, softened magenta; L_c/D = {:.3}, L_p/D = {:.3}",
+            r.at_peak.crack_over_depth, r.at_peak.process_zone_over_depth
+        ),
+    )?;
+    std::fs::rename(&tmp, dir.join("cracks_at_peak.svg")).map_err(io)?;
+    output::write_atomic(&dir.join("curve.csv"), csv(&r.rows).as_bytes()).map_err(io)?;
+    let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
+    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)
+}
