@@ -62,6 +62,12 @@ struct RunFlags {
 enum PaperCase {
     /// Uniaxial tension, section 3.2.
     Tension,
+    /// Particle-size dependency of three-point bending, section 3.3 (Figs. 12-13).
+    SizeDependency,
+    /// Size effect of three-point bending, sections 4.2-4.4 (Table 4, Figs. 14-16).
+    SizeEffect,
+    /// Every case above, with one index report.
+    All,
 }
 
 #[derive(Subcommand)]
@@ -163,6 +169,24 @@ fn run_scene(text: &str, flags: RunFlags) -> Result<(), String> {
     Ok(())
 }
 
+fn study_options(
+    flags: RunFlags,
+    quick: bool,
+) -> Result<dembond::driver::paper::StudyOptions, String> {
+    if flags.checkpoint_every.is_some()
+        || flags.resume.is_some()
+        || flags.export_packing.is_some()
+        || flags.max_steps.is_some()
+    {
+        return Err("the studies take only --out, --quick and --quiet".into());
+    }
+    Ok(dembond::driver::paper::StudyOptions {
+        out: flags.out,
+        quick,
+        quiet: flags.quiet,
+    })
+}
+
 fn run_bending(text: &str, flags: RunFlags) -> Result<(), String> {
     use dembond::driver::bending;
     if flags.checkpoint_every.is_some() || flags.resume.is_some() || flags.export_packing.is_some()
@@ -199,6 +223,54 @@ fn run(cli: Cli) -> Result<(), String> {
             let text =
                 std::fs::read_to_string(&scene).map_err(|e| format!("{}: {e}", scene.display()))?;
             run_scene(&text, flags)
+        }
+        Command::Paper {
+            case: PaperCase::SizeDependency,
+            quick,
+            flags,
+        } => {
+            let s = dembond::driver::paper::size_dependency(&study_options(flags, quick)?)?;
+            eprintln!(
+                "dembond: exponential K_IC {:?} MPa√m (spread {:.1} %), contact bond {:?}, α = {:.2}",
+                s.kic_mpa_sqrt_m["exponential_softening"],
+                100.0 * s.exponential_kic_spread_rel,
+                s.kic_mpa_sqrt_m["contact_bond"],
+                s.contact_bond_alpha
+            );
+            Ok(())
+        }
+        Command::Paper {
+            case: PaperCase::SizeEffect,
+            quick,
+            flags,
+        } => {
+            let s = dembond::driver::paper::size_effect(&study_options(flags, quick)?)?;
+            eprintln!(
+                "dembond: average error (N) {:?}, ordering holds: {}, {:.0} s",
+                s.average_error_n, s.ordering_holds, s.provenance.wall_s
+            );
+            Ok(())
+        }
+        Command::Paper {
+            case: PaperCase::All,
+            quick,
+            flags,
+        } => {
+            let opts = study_options(flags, quick)?;
+            dembond::driver::paper::all(&opts, &|out: &std::path::Path| {
+                let text = if quick {
+                    dembond::driver::scene::quick(dembond::driver::scene::UNIAXIAL_TENSION)
+                } else {
+                    dembond::driver::scene::UNIAXIAL_TENSION.to_string()
+                };
+                let scene = dembond::driver::scene::Scene::parse(&text).map_err(|e| e.to_string())?;
+                let o = dembond::driver::tension::RunOptions {
+                    out: out.to_path_buf(),
+                    quiet: opts.quiet,
+                    ..Default::default()
+                };
+                dembond::driver::tension::run(&text, &scene, &o).map(|_| ())
+            })
         }
         Command::Paper {
             case: PaperCase::Tension,

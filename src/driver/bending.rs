@@ -38,6 +38,11 @@ pub const CURVE_COLUMNS: [&str; 13] = [
     "softened_bonds",
 ];
 
+/// A run also stops once failed bonds exist and the deflection exceeds this multiple of the
+/// deflection at the peak (the brittle contact bond's load rings about a mean after its first
+/// break and need not fall below the stop fraction for a long while).
+pub const POST_PEAK_DEFLECTION_FACTOR: f64 = 3.0;
+
 /// A three-point-bending scene (`case = "three_point_bending"`).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -80,7 +85,9 @@ pub struct Beam {
 pub struct BendingLoading {
     /// Platen velocity (m/s), downwards.
     pub velocity_m_per_s: f64,
-    /// Steps over which the platen velocity ramps up linearly from 0 (no start-up wave).
+    /// Steps over which the platen velocity ramps up smoothly from rest, v(1 − cos(πs/n))/2;
+    /// 0 chooses two periods of the beam's first bending mode (estimated with E = K_n/t), which
+    /// leaves little ringing.
     pub ramp_steps: u64,
     /// Stop once the load, past its peak, falls below this fraction of the peak.
     pub stop_force_fraction: f64,
@@ -262,6 +269,11 @@ pub fn assemble(
         model.cycle().map_err(|e| e.to_string())?;
     }
     // Platen over mid-span on top, supports at mid ± span/2 below.
+    let mut bond_count = vec![0u32; model.particles.len()];
+    for (&i, &j) in model.bonds.i.iter().zip(&model.bonds.j) {
+        bond_count[i as usize] += 1;
+        bond_count[j as usize] += 1;
+    }
     let p = &mut model.particles;
     let half_w = (0.5 * scene.specimen.platen_width_over_depth * d).max(2.0 * pk.radius_max_m);
     // The surface particles of a window: in each slice of width R_min, the one whose outer edge
@@ -309,8 +321,11 @@ pub fn assemble(
     for &q in platen.iter().chain(&supports) {
         p.fixity[q] = Fixity::DrivenY;
     }
-    // Notch mouth: the bottom-layer particles nearest the mid-span plane on each side.
-    let bottom_layer = |q: usize| p.x[q][1] - p.r[q] < bottom + 2.0 * pk.radius_max_m;
+    // Notch mouth: the bottom-layer particles nearest the mid-span plane on each side, among
+    // those held by three bonds or more (the notch leaves some face particles hanging by one).
+    let bottom_layer = |q: usize| {
+        p.x[q][1] - p.r[q] < bottom + 2.0 * pk.radius_max_m && bond_count[q] >= 3
+    };
     let nearest = |left: bool| {
         (0..p.len())
             .filter(|&q| bottom_layer(q) && (p.x[q][0] < mid) == left)
@@ -326,24 +341,6 @@ pub fn assemble(
     };
     p.v.iter_mut().for_each(|v| *v = [0.0; 2]);
     p.omega.iter_mut().for_each(|w| *w = 0.0);
-    if scene.loading.ramp_steps == 0 {
-        // Start in the velocity field of the static elastic deflection of a simply supported
-        // beam under a central load, w(ξ)/w_mid = ξ(3S² − 4ξ²)/S³ with ξ the distance from the
-        // nearer support (overhangs: the rigid rotation 3ξ/S, ξ < 0), so that no wave starts.
-        let v = scene.loading.velocity_m_per_s;
-        for q in 0..p.len() {
-            let xi = 0.5 * span - (p.x[q][0] - mid).abs();
-            let shape = if xi >= 0.0 {
-                xi * (3.0 * span * span - 4.0 * xi * xi) / span.powi(3)
-            } else {
-                3.0 * xi / span
-            };
-            p.v[q][1] = -v * shape;
-        }
-        for &q in &supports {
-            p.v[q][1] = 0.0;
-        }
-    }
     model.reset_accounting();
     Ok(Beam2d {
         model,
@@ -354,6 +351,17 @@ pub fn assemble(
         mouth,
         notch_bonds_removed: removed,
     })
+}
+
+/// Period (s) of the first bending mode of the simply supported beam, T = 2π/ω₁ with
+/// ω₁ = (π/S)²√(EI/(ρA)), estimated with E = K_n/t and the packing's solid density.
+pub fn bending_period(scene: &BendingScene) -> f64 {
+    let d = scene.specimen.depth_m;
+    let span = scene.specimen.span_over_depth * d;
+    let e = scene.bond.kn_n_per_m / scene.bond.thickness_m;
+    let rho = scene.packing.density_kg_per_m3 * (1.0 - scene.packing.porosity);
+    let omega = (std::f64::consts::PI / span).powi(2) * (e * d * d / (12.0 * rho)).sqrt();
+    2.0 * std::f64::consts::PI / omega
 }
 
 /// Bond states and positions at one instant (for the picture at the peak).
@@ -389,8 +397,11 @@ pub struct BendingResult {
     pub mean_radius_m: f64,
     /// Packing seed.
     pub seed: u64,
-    /// Peak load for the report thickness (N).
+    /// Peak load for the report thickness (N): the largest load (mean over an output interval)
+    /// before the first bond breaks.
     pub peak_load_n: f64,
+    /// Largest load of the whole run, dynamic transients after bond breaks included (N).
+    pub max_load_n: f64,
     /// Platen deflection at the peak (m).
     pub peak_deflection_m: f64,
     /// CMOD at the peak (m).
@@ -485,6 +496,10 @@ pub fn load(
     let t_report = scene.specimen.report_thickness_m / scene.bond.thickness_m;
     let l = &scene.loading;
     let every = scene.integration.output_every;
+    let ramp_steps = match l.ramp_steps {
+        0 => (2.0 * bending_period(scene) / model.dt).ceil() as u64,
+        n => n,
+    };
     let x0 = [
         model.particles.x[beam.mouth[0]][0],
         model.particles.x[beam.mouth[1]][0],
@@ -494,7 +509,8 @@ pub fn load(
     let mut rows: Vec<[f64; 13]> = vec![];
     let (mut peak, mut peak_defl, mut peak_cmod) = (0.0f64, 0.0, 0.0);
     let mut snapshot = Snapshot::default();
-    let mut snapshot_load = -1.0;
+    let (mut load_sum, mut load_count) = (0.0, 0u64);
+    let mut max_load = 0.0f64;
     let mut completed = false;
     let load_of = |m: &Model| beam.platen.iter().map(|&q| m.particles.force[q][1]).sum::<f64>();
     let row = |m: &Model, deflection: f64, load: f64| -> [f64; 13] {
@@ -519,11 +535,8 @@ pub fn load(
     };
     rows.push(row(&model, 0.0, load_of(&model)));
     loop {
-        let ramp = if l.ramp_steps == 0 {
-            1.0
-        } else {
-            ((model.step + 1) as f64 / l.ramp_steps as f64).min(1.0)
-        };
+        let s = ((model.step + 1) as f64 / ramp_steps as f64).min(1.0);
+        let ramp = 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
         let v = -l.velocity_m_per_s * ramp;
         for &q in &beam.platen {
             model.particles.v[q][1] = v;
@@ -532,28 +545,37 @@ pub fn load(
             .cycle()
             .map_err(|e| format!("step {}: {e}", model.step))?;
         deflection -= v * model.dt;
-        let load = load_of(&model);
-        if load > peak {
-            peak = load;
-            peak_defl = deflection;
-        }
-        // Past the peak, and below the stop fraction: checked at the output rows, where the
-        // bond totals are at hand, and only once bonds have failed (an early dip of the load
-        // while the beam gathers speed is not a peak).
-        let post = deflection > 1.2 * peak_defl && peak > 0.0 && load < l.stop_force_fraction * peak;
+        // The load is the mean over each output interval (a load cell's bandwidth): single
+        // steps carry the particle-scale vibrations that a brittle break sets off.
+        load_sum += load_of(&model);
+        load_count += 1;
         let too_far = deflection >= l.max_deflection_m;
         let mut done = false;
         if model.step.is_multiple_of(every) || too_far {
+            let load = load_sum / load_count as f64;
+            (load_sum, load_count) = (0.0, 0);
             let r = row(&model, deflection, load);
-            done = post && r[11] + r[12] > 0.0;
-            if load >= snapshot_load {
-                snapshot_load = load;
+            max_load = max_load.max(load);
+            // The peak is that of the quasi-static branch, before the first bond breaks: a
+            // break releases energy that rings through the beam and loads the platen
+            // dynamically (with the contact bond the load doubles for a few hundred steps at
+            // an unchanged elastic energy). For the contact bond this is the load at the first
+            // crack-tip failure, the event of Eq. (18); the softening laws peak before any
+            // bond breaks.
+            if r[11] == 0.0 && load > peak {
+                peak = load;
+                peak_defl = deflection;
                 peak_cmod = r[2];
                 snapshot = Snapshot {
                     x: model.particles.x.clone(),
                     states: model.bonds.states.clone(),
                 };
             }
+            // Past the peak and below the stop fraction, once bonds have failed (an early dip
+            // of the load while the beam gathers speed is not a peak).
+            let post = deflection > 1.2 * peak_defl && load < l.stop_force_fraction * peak;
+            let far_past = peak > 0.0 && deflection > POST_PEAK_DEFLECTION_FACTOR * peak_defl;
+            done = (post || far_past) && r[11] + r[12] > 0.0;
             rows.push(r);
             if model.step.is_multiple_of(20 * every) {
                 progress(&format!(
@@ -588,6 +610,7 @@ pub fn load(
         mean_radius_m: 0.5 * (scene.packing.radius_min_m + scene.packing.radius_max_m),
         seed: scene.packing.seed,
         peak_load_n: peak_load,
+        max_load_n: max_load * t_report,
         peak_deflection_m: peak_defl,
         peak_cmod_m: peak_cmod,
         kic_mpa_sqrt_m: 1e-6 * fracture::kic_three_point_bending(peak_load, report_t, d, a),

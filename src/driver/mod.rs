@@ -13,5 +13,6 @@ pub mod export;
 pub mod model;
 pub mod output;
 pub mod packing;
+pub mod paper;
 pub mod scene;
 pub mod tension;

@@ -1,0 +1,918 @@
+//! The paper's three-point-bending studies: particle-size dependency (section 3.3, Figs. 12–13)
+//! and the size effect (sections 4.2–4.4, Table 4, Figs. 14–16). Each study is a list of
+//! independent beam runs spread over the cores (rayon), then a summary, CSVs, charts and a
+//! Markdown report that puts the paper's numbers beside ours.
+
+use super::bending::{self, BendingResult, BendingScene};
+use super::model::Particles;
+use super::output;
+use super::packing::PackingReport;
+use crate::fracture;
+use crate::laws::LawKind;
+use crate::plot::{Panel, Series};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The embedded three-point-bending scene (section 3.3 defaults).
+pub const THREE_POINT_BENDING: &str = include_str!("../../scenes/three_point_bending.toml");
+
+/// The paper's tables (a copy of `shared/reference/paper_data.toml`).
+pub const PAPER_DATA: &str = include_str!("../../reference/paper_data.toml");
+
+/// Ratio R_max/R_min of every packing in these studies (section 3.3).
+pub const RADIUS_RATIO: f64 = 1.6;
+
+/// Platen velocity of the studies (m/s). Measured on D = 50 mm, R̄ = 1 mm, exponential law:
+/// the peak is 250.7 N at 0.0025 m/s, +0.7 % at 0.01, +2.2 % at 0.02 and +6.2 % at 0.04; 0.02
+/// keeps the 36-run size-effect study within the hour on two cores.
+pub const STUDY_VELOCITY_M_PER_S: f64 = 0.02;
+
+/// The studies stop once the load has fallen to this fraction of its peak.
+pub const STUDY_STOP_FRACTION: f64 = 0.7;
+
+/// How to run a study.
+#[derive(Clone, Debug, Default)]
+pub struct StudyOptions {
+    /// Output folder.
+    pub out: PathBuf,
+    /// The quick variant (coarser particles, fewer specimens) for CI.
+    pub quick: bool,
+    /// No progress output.
+    pub quiet: bool,
+}
+
+fn paper() -> toml::Table {
+    PAPER_DATA.parse().expect("the embedded paper data parses")
+}
+
+fn floats(v: &toml::Value) -> Vec<f64> {
+    v.as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn table2d(v: &toml::Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .map(|a| a.iter().map(floats).collect())
+        .unwrap_or_default()
+}
+
+/// Bond parameters of a run: σ_t, σ_s (Pa), g_f (N/m).
+#[derive(Clone, Copy, Debug)]
+struct Micro {
+    tensile: f64,
+    shear: f64,
+    fracture_energy: f64,
+}
+
+/// A beam scene from the embedded defaults with depth `d`, mean radius `r_mean`, seed and law.
+fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro) -> BendingScene {
+    let mut s = BendingScene::parse(THREE_POINT_BENDING).expect("the embedded scene is valid");
+    s.specimen.depth_m = d;
+    s.packing.radius_min_m = 2.0 * r_mean / (1.0 + RADIUS_RATIO);
+    s.packing.radius_max_m = RADIUS_RATIO * s.packing.radius_min_m;
+    s.packing.seed = seed;
+    s.bond.law = law.key().into();
+    s.bond.tensile_strength_pa = m.tensile;
+    s.bond.shear_strength_pa = m.shear;
+    s.bond.fracture_energy_n_per_m = if law.softens() {
+        m.fracture_energy
+    } else {
+        0.0
+    };
+    s.loading.max_deflection_m = 0.02 * d;
+    s.loading.velocity_m_per_s = STUDY_VELOCITY_M_PER_S;
+    s.loading.stop_force_fraction = STUDY_STOP_FRACTION;
+    s
+}
+
+/// One run of a study.
+struct Job {
+    name: String,
+    scene: BendingScene,
+    /// Index of a shared packing and the factor to scale it by, if the packing is shared.
+    packing: Option<(usize, f64)>,
+    /// Write the crack picture at the peak.
+    picture: bool,
+}
+
+impl Job {
+    /// Relative cost, for scheduling the largest runs first: particles × steps ∝ (D/R̄)³.
+    fn cost(&self) -> f64 {
+        let r = 0.5 * (self.scene.packing.radius_min_m + self.scene.packing.radius_max_m);
+        (self.scene.specimen.depth_m / r).powi(3)
+    }
+}
+
+/// Run the jobs over the cores, largest first; each run's files go to `out/runs/NAME/`.
+fn run_jobs(
+    jobs: Vec<Job>,
+    packings: &[(Particles, PackingReport)],
+    opts: &StudyOptions,
+) -> Result<Vec<BendingResult>, String> {
+    let bar = if opts.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(jobs.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs  {msg}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by(|&a, &b| jobs[b].cost().total_cmp(&jobs[a].cost()));
+    let results: Mutex<Vec<Option<BendingResult>>> = Mutex::new(vec![None; jobs.len()]);
+    order.par_iter().with_max_len(1).try_for_each(|&k| {
+        let job = &jobs[k];
+        let start = Instant::now();
+        let mut quiet = |_: &str| {};
+        let beam = match job.packing {
+            Some((i, factor)) => {
+                let (p, report) = &packings[i];
+                let pk = &job.scene.packing;
+                let scaled = bending::scale_packing(
+                    p,
+                    factor,
+                    pk.density_kg_per_m3,
+                    job.scene.bond.thickness_m,
+                );
+                bending::assemble(&job.scene, scaled, report.clone(), &mut quiet)
+            }
+            None => bending::build(&job.scene, &mut quiet),
+        }
+        .map_err(|e| format!("{}: {e}", job.name))?;
+        let mut beam = beam;
+        // Runs share the cores; each stays serial.
+        beam.model.parallel_min_bonds = usize::MAX;
+        let finished = bending::load(&job.scene, beam, start, &mut quiet)
+            .map_err(|e| format!("{}: {e}", job.name))?;
+        let dir = opts.out.join("runs").join(&job.name);
+        if job.picture {
+            bending::write_run(&dir, &finished)?;
+        } else {
+            write_run_data(&dir, &finished.result)?;
+        }
+        let r = &finished.result;
+        bar.inc(1);
+        bar.set_message(format!(
+            "{}: peak {:.1} N, {} particles, {:.0} s",
+            job.name, r.peak_load_n, r.n_particles, r.wall_s
+        ));
+        results.lock().expect("lock")[k] = Some(finished.result);
+        Ok::<(), String>(())
+    })?;
+    bar.finish_and_clear();
+    Ok(results
+        .into_inner()
+        .expect("lock")
+        .into_iter()
+        .map(|r| r.expect("every job ran"))
+        .collect())
+}
+
+/// A run's summary and curve, without the pictures.
+fn write_run_data(dir: &Path, r: &BendingResult) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let io = |e: std::io::Error| e.to_string();
+    output::write_atomic(&dir.join("curve.csv"), bending::csv(&r.rows).as_bytes()).map_err(io)?;
+    let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
+    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)
+}
+
+/// Generate shared packings over the cores.
+fn shared_packings(scenes: &[BendingScene], opts: &StudyOptions) -> Vec<(Particles, PackingReport)> {
+    if !opts.quiet {
+        eprintln!("dembond: generating {} shared packings", scenes.len());
+    }
+    scenes
+        .par_iter()
+        .with_max_len(1)
+        .map(|s| bending::generate_packing(s, &mut |_: &str| {}))
+        .collect()
+}
+
+/// Where and when a study ran (for the report).
+#[derive(Clone, Debug, Serialize)]
+pub struct Provenance {
+    /// The command line.
+    pub command: String,
+    /// UTC date and time.
+    pub date: String,
+    /// CPU model and logical cores.
+    pub machine: String,
+    /// Worker threads.
+    pub threads: usize,
+    /// Wall-clock time of the whole study (s).
+    pub wall_s: f64,
+}
+
+fn provenance(start: Instant) -> Provenance {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let date = std::process::Command::new("date")
+        .args(["-u", "+%Y-%m-%d %H:%M UTC"])
+        .output()
+        .ok()
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_string())
+        .unwrap_or_default();
+    Provenance {
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        date,
+        machine: format!("{cpu}, {cores} logical cores"),
+        threads: rayon::current_num_threads(),
+        wall_s: start.elapsed().as_secs_f64(),
+    }
+}
+
+fn write_json(path: &Path, value: &impl Serialize) -> Result<(), String> {
+    let json = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
+    output::write_atomic(path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), String> {
+    output::write_atomic(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
+    crate::plot::write_svg(path, panels)
+}
+
+fn law_label(law: &str) -> &'static str {
+    match law {
+        "contact_bond" => "contact bond",
+        "linear_softening" => "linear softening",
+        _ => "exponential softening",
+    }
+}
+
+fn cmod_series(r: &BendingResult, label: String) -> Series {
+    Series::line(label, r.rows.iter().map(|w| (w[2] * 1e3, w[3])).collect())
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+// ---------------------------------------------------------------------------------------------
+// Size dependency (section 3.3)
+
+/// Result of the size-dependency study (`summary.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct SizeDependency {
+    /// Beam depth D (m).
+    pub depth_m: f64,
+    /// Mean radii R̄ (m).
+    pub mean_radius_m: Vec<f64>,
+    /// K_IC (MPa·√m) per law, one per mean radius.
+    pub kic_mpa_sqrt_m: BTreeMap<String, Vec<f64>>,
+    /// Peak loads (N, t = 13 mm) per law, one per mean radius.
+    pub peak_loads_n: BTreeMap<String, Vec<f64>>,
+    /// (max − min)/mean of the exponential law's K_IC over the radii.
+    pub exponential_kic_spread_rel: f64,
+    /// Mean exponential K_IC over the paper's 0.777 MPa·√m, minus one.
+    pub exponential_kic_vs_paper_rel: f64,
+    /// The contact bond's α of Eq. (18), fitted through the origin (paper: 2.12).
+    pub contact_bond_alpha: f64,
+    /// Paper figures.
+    pub paper_kic_exponential_mpa_sqrt_m: f64,
+    /// Paper figures.
+    pub paper_contact_bond_alpha: f64,
+    /// Where and when.
+    pub provenance: Provenance,
+    /// Every run.
+    pub runs: Vec<BendingResult>,
+}
+
+/// Section 3.3: contact bond and exponential softening bond at D = 100 mm for three mean radii.
+pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
+    let start = Instant::now();
+    let data = paper();
+    let sd = &data["size_dependency"];
+    let micro = Micro {
+        tensile: sd["tensile_strength_pa"].as_float().unwrap_or(6e6),
+        shear: sd["shear_strength_pa"].as_float().unwrap_or(12e6),
+        fracture_energy: sd["fracture_energy_n_per_m"].as_float().unwrap_or(61.0),
+    };
+    let (depth, radii) = if opts.quick {
+        (0.05, vec![1.0e-3, 0.8e-3, 0.65e-3])
+    } else {
+        (
+            sd["height_m"].as_float().unwrap_or(0.1),
+            floats(&sd["mean_radius_m"]),
+        )
+    };
+    let laws = [LawKind::ContactBond, LawKind::ExponentialSoftening];
+    let mut jobs = vec![];
+    for law in laws {
+        for &r in &radii {
+            jobs.push(Job {
+                name: format!("{}_R{:.3}mm", law.key(), r * 1e3),
+                scene: beam_scene(law, depth, r, 1, micro),
+                packing: None,
+                picture: true,
+            });
+        }
+    }
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let runs = run_jobs(jobs, &[], opts)?;
+    let n = radii.len();
+    let mut kic = BTreeMap::new();
+    let mut peaks = BTreeMap::new();
+    for (i, law) in laws.iter().enumerate() {
+        let rs = &runs[i * n..(i + 1) * n];
+        kic.insert(
+            law.key().to_string(),
+            rs.iter().map(|r| r.kic_mpa_sqrt_m).collect::<Vec<_>>(),
+        );
+        peaks.insert(
+            law.key().to_string(),
+            rs.iter().map(|r| r.peak_load_n).collect::<Vec<_>>(),
+        );
+    }
+    let ke = kic["exponential_softening"].clone();
+    let (lo, hi) = ke
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| (a.min(k), b.max(k)));
+    let paper_kic = sd["kic_exponential_mpa_sqrt_m"].as_float().unwrap_or(0.777);
+    let points: Vec<(f64, f64)> = radii
+        .iter()
+        .zip(&kic["contact_bond"])
+        .map(|(&r, &k)| (r, k * 1e6))
+        .collect();
+    let alpha = fracture::potyondy_cundall_alpha(&points, micro.tensile);
+    let summary = SizeDependency {
+        depth_m: depth,
+        mean_radius_m: radii.clone(),
+        kic_mpa_sqrt_m: kic,
+        peak_loads_n: peaks,
+        exponential_kic_spread_rel: (hi - lo) / mean(&ke),
+        exponential_kic_vs_paper_rel: mean(&ke) / paper_kic - 1.0,
+        contact_bond_alpha: alpha,
+        paper_kic_exponential_mpa_sqrt_m: paper_kic,
+        paper_contact_bond_alpha: sd["kic_contact_bond_alpha"].as_float().unwrap_or(2.12),
+        provenance: provenance(start),
+        runs,
+    };
+    write_size_dependency(&opts.out, &summary, micro.tensile)?;
+    Ok(summary)
+}
+
+fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result<(), String> {
+    let n = s.mean_radius_m.len();
+    // Fig. 12: CMOD–load curves, one panel per law.
+    let panels: Vec<Panel> = ["contact_bond", "exponential_softening"]
+        .iter()
+        .enumerate()
+        .map(|(i, law)| Panel {
+            title: format!("Fig. 12({}): {}", ["a", "b"][i], law_label(law)),
+            x_label: "CMOD (mm)".into(),
+            y_label: "load F (N, t = 13 mm)".into(),
+            series: s.runs[i * n..(i + 1) * n]
+                .iter()
+                .map(|r| cmod_series(r, format!("R̄ = {:.2} mm", r.mean_radius_m * 1e3)))
+                .collect(),
+        })
+        .collect();
+    svg(&dir.join("fig12_cmod_load.svg"), &panels)?;
+    // Fig. 13: K_IC against √R̄, with Eq. (18) at the fitted α.
+    let sqrt_r = |r: f64| (r * 1e3).sqrt();
+    let r_hi = s.mean_radius_m.iter().fold(0.0f64, |a, &b| a.max(b));
+    let fit: Vec<(f64, f64)> = (0..=20)
+        .map(|k| {
+            let r = r_hi * 1.1 * k as f64 / 20.0;
+            (
+                sqrt_r(r),
+                1e-6 * sigma_t * (std::f64::consts::PI * s.contact_bond_alpha * r).sqrt(),
+            )
+        })
+        .collect();
+    let pts = |law: &str| -> Vec<(f64, f64)> {
+        s.mean_radius_m
+            .iter()
+            .zip(&s.kic_mpa_sqrt_m[law])
+            .map(|(&r, &k)| (sqrt_r(r), k))
+            .collect()
+    };
+    let flat = vec![
+        (0.0, s.paper_kic_exponential_mpa_sqrt_m),
+        (sqrt_r(r_hi * 1.1), s.paper_kic_exponential_mpa_sqrt_m),
+    ];
+    svg(
+        &dir.join("fig13_kic_sqrt_radius.svg"),
+        &[Panel {
+            title: "Fig. 13: K_IC against √R̄".into(),
+            x_label: "√R̄ (√mm)".into(),
+            y_label: "K_IC (MPa·√m)".into(),
+            series: vec![
+                Series::markers("contact bond (dembond)", pts("contact_bond")),
+                Series::markers("exponential softening (dembond)", pts("exponential_softening")),
+                Series::line(
+                    format!("Eq. (18), fitted α = {:.2}", s.contact_bond_alpha),
+                    fit,
+                ),
+                Series::line("paper: exponential 0.777 MPa·√m", flat),
+            ],
+        }],
+    )?;
+    let mut csv = String::from("law,mean_radius_m,peak_load_n,kic_mpa_sqrt_m,steps,wall_s\n");
+    for r in &s.runs {
+        csv.push_str(&format!(
+            "{},{:e},{:.4},{:.5},{},{:.1}\n",
+            r.law, r.mean_radius_m, r.peak_load_n, r.kic_mpa_sqrt_m, r.steps, r.wall_s
+        ));
+    }
+    write_text(&dir.join("kic.csv"), &csv)?;
+    write_json(&dir.join("summary.json"), s)?;
+    write_text(&dir.join("report.md"), &size_dependency_report(s))
+}
+
+fn size_dependency_report(s: &SizeDependency) -> String {
+    let p = &s.provenance;
+    let mut out = format!(
+        "# Particle-size dependency (paper section 3.3, Figs. 12–13)\n\n\
+         Three-point bending, D = {:.0} mm, σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m, one specimen \
+         (seed 1) per radius. `{}` on {}, {} threads, {}; wall time {:.0} s.\n\n\
+         | R̄ (mm) | particles | contact bond F_max (N) | contact bond K_IC (MPa√m) | \
+         exponential F_max (N) | exponential K_IC (MPa√m) |\n| ---: | ---: | ---: | ---: | ---: | ---: |\n",
+        s.depth_m * 1e3,
+        p.command,
+        p.date,
+        p.threads,
+        p.machine,
+        p.wall_s
+    );
+    let n = s.mean_radius_m.len();
+    for (i, r) in s.mean_radius_m.iter().enumerate() {
+        out.push_str(&format!(
+            "| {:.2} | {} | {:.1} | {:.3} | {:.1} | {:.3} |\n",
+            r * 1e3,
+            s.runs[n + i].n_particles,
+            s.peak_loads_n["contact_bond"][i],
+            s.kic_mpa_sqrt_m["contact_bond"][i],
+            s.peak_loads_n["exponential_softening"][i],
+            s.kic_mpa_sqrt_m["exponential_softening"][i],
+        ));
+    }
+    out.push_str(&format!(
+        "\n| figure | paper | dembond |\n| --- | ---: | ---: |\n\
+         | exponential K_IC (MPa√m) | 0.777, constant | mean {:.3} ({:+.1} %) |\n\
+         | spread of the exponential K_IC over R̄, (max−min)/mean | ≈ 0 | {:.1} % |\n\
+         | contact bond α of Eq. (18) | {:.2} | {:.2} |\n\n\
+         ![CMOD–load](fig12_cmod_load.svg)\n\n![K_IC against √R̄](fig13_kic_sqrt_radius.svg)\n\n\
+         Each run's curve, summary and crack picture at the peak are in `runs/`.\n",
+        mean(&s.kic_mpa_sqrt_m["exponential_softening"]),
+        100.0 * s.exponential_kic_vs_paper_rel,
+        100.0 * s.exponential_kic_spread_rel,
+        s.paper_contact_bond_alpha,
+        s.contact_bond_alpha,
+    ));
+    out
+}
+
+// ---------------------------------------------------------------------------------------------
+// Size effect (sections 4.2–4.4)
+
+/// Result of the size-effect study (`summary.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct SizeEffect {
+    /// Heights D (m).
+    pub heights_m: Vec<f64>,
+    /// Seeds (specimens) per height.
+    pub seeds: Vec<u64>,
+    /// Peak loads (N, t = 13 mm) per law: heights × seeds.
+    pub peak_loads_n: BTreeMap<String, Vec<Vec<f64>>>,
+    /// The paper's average error of Table 4 (N) per law.
+    pub average_error_n: BTreeMap<String, f64>,
+    /// K_IC (MPa·√m) from each peak load, Eq. (19): heights × seeds.
+    pub kic_mpa_sqrt_m: BTreeMap<String, Vec<Vec<f64>>>,
+    /// Nominal strength σ_N = F_max/(D t) (MPa): heights × seeds.
+    pub nominal_strength_mpa: BTreeMap<String, Vec<Vec<f64>>>,
+    /// L_c/D at the peak (seed means per height).
+    pub crack_over_depth: BTreeMap<String, Vec<f64>>,
+    /// L_p/D at the peak (seed means per height).
+    pub process_zone_over_depth: BTreeMap<String, Vec<f64>>,
+    /// Mean radius per law and height (m).
+    pub mean_radius_m: BTreeMap<String, Vec<f64>>,
+    /// Whether the paper's ordering holds at every height: contact bond < exponential < linear.
+    pub ordering_holds: bool,
+    /// The paper's Table 4.
+    pub paper_peak_loads_n: BTreeMap<String, Vec<Vec<f64>>>,
+    /// The paper's average errors.
+    pub paper_average_error_n: BTreeMap<String, f64>,
+    /// Where and when.
+    pub provenance: Provenance,
+    /// Every run.
+    pub runs: Vec<BendingResult>,
+}
+
+/// Sections 4.2–4.4: the three laws with the Table 3 parameters on four heights.
+pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
+    let start = Instant::now();
+    let data = paper();
+    let se = &data["size_effect"];
+    let t3 = &data["limestone"]["table3"];
+    let all_heights = floats(&se["heights_m"]);
+    let (heights, seeds, r_over_d): (Vec<f64>, Vec<u64>, f64) = if opts.quick {
+        (all_heights[..3].to_vec(), vec![1], 1.0 / 50.0)
+    } else {
+        (all_heights.clone(), vec![1, 2, 3], 1.0 / 150.0)
+    };
+    let r_contact = se["mean_radius_contact_bond_m"].as_float().unwrap_or(0.5e-3);
+    let laws = LawKind::all();
+    let micro = |law: LawKind| {
+        let t = &t3[law.key()];
+        Micro {
+            tensile: t["sigma_t_pa"].as_float().unwrap_or(0.0),
+            shear: t["sigma_s_pa"].as_float().unwrap_or(0.0),
+            fracture_energy: t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
+        }
+    };
+    // Softening laws: R̄ = D/150 at every height, so one packing per seed at the largest height,
+    // scaled to the others (geometrically similar specimens, as in Bažant's tests).
+    let d_max = heights.iter().fold(0.0f64, |a, &b| a.max(b));
+    let base: Vec<BendingScene> = seeds
+        .iter()
+        .map(|&seed| {
+            beam_scene(
+                LawKind::ExponentialSoftening,
+                d_max,
+                r_over_d * d_max,
+                seed,
+                micro(LawKind::ExponentialSoftening),
+            )
+        })
+        .collect();
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let packings = shared_packings(&base, opts);
+    let mut jobs = vec![];
+    for law in laws {
+        for &d in &heights {
+            for (si, &seed) in seeds.iter().enumerate() {
+                let soft = law.softens();
+                let r = if soft { r_over_d * d } else { r_contact };
+                jobs.push(Job {
+                    name: format!("{}_D{:.1}mm_s{}", law.key(), d * 1e3, seed),
+                    scene: beam_scene(law, d, r, seed, micro(law)),
+                    packing: soft.then_some((si, d / d_max)),
+                    picture: si == 0,
+                });
+            }
+        }
+    }
+    let runs = run_jobs(jobs, &packings, opts)?;
+    let (nh, ns) = (heights.len(), seeds.len());
+    let experiment = table2d(&se["experiment"]);
+    let mut s = SizeEffect {
+        heights_m: heights.clone(),
+        seeds: seeds.clone(),
+        peak_loads_n: BTreeMap::new(),
+        average_error_n: BTreeMap::new(),
+        kic_mpa_sqrt_m: BTreeMap::new(),
+        nominal_strength_mpa: BTreeMap::new(),
+        crack_over_depth: BTreeMap::new(),
+        process_zone_over_depth: BTreeMap::new(),
+        mean_radius_m: BTreeMap::new(),
+        ordering_holds: true,
+        paper_peak_loads_n: BTreeMap::new(),
+        paper_average_error_n: BTreeMap::new(),
+        provenance: provenance(start),
+        runs: vec![],
+    };
+    for (li, law) in laws.iter().enumerate() {
+        let key = law.key().to_string();
+        let grid = |f: &dyn Fn(&BendingResult) -> f64| -> Vec<Vec<f64>> {
+            (0..nh)
+                .map(|h| {
+                    (0..ns)
+                        .map(|k| f(&runs[(li * nh + h) * ns + k]))
+                        .collect()
+                })
+                .collect()
+        };
+        let peaks = grid(&|r| r.peak_load_n);
+        s.average_error_n.insert(
+            key.clone(),
+            fracture::average_peak_error(&peaks, &experiment[..nh]),
+        );
+        s.peak_loads_n.insert(key.clone(), peaks);
+        s.kic_mpa_sqrt_m.insert(key.clone(), grid(&|r| r.kic_mpa_sqrt_m));
+        s.nominal_strength_mpa
+            .insert(key.clone(), grid(&|r| r.nominal_strength_mpa));
+        s.crack_over_depth.insert(
+            key.clone(),
+            grid(&|r| r.at_peak.crack_over_depth)
+                .iter()
+                .map(|v| mean(v))
+                .collect(),
+        );
+        s.process_zone_over_depth.insert(
+            key.clone(),
+            grid(&|r| r.at_peak.process_zone_over_depth)
+                .iter()
+                .map(|v| mean(v))
+                .collect(),
+        );
+        s.mean_radius_m.insert(
+            key.clone(),
+            (0..nh)
+                .map(|h| runs[(li * nh + h) * ns].mean_radius_m)
+                .collect(),
+        );
+        s.paper_peak_loads_n
+            .insert(key.clone(), table2d(&se[key.as_str()])[..nh].to_vec());
+        if let Some(e) = se["average_error_n"].get(key.as_str()).and_then(|v| v.as_float()) {
+            s.paper_average_error_n.insert(key, e);
+        }
+    }
+    s.paper_peak_loads_n
+        .insert("experiment".into(), experiment[..nh].to_vec());
+    for h in 0..nh {
+        let m = |law: &str| mean(&s.peak_loads_n[law][h]);
+        if !(m("contact_bond") < m("exponential_softening")
+            && m("exponential_softening") < m("linear_softening"))
+        {
+            s.ordering_holds = false;
+        }
+    }
+    s.runs = runs;
+    s.provenance = provenance(start);
+    write_size_effect(&opts.out, &s, se)?;
+    Ok(s)
+}
+
+fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(), String> {
+    let (nh, ns) = (s.heights_m.len(), s.seeds.len());
+    let laws = ["contact_bond", "linear_softening", "exponential_softening"];
+    // Table 4 as CSV.
+    let mut csv = String::from("height_mm,seed,experiment_n");
+    for law in laws {
+        csv.push_str(&format!(",paper_{law}_n,dembond_{law}_n"));
+    }
+    csv.push('\n');
+    for h in 0..nh {
+        for k in 0..ns {
+            let exp = s.paper_peak_loads_n["experiment"][h].get(k).copied();
+            csv.push_str(&format!(
+                "{:.1},{},{}",
+                s.heights_m[h] * 1e3,
+                s.seeds[k],
+                exp.map_or("".into(), |v| format!("{v}"))
+            ));
+            for law in laws {
+                let p = s.paper_peak_loads_n[law][h].get(k).copied();
+                csv.push_str(&format!(
+                    ",{},{:.2}",
+                    p.map_or("".into(), |v| format!("{v}")),
+                    s.peak_loads_n[law][h][k]
+                ));
+            }
+            csv.push('\n');
+        }
+    }
+    write_text(&dir.join("table4_peak_loads.csv"), &csv)?;
+    // Fig. 14: CMOD–load curves of the first seed, one panel per law.
+    let panels: Vec<Panel> = laws
+        .iter()
+        .enumerate()
+        .map(|(li, law)| Panel {
+            title: format!("Fig. 14({}): {}", ["a", "b", "c"][li], law_label(law)),
+            x_label: "CMOD (mm)".into(),
+            y_label: "load F (N, t = 13 mm)".into(),
+            series: (0..nh)
+                .map(|h| {
+                    let r = &s.runs[(li * nh + h) * ns];
+                    cmod_series(r, format!("D = {:.1} mm", r.depth_m * 1e3))
+                })
+                .collect(),
+        })
+        .collect();
+    svg(&dir.join("fig14_cmod_load.svg"), &panels)?;
+    // Fig. 15: log σ_N against log D, with Bažant's law at the experiment's fit.
+    let b = se["bazant_b"].as_float().unwrap_or(0.156);
+    let d0 = se["bazant_d0_m"].as_float().unwrap_or(0.0516);
+    let ft = 3.45e6;
+    let t = se["thickness_m"].as_float().unwrap_or(0.013);
+    let (dlo, dhi) = (0.8 * s.heights_m[0], 1.25 * s.heights_m[nh - 1]);
+    let law_curve: Vec<(f64, f64)> = (0..=40)
+        .map(|k| {
+            let d = dlo * (dhi / dlo).powf(k as f64 / 40.0);
+            (
+                (d * 1e3).log10(),
+                (1e-6 * fracture::bazant_nominal_strength(b, ft, d, d0)).log10(),
+            )
+        })
+        .collect();
+    let points = |loads: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
+        (0..nh)
+            .flat_map(|h| {
+                let d = s.heights_m[h];
+                loads[h]
+                    .iter()
+                    .map(move |&f| {
+                        (
+                            (d * 1e3).log10(),
+                            (1e-6 * fracture::nominal_strength(f, d, t)).log10(),
+                        )
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    };
+    let mut series = vec![
+        Series::line(format!("Bažant, B = {b}, D0 = {:.1} mm", d0 * 1e3), law_curve),
+        Series::markers("experiment", points(&s.paper_peak_loads_n["experiment"])),
+    ];
+    for law in laws {
+        series.push(Series::markers(
+            format!("{} (dembond)", law_label(law)),
+            points(&s.peak_loads_n[law]),
+        ));
+    }
+    svg(
+        &dir.join("fig15_size_effect.svg"),
+        &[Panel {
+            title: "Fig. 15: nominal strength against height".into(),
+            x_label: "log10 D (mm)".into(),
+            y_label: "log10 σ_N (MPa)".into(),
+            series,
+        }],
+    )?;
+    write_json(&dir.join("summary.json"), s)?;
+    write_text(&dir.join("report.md"), &size_effect_report(s))
+}
+
+fn size_effect_report(s: &SizeEffect) -> String {
+    let (nh, ns) = (s.heights_m.len(), s.seeds.len());
+    let laws = ["contact_bond", "linear_softening", "exponential_softening"];
+    let p = &s.provenance;
+    let mut out = format!(
+        "# Size effect of mode I fracture (paper sections 4.2–4.4, Table 4, Figs. 14–16)\n\n\
+         Three-point bending with the Table 3 parameters; R̄ = {} for the softening laws (one \
+         packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
+         for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
+         **wall time {:.0} s ({:.1} min)** for {} runs.\n\n",
+        if ns == 3 { "D/150" } else { "D/50 (quick)" },
+        p.command,
+        p.date,
+        p.threads,
+        p.machine,
+        p.wall_s,
+        p.wall_s / 60.0,
+        s.runs.len()
+    );
+    out.push_str(
+        "## Table 4: peak loads (N), paper / dembond\n\n\
+         | D (mm) | specimen | experiment | contact bond | linear softening | exponential softening |\n\
+         | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+    );
+    for h in 0..nh {
+        for k in 0..ns {
+            let exp = s.paper_peak_loads_n["experiment"][h]
+                .get(k)
+                .map_or("–".into(), |v| format!("{v}"));
+            out.push_str(&format!("| {:.1} | {} | {exp} |", s.heights_m[h] * 1e3, k + 1));
+            for law in laws {
+                let paper = s.paper_peak_loads_n[law][h]
+                    .get(k)
+                    .map_or("–".into(), |v| format!("{v}"));
+                out.push_str(&format!(" {paper} / **{:.1}** |", s.peak_loads_n[law][h][k]));
+            }
+            out.push('\n');
+        }
+    }
+    out.push_str("| average error | | 0.0 |");
+    for law in laws {
+        out.push_str(&format!(
+            " {} / **{:.1}** |",
+            s.paper_average_error_n.get(law).map_or("–".into(), |v| format!("{v}")),
+            s.average_error_n[law]
+        ));
+    }
+    out.push_str(&format!(
+        "\n\nAverage error: the mean over the heights of |mean simulated − mean experimental \
+         peak|{}. Ordering contact bond < exponential < linear softening at every height: **{}**.\n\n",
+        if nh < 4 { " (over the quick variant's heights only)" } else { "" },
+        if s.ordering_holds { "holds" } else { "does not hold" }
+    ));
+    out.push_str(
+        "## K_IC (Eq. 19) and the fracture process zone at the peak (Fig. 16)\n\n\
+         | D (mm) | law | R̄ (mm) | mean K_IC (MPa√m) | mean σ_N (MPa) | L_c/D | L_p/D |\n\
+         | ---: | --- | ---: | ---: | ---: | ---: | ---: |\n",
+    );
+    for h in 0..nh {
+        for law in laws {
+            out.push_str(&format!(
+                "| {:.1} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |\n",
+                s.heights_m[h] * 1e3,
+                law_label(law),
+                s.mean_radius_m[law][h] * 1e3,
+                mean(&s.kic_mpa_sqrt_m[law][h]),
+                mean(&s.nominal_strength_mpa[law][h]),
+                s.crack_over_depth[law][h],
+                s.process_zone_over_depth[law][h],
+            ));
+        }
+    }
+    out.push_str(
+        "\nL_c: broken crack above the notch tip; L_p: band of softened, unbroken bonds beyond \
+         it (both within D/4 of mid-span).\n\n\
+         ![Fig. 14](fig14_cmod_load.svg)\n\n![Fig. 15](fig15_size_effect.svg)\n\n### Fig. 16: \
+         cracks at the peak (first specimen of each height)\n\n",
+    );
+    for law in laws {
+        for h in 0..nh {
+            let r = &s.runs[(laws.iter().position(|l| *l == law).unwrap_or(0) * nh + h) * ns];
+            out.push_str(&format!(
+                "- {} D = {:.1} mm: [cracks_at_peak.svg](runs/{}_D{:.1}mm_s{}/cracks_at_peak.svg)\n",
+                law_label(law),
+                r.depth_m * 1e3,
+                law,
+                r.depth_m * 1e3,
+                r.seed
+            ));
+        }
+    }
+    out
+}
+
+// ---------------------------------------------------------------------------------------------
+// Everything
+
+/// Run every case into sub-folders of `opts.out` (`tension/`, `size_dependency/`,
+/// `size_effect/`) and write `report.md` linking their reports. `tension` runs the tension case
+/// into the folder it is given (the caller owns the scene choice).
+pub fn all(
+    opts: &StudyOptions,
+    tension: &dyn Fn(&Path) -> Result<(), String>,
+) -> Result<(), String> {
+    let start = Instant::now();
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let sub = |name: &str| StudyOptions {
+        out: opts.out.join(name),
+        ..opts.clone()
+    };
+    let say = |m: &str| {
+        if !opts.quiet {
+            eprintln!("dembond: {m}");
+        }
+    };
+    say("uniaxial tension (section 3.2)");
+    tension(&opts.out.join("tension"))?;
+    say("particle-size dependency (section 3.3)");
+    let sd = size_dependency(&sub("size_dependency"))?;
+    say("size effect (sections 4.2-4.4)");
+    let se = size_effect(&sub("size_effect"))?;
+    let p = provenance(start);
+    let mut out = format!(
+        "# dembond: the paper's cases{}\n\n`{}` on {}, {}; wall time {:.0} s ({:.1} min).\n\n\
+         - [Uniaxial tension, section 3.2](tension/report.md)\n\
+         - [Particle-size dependency, section 3.3](size_dependency/report.md): exponential \
+         K_IC spread {:.1} % over R̄, mean {:.3} MPa√m (paper 0.777); contact bond α = {:.2} \
+         (paper 2.12)\n\
+         - [Size effect, sections 4.2–4.4](size_effect/report.md): average error (N)",
+        if opts.quick { " (quick variant)" } else { "" },
+        p.command,
+        p.date,
+        p.machine,
+        p.wall_s,
+        p.wall_s / 60.0,
+        100.0 * sd.exponential_kic_spread_rel,
+        mean(&sd.kic_mpa_sqrt_m["exponential_softening"]),
+        sd.contact_bond_alpha,
+    );
+    for law in ["contact_bond", "linear_softening", "exponential_softening"] {
+        out.push_str(&format!(
+            " {} {:.1} (paper {}),",
+            law_label(law),
+            se.average_error_n[law],
+            se.paper_average_error_n
+                .get(law)
+                .map_or("–".into(), |v| format!("{v}"))
+        ));
+    }
+    out.pop();
+    out.push_str(&format!(
+        "; ordering {}\n",
+        if se.ordering_holds { "holds" } else { "does not hold" }
+    ));
+    write_text(&opts.out.join("report.md"), &out)
+}
