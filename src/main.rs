@@ -66,6 +66,8 @@ enum PaperCase {
     SizeDependency,
     /// Size effect of three-point bending, sections 4.2-4.4 (Table 4, Figs. 14-16).
     SizeEffect,
+    /// Calibration tests of section 4.1 (Table 2): uniaxial compression and Brazilian disk.
+    Calibration,
     /// Every case above, with one index report.
     All,
 }
@@ -87,6 +89,15 @@ enum Command {
         /// The quick variant for CI (see README).
         #[arg(long)]
         quick: bool,
+        /// Size effect: specimens (seeds) per height (default 3, quick 1).
+        #[arg(long, value_name = "N")]
+        seeds: Option<usize>,
+        /// Studies: multiply the softening laws' mean radii by F (size dependency: all radii).
+        #[arg(long, value_name = "F", default_value_t = 1.0)]
+        coarsen: f64,
+        /// Studies: stop each beam once its load has fallen to this fraction of the peak.
+        #[arg(long, value_name = "F", default_value_t = dembond::driver::paper::STUDY_STOP_FRACTION)]
+        stop_fraction: f64,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -172,7 +183,15 @@ fn run_scene(text: &str, flags: RunFlags) -> Result<(), String> {
 fn study_options(
     flags: RunFlags,
     quick: bool,
+    knobs: (Option<usize>, f64, f64),
 ) -> Result<dembond::driver::paper::StudyOptions, String> {
+    let (seeds, coarsen, stop_fraction) = knobs;
+    if !(coarsen.is_finite() && coarsen > 0.0) {
+        return Err(format!("--coarsen must be positive, got {coarsen}"));
+    }
+    if !(stop_fraction > 0.0 && stop_fraction < 1.0) {
+        return Err(format!("--stop-fraction must be within 0 and 1, got {stop_fraction}"));
+    }
     if flags.checkpoint_every.is_some()
         || flags.resume.is_some()
         || flags.export_packing.is_some()
@@ -184,6 +203,9 @@ fn study_options(
         out: flags.out,
         quick,
         quiet: flags.quiet,
+        seeds,
+        coarsen,
+        stop_fraction,
     })
 }
 
@@ -227,9 +249,13 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Paper {
             case: PaperCase::SizeDependency,
             quick,
+            seeds,
+            coarsen,
+            stop_fraction,
             flags,
         } => {
-            let s = dembond::driver::paper::size_dependency(&study_options(flags, quick)?)?;
+            let knobs = (seeds, coarsen, stop_fraction);
+            let s = dembond::driver::paper::size_dependency(&study_options(flags, quick, knobs)?)?;
             eprintln!(
                 "dembond: exponential K_IC {:?} MPa√m (spread {:.1} %), contact bond {:?}, α = {:.2}",
                 s.kic_mpa_sqrt_m["exponential_softening"],
@@ -242,9 +268,13 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Paper {
             case: PaperCase::SizeEffect,
             quick,
+            seeds,
+            coarsen,
+            stop_fraction,
             flags,
         } => {
-            let s = dembond::driver::paper::size_effect(&study_options(flags, quick)?)?;
+            let knobs = (seeds, coarsen, stop_fraction);
+            let s = dembond::driver::paper::size_effect(&study_options(flags, quick, knobs)?)?;
             eprintln!(
                 "dembond: average error (N) {:?}, ordering holds: {}, {:.0} s",
                 s.average_error_n, s.ordering_holds, s.provenance.wall_s
@@ -252,18 +282,40 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Paper {
-            case: PaperCase::All,
+            case: PaperCase::Calibration,
             quick,
+            seeds,
+            coarsen,
+            stop_fraction,
             flags,
         } => {
-            let opts = study_options(flags, quick)?;
+            let knobs = (seeds, coarsen, stop_fraction);
+            let s = dembond::driver::paper::calibration(&study_options(flags, quick, knobs)?)?;
+            for (law, m) in &s.dembond {
+                eprintln!(
+                    "dembond: {law}: E {:?} GPa, nu {:?}, f_t {:.2} MPa, sigma_c {:.2} MPa",
+                    m.e_gpa, m.nu, m.ft_mpa, m.ucs_mpa
+                );
+            }
+            Ok(())
+        }
+        Command::Paper {
+            case: PaperCase::All,
+            quick,
+            seeds,
+            coarsen,
+            stop_fraction,
+            flags,
+        } => {
+            let opts = study_options(flags, quick, (seeds, coarsen, stop_fraction))?;
             dembond::driver::paper::all(&opts, &|out: &std::path::Path| {
                 let text = if quick {
                     dembond::driver::scene::quick(dembond::driver::scene::UNIAXIAL_TENSION)
                 } else {
                     dembond::driver::scene::UNIAXIAL_TENSION.to_string()
                 };
-                let scene = dembond::driver::scene::Scene::parse(&text).map_err(|e| e.to_string())?;
+                let scene =
+                    dembond::driver::scene::Scene::parse(&text).map_err(|e| e.to_string())?;
                 let o = dembond::driver::tension::RunOptions {
                     out: out.to_path_buf(),
                     quiet: opts.quiet,
@@ -276,6 +328,7 @@ fn run(cli: Cli) -> Result<(), String> {
             case: PaperCase::Tension,
             quick,
             flags,
+            ..
         } => {
             let text = if quick {
                 dembond::driver::scene::quick(dembond::driver::scene::UNIAXIAL_TENSION)

@@ -107,11 +107,7 @@ pub fn write_svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
             let color = COLORS[i % COLORS.len()];
             if s.markers {
                 chart
-                    .draw_series(
-                        s.points
-                            .iter()
-                            .map(|&p| Circle::new(p, 4, color.filled())),
-                    )
+                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))
                     .map_err(|e| e.to_string())?
                     .label(s.label.as_str())
                     .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));

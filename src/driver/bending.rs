@@ -210,7 +210,12 @@ fn packing_spec(scene: &BendingScene) -> PackingSpec {
 pub fn scale_packing(p: &Particles, factor: f64, density: f64, thickness: f64) -> Particles {
     let mut out = Particles::default();
     for (x, r) in p.x.iter().zip(&p.r) {
-        out.push([x[0] * factor, x[1] * factor], r * factor, density, thickness);
+        out.push(
+            [x[0] * factor, x[1] * factor],
+            r * factor,
+            density,
+            thickness,
+        );
     }
     out
 }
@@ -323,17 +328,12 @@ pub fn assemble(
     }
     // Notch mouth: the bottom-layer particles nearest the mid-span plane on each side, among
     // those held by three bonds or more (the notch leaves some face particles hanging by one).
-    let bottom_layer = |q: usize| {
-        p.x[q][1] - p.r[q] < bottom + 2.0 * pk.radius_max_m && bond_count[q] >= 3
-    };
+    let bottom_layer =
+        |q: usize| p.x[q][1] - p.r[q] < bottom + 2.0 * pk.radius_max_m && bond_count[q] >= 3;
     let nearest = |left: bool| {
         (0..p.len())
             .filter(|&q| bottom_layer(q) && (p.x[q][0] < mid) == left)
-            .min_by(|&u, &v| {
-                (p.x[u][0] - mid)
-                    .abs()
-                    .total_cmp(&(p.x[v][0] - mid).abs())
-            })
+            .min_by(|&u, &v| (p.x[u][0] - mid).abs().total_cmp(&(p.x[v][0] - mid).abs()))
     };
     let mouth = match (nearest(true), nearest(false)) {
         (Some(u), Some(v)) => [u, v],
@@ -416,8 +416,8 @@ pub struct BendingResult {
     pub external_work_j: f64,
     /// Fracture energy dissipated by the bonds (J per m).
     pub g_micro_j: f64,
-    /// Largest kinetic/elastic energy ratio before the peak, over the rows whose load is above a
-    /// tenth of the peak (quasi-static check).
+    /// Largest kinetic/elastic energy ratio before the peak, over the rows whose load is above
+    /// half the peak (quasi-static check; earlier, the beam's steady motion dominates K).
     pub kinetic_over_elastic_max_prepeak: f64,
     /// Whether the load fell below the stop fraction of its peak.
     pub completed: bool,
@@ -437,7 +437,14 @@ pub struct BendingResult {
 }
 
 /// The crack extent of the bonds in `states` at the positions `x`.
-pub fn crack_extent(model: &Model, x: &[[f64; 2]], states: &[[f64; 16]], mid: f64, a: f64, d: f64) -> CrackExtent {
+pub fn crack_extent(
+    model: &Model,
+    x: &[[f64; 2]],
+    states: &[[f64; 16]],
+    mid: f64,
+    a: f64,
+    d: f64,
+) -> CrackExtent {
     let mut e = CrackExtent::default();
     let (mut top_broken, mut top_soft) = (a, a);
     for (k, block) in states.iter().enumerate() {
@@ -512,7 +519,12 @@ pub fn load(
     let (mut load_sum, mut load_count) = (0.0, 0u64);
     let mut max_load = 0.0f64;
     let mut completed = false;
-    let load_of = |m: &Model| beam.platen.iter().map(|&q| m.particles.force[q][1]).sum::<f64>();
+    let load_of = |m: &Model| {
+        beam.platen
+            .iter()
+            .map(|&q| m.particles.force[q][1])
+            .sum::<f64>()
+    };
     let row = |m: &Model, deflection: f64, load: f64| -> [f64; 13] {
         let t = m.bond_totals();
         let p = &m.particles;
@@ -599,7 +611,7 @@ pub fn load(
     let report_t = scene.specimen.report_thickness_m;
     let kinetic_ratio = rows
         .iter()
-        .filter(|r| r[1] <= peak_defl && r[4] > 0.1 * peak && r[6] > 0.0)
+        .filter(|r| r[1] <= peak_defl && r[4] > 0.5 * peak && r[6] > 0.0)
         .map(|r| r[10] / r[6])
         .fold(0.0, f64::max);
     let last = *rows.last().expect("rows");

@@ -183,7 +183,9 @@ impl Checkpoint {
         let fixity = r
             .f64s()?
             .into_iter()
-            .map(|f| Fixity::from_code(f).ok_or_else(|| format!("checkpoint: unknown fixity code {f}")))
+            .map(|f| {
+                Fixity::from_code(f).ok_or_else(|| format!("checkpoint: unknown fixity code {f}"))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let driven_prev = pairs(r.f64s()?)?;
         let bi: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();

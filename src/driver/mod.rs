@@ -8,6 +8,7 @@
 //! - [`checkpoint`], [`export`], [`output`]: restart files, model export, charts.
 
 pub mod bending;
+pub mod calibration;
 pub mod checkpoint;
 pub mod export;
 pub mod model;

@@ -36,7 +36,7 @@ pub const STUDY_VELOCITY_M_PER_S: f64 = 0.02;
 pub const STUDY_STOP_FRACTION: f64 = 0.7;
 
 /// How to run a study.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct StudyOptions {
     /// Output folder.
     pub out: PathBuf,
@@ -44,6 +44,27 @@ pub struct StudyOptions {
     pub quick: bool,
     /// No progress output.
     pub quiet: bool,
+    /// Specimens (seeds) per height of the size-effect study; `None`: the study's own (3, or 1
+    /// when quick).
+    pub seeds: Option<usize>,
+    /// Factor on the softening laws' mean radii (1: the paper's; the contact bond's 0.5 mm of
+    /// the size effect is part of its calibration and stays).
+    pub coarsen: f64,
+    /// Stop each beam once its load has fallen to this fraction of the peak.
+    pub stop_fraction: f64,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        StudyOptions {
+            out: PathBuf::from("out"),
+            quick: false,
+            quiet: false,
+            seeds: None,
+            coarsen: 1.0,
+            stop_fraction: STUDY_STOP_FRACTION,
+        }
+    }
 }
 
 fn paper() -> toml::Table {
@@ -75,7 +96,7 @@ struct Micro {
 }
 
 /// A beam scene from the embedded defaults with depth `d`, mean radius `r_mean`, seed and law.
-fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro) -> BendingScene {
+fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro, stop: f64) -> BendingScene {
     let mut s = BendingScene::parse(THREE_POINT_BENDING).expect("the embedded scene is valid");
     s.specimen.depth_m = d;
     s.packing.radius_min_m = 2.0 * r_mean / (1.0 + RADIUS_RATIO);
@@ -91,7 +112,7 @@ fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro) -> Bending
     };
     s.loading.max_deflection_m = 0.02 * d;
     s.loading.velocity_m_per_s = STUDY_VELOCITY_M_PER_S;
-    s.loading.stop_force_fraction = STUDY_STOP_FRACTION;
+    s.loading.stop_force_fraction = stop;
     s
 }
 
@@ -132,7 +153,12 @@ fn run_jobs(
     let mut order: Vec<usize> = (0..jobs.len()).collect();
     order.sort_by(|&a, &b| jobs[b].cost().total_cmp(&jobs[a].cost()));
     let results: Mutex<Vec<Option<BendingResult>>> = Mutex::new(vec![None; jobs.len()]);
-    order.par_iter().with_max_len(1).try_for_each(|&k| {
+    // Largest first, each worker taking the next job when it is free (rayon's splitting of a
+    // slice would start the second worker half-way down the list).
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let failure: Mutex<Option<String>> = Mutex::new(None);
+    let workers = rayon::current_num_threads().min(jobs.len()).max(1);
+    let run_one = |k: usize| -> Result<(), String> {
         let job = &jobs[k];
         let start = Instant::now();
         let mut quiet = |_: &str| {};
@@ -163,15 +189,32 @@ fn run_jobs(
             write_run_data(&dir, &finished.result)?;
         }
         let r = &finished.result;
+        let line = format!(
+            "{}: peak {:.1} N, {} particles, {} steps, {:.0} s",
+            job.name, r.peak_load_n, r.n_particles, r.steps, r.wall_s
+        );
         bar.inc(1);
-        bar.set_message(format!(
-            "{}: peak {:.1} N, {} particles, {:.0} s",
-            job.name, r.peak_load_n, r.n_particles, r.wall_s
-        ));
+        if bar.is_hidden() && !opts.quiet {
+            // No terminal (a log file): one line per finished run.
+            eprintln!("dembond: {line}");
+        }
+        bar.set_message(line);
         results.lock().expect("lock")[k] = Some(finished.result);
-        Ok::<(), String>(())
-    })?;
+        Ok(())
+    };
+    (0..workers).into_par_iter().for_each(|_| loop {
+        let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        if i >= order.len() || failure.lock().expect("lock").is_some() {
+            break;
+        }
+        if let Err(e) = run_one(order[i]) {
+            *failure.lock().expect("lock") = Some(e);
+        }
+    });
     bar.finish_and_clear();
+    if let Some(e) = failure.into_inner().expect("lock") {
+        return Err(e);
+    }
     Ok(results
         .into_inner()
         .expect("lock")
@@ -190,7 +233,10 @@ fn write_run_data(dir: &Path, r: &BendingResult) -> Result<(), String> {
 }
 
 /// Generate shared packings over the cores.
-fn shared_packings(scenes: &[BendingScene], opts: &StudyOptions) -> Vec<(Particles, PackingReport)> {
+fn shared_packings(
+    scenes: &[BendingScene],
+    opts: &StudyOptions,
+) -> Vec<(Particles, PackingReport)> {
     if !opts.quiet {
         eprintln!("dembond: generating {} shared packings", scenes.len());
     }
@@ -320,13 +366,14 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
             floats(&sd["mean_radius_m"]),
         )
     };
+    let radii: Vec<f64> = radii.iter().map(|r| r * opts.coarsen).collect();
     let laws = [LawKind::ContactBond, LawKind::ExponentialSoftening];
     let mut jobs = vec![];
     for law in laws {
         for &r in &radii {
             jobs.push(Job {
                 name: format!("{}_R{:.3}mm", law.key(), r * 1e3),
-                scene: beam_scene(law, depth, r, 1, micro),
+                scene: beam_scene(law, depth, r, 1, micro, opts.stop_fraction),
                 packing: None,
                 picture: true,
             });
@@ -351,7 +398,9 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
     let ke = kic["exponential_softening"].clone();
     let (lo, hi) = ke
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| (a.min(k), b.max(k)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+            (a.min(k), b.max(k))
+        });
     let paper_kic = sd["kic_exponential_mpa_sqrt_m"].as_float().unwrap_or(0.777);
     let points: Vec<(f64, f64)> = radii
         .iter()
@@ -424,7 +473,10 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
             y_label: "K_IC (MPa·√m)".into(),
             series: vec![
                 Series::markers("contact bond (dembond)", pts("contact_bond")),
-                Series::markers("exponential softening (dembond)", pts("exponential_softening")),
+                Series::markers(
+                    "exponential softening (dembond)",
+                    pts("exponential_softening"),
+                ),
                 Series::line(
                     format!("Eq. (18), fitted α = {:.2}", s.contact_bond_alpha),
                     fit,
@@ -531,12 +583,17 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     let se = &data["size_effect"];
     let t3 = &data["limestone"]["table3"];
     let all_heights = floats(&se["heights_m"]);
-    let (heights, seeds, r_over_d): (Vec<f64>, Vec<u64>, f64) = if opts.quick {
+    let (heights, mut seeds, r_over_d): (Vec<f64>, Vec<u64>, f64) = if opts.quick {
         (all_heights[..3].to_vec(), vec![1], 1.0 / 50.0)
     } else {
-        (all_heights.clone(), vec![1, 2, 3], 1.0 / 150.0)
+        (all_heights.clone(), vec![1, 2, 3], opts.coarsen / 150.0)
     };
-    let r_contact = se["mean_radius_contact_bond_m"].as_float().unwrap_or(0.5e-3);
+    if let Some(n) = opts.seeds {
+        seeds = (1..=n.max(1) as u64).collect();
+    }
+    let r_contact = se["mean_radius_contact_bond_m"]
+        .as_float()
+        .unwrap_or(0.5e-3);
     let laws = LawKind::all();
     let micro = |law: LawKind| {
         let t = &t3[law.key()];
@@ -558,6 +615,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
                 r_over_d * d_max,
                 seed,
                 micro(LawKind::ExponentialSoftening),
+                opts.stop_fraction,
             )
         })
         .collect();
@@ -571,7 +629,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
                 let r = if soft { r_over_d * d } else { r_contact };
                 jobs.push(Job {
                     name: format!("{}_D{:.1}mm_s{}", law.key(), d * 1e3, seed),
-                    scene: beam_scene(law, d, r, seed, micro(law)),
+                    scene: beam_scene(law, d, r, seed, micro(law), opts.stop_fraction),
                     packing: soft.then_some((si, d / d_max)),
                     picture: si == 0,
                 });
@@ -601,11 +659,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         let key = law.key().to_string();
         let grid = |f: &dyn Fn(&BendingResult) -> f64| -> Vec<Vec<f64>> {
             (0..nh)
-                .map(|h| {
-                    (0..ns)
-                        .map(|k| f(&runs[(li * nh + h) * ns + k]))
-                        .collect()
-                })
+                .map(|h| (0..ns).map(|k| f(&runs[(li * nh + h) * ns + k])).collect())
                 .collect()
         };
         let peaks = grid(&|r| r.peak_load_n);
@@ -614,7 +668,8 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
             fracture::average_peak_error(&peaks, &experiment[..nh]),
         );
         s.peak_loads_n.insert(key.clone(), peaks);
-        s.kic_mpa_sqrt_m.insert(key.clone(), grid(&|r| r.kic_mpa_sqrt_m));
+        s.kic_mpa_sqrt_m
+            .insert(key.clone(), grid(&|r| r.kic_mpa_sqrt_m));
         s.nominal_strength_mpa
             .insert(key.clone(), grid(&|r| r.nominal_strength_mpa));
         s.crack_over_depth.insert(
@@ -639,7 +694,10 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         );
         s.paper_peak_loads_n
             .insert(key.clone(), table2d(&se[key.as_str()])[..nh].to_vec());
-        if let Some(e) = se["average_error_n"].get(key.as_str()).and_then(|v| v.as_float()) {
+        if let Some(e) = se["average_error_n"]
+            .get(key.as_str())
+            .and_then(|v| v.as_float())
+        {
             s.paper_average_error_n.insert(key, e);
         }
     }
@@ -738,7 +796,10 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
             .collect()
     };
     let mut series = vec![
-        Series::line(format!("Bažant, B = {b}, D0 = {:.1} mm", d0 * 1e3), law_curve),
+        Series::line(
+            format!("Bažant, B = {b}, D0 = {:.1} mm", d0 * 1e3),
+            law_curve,
+        ),
         Series::markers("experiment", points(&s.paper_peak_loads_n["experiment"])),
     ];
     for law in laws {
@@ -770,7 +831,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
          packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
          for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
          **wall time {:.0} s ({:.1} min)** for {} runs.\n\n",
-        if ns == 3 { "D/150" } else { "D/50 (quick)" },
+        format!("D/{:.0}", 1.0 / (s.mean_radius_m["exponential_softening"][0] / s.heights_m[0])),
         p.command,
         p.date,
         p.threads,
@@ -789,12 +850,19 @@ fn size_effect_report(s: &SizeEffect) -> String {
             let exp = s.paper_peak_loads_n["experiment"][h]
                 .get(k)
                 .map_or("–".into(), |v| format!("{v}"));
-            out.push_str(&format!("| {:.1} | {} | {exp} |", s.heights_m[h] * 1e3, k + 1));
+            out.push_str(&format!(
+                "| {:.1} | {} | {exp} |",
+                s.heights_m[h] * 1e3,
+                k + 1
+            ));
             for law in laws {
                 let paper = s.paper_peak_loads_n[law][h]
                     .get(k)
                     .map_or("–".into(), |v| format!("{v}"));
-                out.push_str(&format!(" {paper} / **{:.1}** |", s.peak_loads_n[law][h][k]));
+                out.push_str(&format!(
+                    " {paper} / **{:.1}** |",
+                    s.peak_loads_n[law][h][k]
+                ));
             }
             out.push('\n');
         }
@@ -803,7 +871,9 @@ fn size_effect_report(s: &SizeEffect) -> String {
     for law in laws {
         out.push_str(&format!(
             " {} / **{:.1}** |",
-            s.paper_average_error_n.get(law).map_or("–".into(), |v| format!("{v}")),
+            s.paper_average_error_n
+                .get(law)
+                .map_or("–".into(), |v| format!("{v}")),
             s.average_error_n[law]
         ));
     }
@@ -879,6 +949,8 @@ pub fn all(
     tension(&opts.out.join("tension"))?;
     say("particle-size dependency (section 3.3)");
     let sd = size_dependency(&sub("size_dependency"))?;
+    say("calibration (section 4.1)");
+    let cal = calibration(&sub("calibration"))?;
     say("size effect (sections 4.2-4.4)");
     let se = size_effect(&sub("size_effect"))?;
     let p = provenance(start);
@@ -888,6 +960,7 @@ pub fn all(
          - [Particle-size dependency, section 3.3](size_dependency/report.md): exponential \
          K_IC spread {:.1} % over R̄, mean {:.3} MPa√m (paper 0.777); contact bond α = {:.2} \
          (paper 2.12)\n\
+         - [Calibration, section 4.1](calibration/report.md): exponential E {} GPa, f_t {:.2}          MPa (paper 15.21, 3.44)\n\
          - [Size effect, sections 4.2–4.4](size_effect/report.md): average error (N)",
         if opts.quick { " (quick variant)" } else { "" },
         p.command,
@@ -898,6 +971,10 @@ pub fn all(
         100.0 * sd.exponential_kic_spread_rel,
         mean(&sd.kic_mpa_sqrt_m["exponential_softening"]),
         sd.contact_bond_alpha,
+        cal.dembond["exponential_softening"]
+            .e_gpa
+            .map_or("–".into(), |e| format!("{e:.2}")),
+        cal.dembond["exponential_softening"].ft_mpa,
     );
     for law in ["contact_bond", "linear_softening", "exponential_softening"] {
         out.push_str(&format!(
@@ -912,7 +989,204 @@ pub fn all(
     out.pop();
     out.push_str(&format!(
         "; ordering {}\n",
-        if se.ordering_holds { "holds" } else { "does not hold" }
+        if se.ordering_holds {
+            "holds"
+        } else {
+            "does not hold"
+        }
     ));
     write_text(&opts.out.join("report.md"), &out)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Calibration (section 4.1, Table 2)
+
+/// One law's calibrated macro properties.
+#[derive(Clone, Debug, Serialize)]
+pub struct MacroProperties {
+    /// Young's modulus (GPa).
+    pub e_gpa: Option<f64>,
+    /// Poisson ratio.
+    pub nu: Option<f64>,
+    /// Brazilian splitting tensile strength (MPa).
+    pub ft_mpa: f64,
+    /// Uniaxial compressive strength (MPa).
+    pub ucs_mpa: f64,
+}
+
+/// Result of the calibration study (`summary.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Calibration {
+    /// Width of the compression specimen (height twice that) and diameter of the disk (m).
+    pub size_m: f64,
+    /// Mean radius (m).
+    pub mean_radius_m: f64,
+    /// Ours, per law.
+    pub dembond: BTreeMap<String, MacroProperties>,
+    /// The paper's Table 2 (experiment and the three laws), as transcribed.
+    pub paper: toml::Value,
+    /// Where and when.
+    pub provenance: Provenance,
+    /// Every test.
+    pub runs: Vec<super::calibration::Outcome>,
+}
+
+/// Section 4.1: compression and Brazilian tests of the three laws with the Table 3 parameters.
+pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
+    use super::calibration as cal;
+    let start = Instant::now();
+    let data = paper();
+    let t3 = &data["limestone"]["table3"];
+    let (size, r) = if opts.quick {
+        (0.025, 0.5e-3)
+    } else {
+        (0.05, 0.5e-3)
+    };
+    let mut specs = vec![];
+    for law in LawKind::all() {
+        let t = &t3[law.key()];
+        let micro = [
+            t["sigma_t_pa"].as_float().unwrap_or(0.0),
+            t["sigma_s_pa"].as_float().unwrap_or(0.0),
+            t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
+        ];
+        specs.extend(cal::table2_specs(law, micro, size, r));
+    }
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let bar = if opts.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(specs.len() as u64)
+    };
+    let runs: Vec<cal::Outcome> = specs
+        .par_iter()
+        .with_max_len(1)
+        .map(|s| {
+            let o = cal::run(s);
+            bar.inc(1);
+            o
+        })
+        .collect::<Result<_, _>>()?;
+    bar.finish_and_clear();
+    let mut dembond = BTreeMap::new();
+    for pair in runs.chunks(2) {
+        let (ucs, bz) = (&pair[0], &pair[1]);
+        dembond.insert(
+            ucs.law.clone(),
+            MacroProperties {
+                e_gpa: ucs.youngs_modulus_pa.map(|e| e * 1e-9),
+                nu: ucs.poisson_ratio,
+                ft_mpa: bz.strength_pa * 1e-6,
+                ucs_mpa: ucs.strength_pa * 1e-6,
+            },
+        );
+    }
+    let s = Calibration {
+        size_m: size,
+        mean_radius_m: r,
+        dembond,
+        paper: data["limestone"]["table2"].clone(),
+        provenance: provenance(start),
+        runs,
+    };
+    let mut csv =
+        String::from("law,test,step,displacement_m,stress_pa,lateral_strain,broken,softened\n");
+    for o in &s.runs {
+        for w in &o.rows {
+            csv.push_str(&format!(
+                "{},{:?},{},{:e},{:e},{:e},{},{}\n",
+                o.law, o.test, w[0], w[1], w[2], w[3], w[4], w[5]
+            ));
+        }
+    }
+    write_text(&opts.out.join("curves.csv"), &csv)?;
+    let height = 2.0 * size;
+    let panels = vec![
+        Panel {
+            title: "Uniaxial compression".into(),
+            x_label: "axial strain (‰)".into(),
+            y_label: "stress (MPa)".into(),
+            series: s
+                .runs
+                .iter()
+                .filter(|o| o.test == cal::Test::UniaxialCompression)
+                .map(|o| {
+                    Series::line(
+                        law_label(&o.law),
+                        o.rows
+                            .iter()
+                            .map(|w| (1e3 * w[1] / height, 1e-6 * w[2]))
+                            .collect(),
+                    )
+                })
+                .collect(),
+        },
+        Panel {
+            title: "Brazilian disk".into(),
+            x_label: "platen displacement (mm)".into(),
+            y_label: "2F/(πD) (MPa)".into(),
+            series: s
+                .runs
+                .iter()
+                .filter(|o| o.test == cal::Test::Brazilian)
+                .map(|o| {
+                    Series::line(
+                        law_label(&o.law),
+                        o.rows.iter().map(|w| (1e3 * w[1], 1e-6 * w[2])).collect(),
+                    )
+                })
+                .collect(),
+        },
+    ];
+    svg(&opts.out.join("calibration_curves.svg"), &panels)?;
+    write_json(&opts.out.join("summary.json"), &s)?;
+    write_text(&opts.out.join("report.md"), &calibration_report(&s))?;
+    Ok(s)
+}
+
+fn calibration_report(s: &Calibration) -> String {
+    let p = &s.provenance;
+    let paper = |law: &str, key: &str| {
+        s.paper
+            .get(law)
+            .and_then(|t| t.get(key))
+            .and_then(|v| v.as_float())
+            .map_or("–".into(), |v| format!("{v}"))
+    };
+    let opt = |v: Option<f64>, digits: usize| v.map_or("–".into(), |x| format!("{x:.digits$}"));
+    let mut out = format!(
+        "# Calibration (paper section 4.1, Table 2)\n\n\
+         Uniaxial compression of a {:.0} × {:.0} mm rectangle and Brazilian splitting of a {:.0} mm \
+         disk, R̄ = {:.2} mm, Table 3 micro parameters, frictionless glued platens. E and ν: \
+         secant between 10 % and 50 % of the compressive peak, of the 2D disk assembly. `{}` on \
+         {}, {}; wall time {:.0} s.\n\n\
+         | model | E (GPa) paper / ours | ν paper / ours | f_t (MPa) paper / ours | σ_c (MPa) paper / ours |\n\
+         | --- | ---: | ---: | ---: | ---: |\n\
+         | experiment | 15.3 | 0.15 | 3.45 | – |\n",
+        s.size_m * 1e3,
+        2.0 * s.size_m * 1e3,
+        s.size_m * 1e3,
+        s.mean_radius_m * 1e3,
+        p.command,
+        p.date,
+        p.machine,
+        p.wall_s
+    );
+    for law in ["contact_bond", "linear_softening", "exponential_softening"] {
+        let m = &s.dembond[law];
+        out.push_str(&format!(
+            "| {} | {} / **{}** | {} / **{}** | {} / **{:.2}** | {} / **{:.2}** |\n",
+            law_label(law),
+            paper(law, "e_gpa"),
+            opt(m.e_gpa, 2),
+            paper(law, "nu"),
+            opt(m.nu, 3),
+            paper(law, "ft_mpa"),
+            m.ft_mpa,
+            paper(law, "ucs_mpa"),
+            m.ucs_mpa
+        ));
+    }
+    out.push_str("\n![stress curves](calibration_curves.svg)\n");
+    out
 }

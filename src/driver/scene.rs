@@ -131,7 +131,12 @@ impl std::fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-pub(crate) fn check(ok: bool, key: &str, what: &str, value: impl std::fmt::Display) -> Result<(), SceneError> {
+pub(crate) fn check(
+    ok: bool,
+    key: &str,
+    what: &str,
+    value: impl std::fmt::Display,
+) -> Result<(), SceneError> {
     if ok {
         Ok(())
     } else {
@@ -290,7 +295,8 @@ pub fn validate_bond(b: &Bond, p: &Packing) -> Result<(), SceneError> {
     // Snap-back: the largest bond radius is R_max.
     let params = bond_params(b)?;
     let geometry = Geometry::disk_2d(p.radius_max_m, p.radius_max_m, b.thickness_m);
-    let (_, r_ok) = api::admissible_radius(&params, &geometry).map_err(|e| SceneError(e.message))?;
+    let (_, r_ok) =
+        api::admissible_radius(&params, &geometry).map_err(|e| SceneError(e.message))?;
     check(
         p.radius_max_m < r_ok,
         "packing.radius_max_m",

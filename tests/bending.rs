@@ -1,0 +1,210 @@
+//! Three-point bending (sections 3.3–4): the beam, its energy balance and measurements, and the
+//! quick variants of the paper's studies with the qualitative claims they must show.
+
+mod common;
+
+use dembond::driver::bending::{self, BendingScene};
+use dembond::driver::paper::{self, StudyOptions};
+use dembond::fracture;
+
+/// A coarse exponential beam: D = 50 mm, R̄ = 1.25 mm (about 1,700 particles).
+fn small_scene() -> BendingScene {
+    let mut s = BendingScene::parse(paper::THREE_POINT_BENDING).unwrap();
+    s.specimen.depth_m = 0.05;
+    s.packing.radius_min_m = 2.0 * 1.25e-3 / 2.6;
+    s.packing.radius_max_m = 1.6 * s.packing.radius_min_m;
+    s.loading.velocity_m_per_s = 0.02;
+    s.loading.stop_force_fraction = 0.7;
+    s
+}
+
+fn base() -> std::path::PathBuf {
+    common::target_dir().join("test_out")
+}
+
+fn out(name: &str) -> std::path::PathBuf {
+    let d = base().join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn bending_scene_errors_name_the_key() {
+    let good = paper::THREE_POINT_BENDING;
+    for (from, to, key) in [
+        (
+            "notch_over_depth = 0.4",
+            "notch_over_depth = 0.9",
+            "specimen.notch_over_depth",
+        ),
+        (
+            "span_over_depth = 4.0",
+            "span_over_depth = 5.0",
+            "specimen.span_over_depth",
+        ),
+        (
+            "platen_width_over_depth = 0.05",
+            "platen_width_over_depth = 0",
+            "platen_width",
+        ),
+        (
+            "velocity_m_per_s = 0.01",
+            "velocity_m_per_s = -0.01",
+            "loading.velocity_m_per_s",
+        ),
+        (
+            "depth_m = 0.100",
+            "depth_m = 0.100\nwidth_m = 1.0",
+            "width_m",
+        ),
+    ] {
+        assert!(good.contains(from), "{from}");
+        let bad = good.replace(from, to);
+        let e = BendingScene::parse(&bad).unwrap_err().to_string();
+        assert!(e.contains(key), "{key}: {e}");
+    }
+}
+
+#[test]
+fn a_notched_beam_balances_its_energy_and_reports_consistent_figures() {
+    let scene = small_scene();
+    let mut quiet = |_: &str| {};
+    let beam = bending::build(&scene, &mut quiet).unwrap();
+    // The notch: bonds were deleted, none crosses the mid-span plane below the notch tip.
+    assert!(beam.notch_bonds_removed > 5, "{}", beam.notch_bonds_removed);
+    let (mid, a) = (0.5 * scene.length(), scene.notch());
+    let m = &beam.model;
+    for k in 0..m.bonds.len() {
+        let (p, q) = (
+            m.particles.x[m.bonds.i[k] as usize],
+            m.particles.x[m.bonds.j[k] as usize],
+        );
+        if (p[0] < mid) != (q[0] < mid) {
+            let y = p[1] + (mid - p[0]) / (q[0] - p[0]) * (q[1] - p[1]);
+            assert!(y > a - 1e-4, "bond {k} crosses the notch at y = {y}");
+        }
+    }
+    assert!(beam.platen.len() >= 2 && beam.supports.len() >= 4);
+    let f = bending::load(&scene, beam, std::time::Instant::now(), &mut quiet).unwrap();
+    let r = &f.result;
+    assert!(r.completed, "the load fell to 70 % of its peak");
+    // A D = 50 mm beam of this material peaks at a few hundred newtons (13 mm thick).
+    assert!(
+        r.peak_load_n > 100.0 && r.peak_load_n < 500.0,
+        "{}",
+        r.peak_load_n
+    );
+    assert!(r.peak_cmod_m > 0.0 && r.peak_cmod_m < r.peak_deflection_m);
+    let kic = 1e-6 * fracture::kic_three_point_bending(r.peak_load_n, 0.013, 0.05, 0.02);
+    assert!((kic - r.kic_mpa_sqrt_m).abs() < 1e-12);
+    // Energy: W = ΔU + G + friction + damping + K at the end, within 1 % of W.
+    let last = r.rows.last().unwrap();
+    let (w, du, g, fr, damp, k) = (last[5], last[6], last[7], last[8], last[9], last[10]);
+    assert!(w > 0.0 && g > 0.0);
+    let residual = (w - du - g - fr - damp - k) / w;
+    assert!(residual.abs() < 0.01, "energy residual {residual}");
+    // Quasi-static: the kinetic energy stays a small part of the elastic one before the peak.
+    assert!(
+        r.kinetic_over_elastic_max_prepeak < 0.05,
+        "{}",
+        r.kinetic_over_elastic_max_prepeak
+    );
+}
+
+#[test]
+fn a_scaled_packing_is_the_same_specimen_at_another_size() {
+    let scene = small_scene();
+    let (p, _) = bending::generate_packing(&scene, &mut |_: &str| {});
+    let q = bending::scale_packing(&p, 2.0, 2200.0, 1.0);
+    assert_eq!(p.len(), q.len());
+    for i in 0..p.len() {
+        assert_eq!(q.r[i], 2.0 * p.r[i]);
+        assert_eq!(q.x[i], [2.0 * p.x[i][0], 2.0 * p.x[i][1]]);
+        assert!((q.mass[i] / p.mass[i] - 4.0).abs() < 1e-12);
+    }
+}
+
+/// The quick variants of the three studies, in one test so that they share the two cores.
+#[test]
+fn quick_studies_show_the_papers_qualitative_claims() {
+    let opts = |name: &str| StudyOptions {
+        out: out(name),
+        quick: true,
+        quiet: true,
+        ..Default::default()
+    };
+    // Section 3.3, D = 50 mm, R̄ = 1, 0.8 and 0.65 mm, one specimen each.
+    let sd = paper::size_dependency(&opts("quick_size_dependency")).unwrap();
+    let kc = &sd.kic_mpa_sqrt_m["contact_bond"];
+    let ke = &sd.kic_mpa_sqrt_m["exponential_softening"];
+    let spread = |v: &[f64]| {
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        (hi - lo) / (v.iter().sum::<f64>() / v.len() as f64)
+    };
+    // Regularization: at the same strength, the softening bond is tougher at every radius, and
+    // its toughness varies less over R̄ than the brittle bond's.
+    for i in 0..3 {
+        assert!(ke[i] > kc[i], "radius {i}: {} vs {}", ke[i], kc[i]);
+    }
+    assert!(spread(ke) < spread(kc), "{ke:?} vs {kc:?}");
+    // The brittle bond's toughness grows with the radius (Eq. (18)): largest above smallest.
+    assert!(kc[0] > kc[2], "{kc:?}");
+    assert!(sd.contact_bond_alpha > 0.0);
+    for f in [
+        "fig12_cmod_load.svg",
+        "fig13_kic_sqrt_radius.svg",
+        "report.md",
+        "summary.json",
+    ] {
+        assert!(base().join("quick_size_dependency").join(f).exists(), "{f}");
+    }
+
+    // Sections 4.2-4.4 on three heights, one specimen, R̄ = D/50.
+    let se = paper::size_effect(&opts("quick_size_effect")).unwrap();
+    let exp = [82.0, 85.0, 78.0, 134.0, 140.0, 140.0, 238.0, 243.0, 243.0];
+    for h in 0..3 {
+        let experiment = (exp[3 * h] + exp[3 * h + 1] + exp[3 * h + 2]) / 3.0;
+        let cb = se.peak_loads_n["contact_bond"][h][0];
+        // The contact bond (1.64 N/m of fracture energy) falls below the experiment and below
+        // both softening laws at every height.
+        assert!(
+            cb < experiment,
+            "height {h}: contact bond {cb} vs {experiment}"
+        );
+        for law in ["linear_softening", "exponential_softening"] {
+            assert!(cb < se.peak_loads_n[law][h][0], "height {h}: {law}");
+        }
+    }
+    // The softening laws come far closer to the experiment than the contact bond.
+    let err = &se.average_error_n;
+    assert!(
+        err["exponential_softening"] < err["contact_bond"],
+        "{err:?}"
+    );
+    assert!(err["linear_softening"] < err["contact_bond"], "{err:?}");
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(base().join("quick_size_effect/summary.json")).unwrap(),
+    )
+    .unwrap();
+    for law in ["contact_bond", "linear_softening", "exponential_softening"] {
+        assert_eq!(json["peak_loads_n"][law].as_array().unwrap().len(), 3);
+        assert!(json["average_error_n"][law].as_f64().is_some());
+        assert!(json["kic_mpa_sqrt_m"][law].as_array().is_some());
+    }
+
+    // Section 4.1: the Table 3 parameters give a modulus near the limestone's 15.3 GPa and a
+    // tensile strength of the right order on this packing.
+    let cal = paper::calibration(&opts("quick_calibration")).unwrap();
+    for (law, m) in &cal.dembond {
+        let e = m.e_gpa.unwrap();
+        assert!((e - 15.3).abs() / 15.3 < 0.25, "{law}: E = {e} GPa");
+        assert!(
+            m.ft_mpa > 1.5 && m.ft_mpa < 5.0,
+            "{law}: f_t = {} MPa",
+            m.ft_mpa
+        );
+        assert!(m.ucs_mpa > m.ft_mpa, "{law}");
+    }
+}
