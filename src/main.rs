@@ -190,7 +190,9 @@ fn study_options(
         return Err(format!("--coarsen must be positive, got {coarsen}"));
     }
     if !(stop_fraction > 0.0 && stop_fraction < 1.0) {
-        return Err(format!("--stop-fraction must be within 0 and 1, got {stop_fraction}"));
+        return Err(format!(
+            "--stop-fraction must be within 0 and 1, got {stop_fraction}"
+        ));
     }
     if flags.checkpoint_every.is_some()
         || flags.resume.is_some()

@@ -398,7 +398,7 @@ pub struct BendingResult {
     /// Packing seed.
     pub seed: u64,
     /// Peak load for the report thickness (N): the largest load (mean over an output interval)
-    /// before the first bond breaks.
+    /// before the first bond of the ligament (within D/4 of mid-span) breaks.
     pub peak_load_n: f64,
     /// Largest load of the whole run, dynamic transients after bond breaks included (N).
     pub max_load_n: f64,
@@ -436,6 +436,27 @@ pub struct BendingResult {
     pub rows: Vec<[f64; 13]>,
 }
 
+/// The ligament band above the notch: within D/4 of mid-span and below 0.85D (clear of the
+/// platen).
+fn in_ligament(c: [f64; 2], mid: f64, d: f64) -> bool {
+    (c[0] - mid).abs() < 0.25 * d && c[1] < 0.85 * d
+}
+
+/// Whether a bond of the ligament band is broken.
+fn broken_in_ligament(model: &Model, mid: f64, d: f64) -> bool {
+    let x = &model.particles.x;
+    (0..model.bonds.len()).any(|k| {
+        let st = model.bonds.state(k);
+        let (p, q) = (model.bonds.i[k] as usize, model.bonds.j[k] as usize);
+        st.is_broken()
+            && in_ligament(
+                [0.5 * (x[p][0] + x[q][0]), 0.5 * (x[p][1] + x[q][1])],
+                mid,
+                d,
+            )
+    })
+}
+
 /// The crack extent of the bonds in `states` at the positions `x`.
 pub fn crack_extent(
     model: &Model,
@@ -454,8 +475,7 @@ pub fn crack_extent(
         }
         let (p, q) = (model.bonds.i[k] as usize, model.bonds.j[k] as usize);
         let c = [0.5 * (x[p][0] + x[q][0]), 0.5 * (x[p][1] + x[q][1])];
-        // The ligament band: within D/4 of mid-span, below the platen's zone.
-        let in_band = (c[0] - mid).abs() < 0.25 * d && c[1] < 0.85 * d;
+        let in_band = in_ligament(c, mid, d);
         if st.is_broken() {
             e.broken += 1;
             if in_band {
@@ -518,6 +538,7 @@ pub fn load(
     let mut snapshot = Snapshot::default();
     let (mut load_sum, mut load_count) = (0.0, 0u64);
     let mut max_load = 0.0f64;
+    let mut ligament_broken = false;
     let mut completed = false;
     let load_of = |m: &Model| {
         beam.platen
@@ -568,13 +589,16 @@ pub fn load(
             (load_sum, load_count) = (0.0, 0);
             let r = row(&model, deflection, load);
             max_load = max_load.max(load);
-            // The peak is that of the quasi-static branch, before the first bond breaks: a
-            // break releases energy that rings through the beam and loads the platen
-            // dynamically (with the contact bond the load doubles for a few hundred steps at
-            // an unchanged elastic energy). For the contact bond this is the load at the first
-            // crack-tip failure, the event of Eq. (18); the softening laws peak before any
-            // bond breaks.
-            if r[11] == 0.0 && load > peak {
+            // The peak is that of the quasi-static branch, before the first bond of the
+            // ligament breaks: a break releases energy that rings through the beam and loads the
+            // platen dynamically (with the contact bond the load doubles for a few hundred steps
+            // at an unchanged elastic energy). For the contact bond this is the load at the first
+            // crack-tip failure, the event of Eq. (18); the softening laws peak before any bond
+            // breaks. Breaks elsewhere (at a punch edge) do not end the branch.
+            if !ligament_broken && r[11] > 0.0 {
+                ligament_broken = broken_in_ligament(&model, mid, d);
+            }
+            if !ligament_broken && load > peak {
                 peak = load;
                 peak_defl = deflection;
                 peak_cmod = r[2];

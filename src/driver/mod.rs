@@ -5,6 +5,9 @@
 //! - [`packing`]: Potyondy–Cundall specimen generation and the neighbour grid;
 //! - [`model`]: particles, bonds, the central-difference cycle with local damping, energies;
 //! - [`tension`]: the uniaxial tension case (section 3.2);
+//! - [`bending`]: the notched three-point-bending beam (sections 3.3–4);
+//! - [`calibration`]: uniaxial compression and Brazilian tests (section 4.1);
+//! - [`paper`]: the studies of sections 3.3–4, spread over the cores, and their reports;
 //! - [`checkpoint`], [`export`], [`output`]: restart files, model export, charts.
 
 pub mod bending;
