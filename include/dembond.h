@@ -17,12 +17,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-// Mean unbalanced force over mean contact force under which the vessel counts as in equilibrium.
-#define EQUILIBRIUM_RATIO 5e-3
-
-// Gap (as a fraction of the smaller radius) under which two disks count as touching at bonding.
-#define BOND_GAP_FRACTION 1e-3
-
 // ABI version of this library; compare with `dembond_abi_version()` at run time.
 #define DEMBOND_ABI_VERSION 1
 

@@ -18,6 +18,7 @@
 
 pub mod api;
 pub mod contact;
+/// cbindgen:ignore
 pub mod driver;
 pub mod ffi;
 pub mod fracture;
