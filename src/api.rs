@@ -578,6 +578,7 @@ fn step_validated(
     let step = laws::update(law, st, du_n, du_s);
     // Scalar reads of what the law has just stored as scalars: a vector load of two of them
     // would wait for both stores (a store-forwarding stall measured at a third of this function).
+    // SAFETY: `x` is a valid, aligned reference to an initialized f64.
     let read = |x: &f64| unsafe { std::ptr::read_volatile(x) };
     let (f_n, s0, s1, s2) = (
         read(&st.force_normal),
