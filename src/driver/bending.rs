@@ -281,32 +281,11 @@ pub fn assemble(
     }
     let p = &mut model.particles;
     let half_w = (0.5 * scene.specimen.platen_width_over_depth * d).max(2.0 * pk.radius_max_m);
-    // The surface particles of a window: in each slice of width R_min, the one whose outer edge
-    // is outermost (the surface of a disk packing is rough; the punch is glued to all of them).
-    let glued = |centre: f64, upper: bool| -> Vec<usize> {
-        let ext = |q: usize| {
-            if upper {
-                p.x[q][1] + p.r[q]
-            } else {
-                -(p.x[q][1] - p.r[q])
-            }
-        };
-        let slices = ((2.0 * half_w / pk.radius_min_m).ceil() as usize).max(1);
-        let mut best: Vec<Option<usize>> = vec![None; slices];
-        for q in 0..p.len() {
-            let u = (p.x[q][0] - (centre - half_w)) / (2.0 * half_w);
-            if !(0.0..1.0).contains(&u) {
-                continue;
-            }
-            let k = ((u * slices as f64) as usize).min(slices - 1);
-            if best[k].is_none_or(|b| ext(q) > ext(b)) {
-                best[k] = Some(q);
-            }
-        }
-        let mut set: Vec<usize> = best.into_iter().flatten().collect();
-        set.sort_unstable();
-        set.dedup();
-        set
+    // The surface particles of each window (the surface of a disk packing is rough; the punch is
+    // glued to all of them).
+    let glued = |centre: f64, upper: bool| {
+        let dir = if upper { 1.0 } else { -1.0 };
+        packing::surface(p, 1, dir, centre - half_w, centre + half_w, pk.radius_min_m)
     };
     let bottom = (0..p.len())
         .map(|q| p.x[q][1] - p.r[q])
@@ -672,24 +651,7 @@ pub fn load(
 
 /// The curve as CSV.
 pub fn csv(rows: &[[f64; 13]]) -> String {
-    let mut s = CURVE_COLUMNS.join(",");
-    s.push('\n');
-    for r in rows {
-        let line: Vec<String> = r
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                if [0, 11, 12].contains(&i) {
-                    format!("{v}")
-                } else {
-                    format!("{v:.9e}")
-                }
-            })
-            .collect();
-        s.push_str(&line.join(","));
-        s.push('\n');
-    }
-    s
+    super::output::csv(&CURVE_COLUMNS, rows, &[0, 11, 12])
 }
 
 /// The model with the particles and bonds of the snapshot at the peak (for pictures).

@@ -70,29 +70,6 @@ pub struct Outcome {
     pub rows: Vec<[f64; 6]>,
 }
 
-/// The surface particles of a rough boundary: for slices of width `slice` along the other axis
-/// within `[lo, hi]`, the particle whose edge is outermost in direction `dir` along `axis`.
-fn surface(p: &Particles, axis: usize, dir: f64, lo: f64, hi: f64, slice: f64) -> Vec<usize> {
-    let other = 1 - axis;
-    let n = (((hi - lo) / slice).ceil() as usize).max(1);
-    let mut best: Vec<Option<usize>> = vec![None; n];
-    let edge = |q: usize| dir * p.x[q][axis] + p.r[q];
-    for q in 0..p.len() {
-        let u = (p.x[q][other] - lo) / (hi - lo);
-        if !(0.0..1.0).contains(&u) {
-            continue;
-        }
-        let k = ((u * n as f64) as usize).min(n - 1);
-        if best[k].is_none_or(|b| edge(q) > edge(b)) {
-            best[k] = Some(q);
-        }
-    }
-    let mut v: Vec<usize> = best.into_iter().flatten().collect();
-    v.sort_unstable();
-    v.dedup();
-    v
-}
-
 /// Run one calibration test.
 pub fn run(spec: &Spec) -> Result<Outcome, String> {
     let start = std::time::Instant::now();
@@ -148,15 +125,15 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
     let slice = pk.radius_min_m;
     let (top, bottom) = match spec.test {
         Test::UniaxialCompression => (
-            surface(p, 1, 1.0, 0.0, w, slice),
-            surface(p, 1, -1.0, 0.0, w, slice),
+            packing::surface(p, 1, 1.0, 0.0, w, slice),
+            packing::surface(p, 1, -1.0, 0.0, w, slice),
         ),
         Test::Brazilian => {
             // Platens over a tenth of the diameter (a loading arc of about 11°).
             let (lo, hi) = (0.45 * w, 0.55 * w);
             (
-                surface(p, 1, 1.0, lo, hi, slice),
-                surface(p, 1, -1.0, lo, hi, slice),
+                packing::surface(p, 1, 1.0, lo, hi, slice),
+                packing::surface(p, 1, -1.0, lo, hi, slice),
             )
         }
     };
@@ -165,8 +142,8 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
     }
     // Lateral edges over the middle third of the height, for ν.
     let (left, right) = (
-        surface(p, 0, -1.0, height / 3.0, 2.0 * height / 3.0, slice),
-        surface(p, 0, 1.0, height / 3.0, 2.0 * height / 3.0, slice),
+        packing::surface(p, 0, -1.0, height / 3.0, 2.0 * height / 3.0, slice),
+        packing::surface(p, 0, 1.0, height / 3.0, 2.0 * height / 3.0, slice),
     );
     let mean_x = |p: &Particles, set: &[usize]| {
         set.iter().map(|&q| p.x[q][0]).sum::<f64>() / set.len().max(1) as f64

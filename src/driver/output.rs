@@ -13,6 +13,29 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
+/// A CSV table: a header of `columns`, then one line per row; the columns in `integers` are
+/// written as plain numbers (counts), the others with ten significant digits.
+pub fn csv<const N: usize>(columns: &[&str; N], rows: &[[f64; N]], integers: &[usize]) -> String {
+    let mut s = columns.join(",");
+    s.push('\n');
+    for r in rows {
+        let line: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if integers.contains(&i) {
+                    format!("{v}")
+                } else {
+                    format!("{v:.9e}")
+                }
+            })
+            .collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    s
+}
+
 /// A line chart of several series into an SVG file (one panel).
 pub fn line_chart(
     path: &Path,

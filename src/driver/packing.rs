@@ -142,6 +142,29 @@ pub fn contacts(p: &Particles, grid: &mut Grid, gap: f64) -> Vec<(usize, usize)>
     out
 }
 
+/// The surface particles of a rough boundary: for slices of width `slice` along the other axis
+/// within `[lo, hi]`, the particle whose edge is outermost in direction `dir` along `axis`.
+pub fn surface(p: &Particles, axis: usize, dir: f64, lo: f64, hi: f64, slice: f64) -> Vec<usize> {
+    let other = 1 - axis;
+    let n = (((hi - lo) / slice).ceil() as usize).max(1);
+    let mut best: Vec<Option<usize>> = vec![None; n];
+    let edge = |q: usize| dir * p.x[q][axis] + p.r[q];
+    for q in 0..p.len() {
+        let u = (p.x[q][other] - lo) / (hi - lo);
+        if !(0.0..1.0).contains(&u) {
+            continue;
+        }
+        let k = ((u * n as f64) as usize).min(n - 1);
+        if best[k].is_none_or(|b| edge(q) > edge(b)) {
+            best[k] = Some(q);
+        }
+    }
+    let mut v: Vec<usize> = best.into_iter().flatten().collect();
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
 /// The generation state.
 struct Vessel<'a> {
     spec: &'a PackingSpec,

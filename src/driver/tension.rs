@@ -285,24 +285,7 @@ impl Default for PaperTension {
 }
 
 fn csv(rows: &[[f64; 13]]) -> String {
-    let mut s = CURVE_COLUMNS.join(",");
-    s.push('\n');
-    for r in rows {
-        let line: Vec<String> = r
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                if [0, 11, 12].contains(&i) {
-                    format!("{v}")
-                } else {
-                    format!("{v:.9e}")
-                }
-            })
-            .collect();
-        s.push_str(&line.join(","));
-        s.push('\n');
-    }
-    s
+    output::csv(&CURVE_COLUMNS, rows, &[0, 11, 12])
 }
 
 /// Run a tension scene into `opts.out`. Returns the summary. Every output file is written
