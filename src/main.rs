@@ -180,6 +180,15 @@ fn run_scene(text: &str, flags: RunFlags) -> Result<(), String> {
     Ok(())
 }
 
+/// The embedded tension scene, or its quick variant.
+fn tension_text(quick: bool) -> String {
+    if quick {
+        dembond::driver::scene::quick(dembond::driver::scene::UNIAXIAL_TENSION)
+    } else {
+        dembond::driver::scene::UNIAXIAL_TENSION.to_string()
+    }
+}
+
 fn study_options(
     flags: RunFlags,
     quick: bool,
@@ -249,95 +258,63 @@ fn run(cli: Cli) -> Result<(), String> {
             run_scene(&text, flags)
         }
         Command::Paper {
-            case: PaperCase::SizeDependency,
-            quick,
-            seeds,
-            coarsen,
-            stop_fraction,
-            flags,
-        } => {
-            let knobs = (seeds, coarsen, stop_fraction);
-            let s = dembond::driver::paper::size_dependency(&study_options(flags, quick, knobs)?)?;
-            eprintln!(
-                "dembond: exponential K_IC {:?} MPa√m (spread {:.1} %), contact bond {:?}, α = {:.2}",
-                s.kic_mpa_sqrt_m["exponential_softening"],
-                100.0 * s.exponential_kic_spread_rel,
-                s.kic_mpa_sqrt_m["contact_bond"],
-                s.contact_bond_alpha
-            );
-            Ok(())
-        }
-        Command::Paper {
-            case: PaperCase::SizeEffect,
-            quick,
-            seeds,
-            coarsen,
-            stop_fraction,
-            flags,
-        } => {
-            let knobs = (seeds, coarsen, stop_fraction);
-            let s = dembond::driver::paper::size_effect(&study_options(flags, quick, knobs)?)?;
-            eprintln!(
-                "dembond: average error (N) {:?}, ordering holds: {}, {:.0} s",
-                s.average_error_n, s.ordering_holds, s.provenance.wall_s
-            );
-            Ok(())
-        }
-        Command::Paper {
-            case: PaperCase::Calibration,
-            quick,
-            seeds,
-            coarsen,
-            stop_fraction,
-            flags,
-        } => {
-            let knobs = (seeds, coarsen, stop_fraction);
-            let s = dembond::driver::paper::calibration(&study_options(flags, quick, knobs)?)?;
-            for (law, m) in &s.dembond {
-                eprintln!(
-                    "dembond: {law}: E {:?} GPa, nu {:?}, f_t {:.2} MPa, sigma_c {:.2} MPa",
-                    m.e_gpa, m.nu, m.ft_mpa, m.ucs_mpa
-                );
-            }
-            Ok(())
-        }
-        Command::Paper {
-            case: PaperCase::All,
-            quick,
-            seeds,
-            coarsen,
-            stop_fraction,
-            flags,
-        } => {
-            let opts = study_options(flags, quick, (seeds, coarsen, stop_fraction))?;
-            dembond::driver::paper::all(&opts, &|out: &std::path::Path| {
-                let text = if quick {
-                    dembond::driver::scene::quick(dembond::driver::scene::UNIAXIAL_TENSION)
-                } else {
-                    dembond::driver::scene::UNIAXIAL_TENSION.to_string()
-                };
-                let scene =
-                    dembond::driver::scene::Scene::parse(&text).map_err(|e| e.to_string())?;
-                let o = dembond::driver::tension::RunOptions {
-                    out: out.to_path_buf(),
-                    quiet: opts.quiet,
-                    ..Default::default()
-                };
-                dembond::driver::tension::run(&text, &scene, &o).map(|_| ())
-            })
-        }
-        Command::Paper {
             case: PaperCase::Tension,
             quick,
             flags,
             ..
+        } => run_scene(&tension_text(quick), flags),
+        Command::Paper {
+            case,
+            quick,
+            seeds,
+            coarsen,
+            stop_fraction,
+            flags,
         } => {
-            let text = if quick {
-                dembond::driver::scene::quick(dembond::driver::scene::UNIAXIAL_TENSION)
-            } else {
-                dembond::driver::scene::UNIAXIAL_TENSION.to_string()
-            };
-            run_scene(&text, flags)
+            use dembond::driver::paper;
+            let opts = study_options(flags, quick, (seeds, coarsen, stop_fraction))?;
+            match case {
+                PaperCase::SizeDependency => {
+                    let s = paper::size_dependency(&opts)?;
+                    eprintln!(
+                        "dembond: exponential K_IC {:?} MPa√m (spread {:.1} %), contact bond {:?}, \
+                         α = {:.2}",
+                        s.kic_mpa_sqrt_m["exponential_softening"],
+                        100.0 * s.exponential_kic_spread_rel,
+                        s.kic_mpa_sqrt_m["contact_bond"],
+                        s.contact_bond_alpha
+                    );
+                }
+                PaperCase::SizeEffect => {
+                    let s = paper::size_effect(&opts)?;
+                    eprintln!(
+                        "dembond: average error (N) {:?}, ordering holds: {}, {:.0} s",
+                        s.average_error_n, s.ordering_holds, s.provenance.wall_s
+                    );
+                }
+                PaperCase::Calibration => {
+                    let s = paper::calibration(&opts)?;
+                    for (law, m) in &s.dembond {
+                        eprintln!(
+                            "dembond: {law}: E {:?} GPa, nu {:?}, f_t {:.2} MPa, sigma_c {:.2} MPa",
+                            m.e_gpa, m.nu, m.ft_mpa, m.ucs_mpa
+                        );
+                    }
+                }
+                PaperCase::All => paper::all(&opts, &|out: &std::path::Path| {
+                    let text = tension_text(quick);
+                    let scene =
+                        dembond::driver::scene::Scene::parse(&text).map_err(|e| e.to_string())?;
+                    let o = dembond::driver::tension::RunOptions {
+                        out: out.to_path_buf(),
+                        quiet: opts.quiet,
+                        ..Default::default()
+                    };
+                    dembond::driver::tension::run(&text, &scene, &o).map(|_| ())
+                })?,
+                PaperCase::Tension => unreachable!("handled above"),
+            }
+            Ok(())
         }
         Command::Contact {
             law,
