@@ -37,6 +37,10 @@ int main(void) {
     VALUE(DEMBOND_STATUS_INVALID_PARAMETER);
     VALUE(DEMBOND_STATUS_INVALID_GEOMETRY);
     VALUE(DEMBOND_STATUS_SNAP_BACK);
+    VALUE(DEMBOND_INVERSION_METHOD_PAPER);
+    VALUE(DEMBOND_INVERSION_METHOD_PAPER_FROM_ESTIMATE);
+    VALUE(DEMBOND_INVERSION_METHOD_LOG_NEWTON);
+    VALUE(DEMBOND_INVERSION_METHOD_LAMBERT_W);
     VALUE(DEMBOND_STATUS_NON_FINITE_INPUT);
     VALUE(DEMBOND_STATUS_INVALID_STATE);
     VALUE(DEMBOND_STATUS_LAW_MISMATCH);
@@ -53,7 +57,7 @@ int main(void) {
     FIELD(DembondLawParams, fracture_energy);
     FIELD(DembondLawParams, newton_tolerance);
     FIELD(DembondLawParams, newton_max_iterations);
-    FIELD(DembondLawParams, reserved);
+    FIELD(DembondLawParams, inversion);
     VALUE(sizeof(DembondGeometry));
     FIELD(DembondGeometry, radius_1);
     FIELD(DembondGeometry, radius_2);

@@ -18,7 +18,7 @@
 #include <stdlib.h>
 
 // ABI version of this library; compare with `dembond_abi_version()` at run time.
-#define DEMBOND_ABI_VERSION 1
+#define DEMBOND_ABI_VERSION 2
 
 // Number of doubles in one bond state block.
 #define DEMBOND_STATE_LEN 16
@@ -100,6 +100,31 @@ typedef uint32_t DembondLawKind;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
+// How the exponential law recovers κ from its state D_f (Eq. (15)). The discriminants are the
+// ABI's `DEMBOND_INVERSION_METHOD_*` values; the paper's method is the default and the reference.
+enum DembondInversionMethod
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  // The paper's Newton–Raphson on Eq. (9), started at u_e; log-space fallback past the cap.
+  DEMBOND_INVERSION_METHOD_PAPER = 0,
+  // The paper's Newton–Raphson started from the closed-form estimate instead of u_e.
+  DEMBOND_INVERSION_METHOD_PAPER_FROM_ESTIMATE = 1,
+  // Newton on the log form y + ln y = T (y = κ/δ), started at y = u_e/δ (the fallback alone).
+  DEMBOND_INVERSION_METHOD_LOG_NEWTON = 2,
+  // Closed form: κ = δ·W₀(e^T), Lambert W by Winitzki's estimate and two Fritsch steps; no
+  // loop, no tolerance.
+  DEMBOND_INVERSION_METHOD_LAMBERT_W = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum DembondInversionMethod DembondInversionMethod;
+#else
+typedef uint32_t DembondInversionMethod;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
 // How the strengths of [`LawParams`] are given.
 enum DembondStrengthUnit
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -162,8 +187,9 @@ typedef struct DembondLawParams {
   double newton_tolerance;
   // Newton–Raphson iteration cap before the log-space fallback; 0 selects 50.
   uint32_t newton_max_iterations;
-  // Reserved, must be zero.
-  uint32_t reserved;
+  // One of `DEMBOND_INVERSION_METHOD_*`: how the exponential law recovers κ from D_f
+  // (Eq. (15)); 0 is the paper's Newton–Raphson, the reference.
+  uint32_t inversion;
 } DembondLawParams;
 
 // Geometry of one bond, given at creation.

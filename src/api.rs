@@ -6,13 +6,13 @@
 //! (paper Eq. (7)); in 2D, loads and energies are per the out-of-plane thickness t of the
 //! geometry (t = 1 m gives the paper's per-unit-thickness values).
 
-use crate::laws::{self, BondStrength, LawKind, Newton, Step};
+use crate::laws::{self, BondStrength, InversionMethod, LawKind, Newton, Step};
 use crate::state::{BondState, STATE_LEN};
 use std::fmt;
 
 /// Version of the C ABI (`DEMBOND_ABI_VERSION`). It changes whenever a public struct, enum value,
 /// function signature or the state layout changes.
-pub const ABI_VERSION: u32 = 1;
+pub const ABI_VERSION: u32 = 2;
 
 /// Status codes returned by every entry point.
 #[repr(i32)]
@@ -154,8 +154,9 @@ pub struct LawParams {
     pub newton_tolerance: f64,
     /// Newton–Raphson iteration cap before the log-space fallback; 0 selects 50.
     pub newton_max_iterations: u32,
-    /// Reserved, must be zero.
-    pub reserved: u32,
+    /// One of `DEMBOND_INVERSION_METHOD_*`: how the exponential law recovers κ from D_f
+    /// (Eq. (15)); 0 is the paper's Newton–Raphson, the reference.
+    pub inversion: u32,
 }
 
 /// Geometry of one bond, given at creation.
@@ -247,7 +248,7 @@ impl LawParams {
             fracture_energy: g_f,
             newton_tolerance: 0.0,
             newton_max_iterations: 0,
-            reserved: 0,
+            inversion: InversionMethod::Paper as u32,
         }
     }
 
@@ -295,9 +296,13 @@ impl LawParams {
                 self.newton_tolerance
             )));
         }
-        if self.reserved != 0 {
-            return Err(param("reserved must be zero"));
-        }
+        let method = InversionMethod::from_id(self.inversion).ok_or_else(|| {
+            param(format!(
+                "inversion: unknown method {} (0 paper Newton-Raphson, 1 paper from the \
+                 closed-form estimate, 2 log-form Newton, 3 Lambert W)",
+                self.inversion
+            ))
+        })?;
         let default = Newton::default();
         let newton = Newton {
             tolerance: if self.newton_tolerance > 0.0 {
@@ -310,6 +315,7 @@ impl LawParams {
             } else {
                 default.max_iterations
             },
+            method,
         };
         Ok(laws::Law {
             kind,
@@ -468,16 +474,17 @@ pub fn create(params: &LawParams, geometry: &Geometry) -> Result<[f64; STATE_LEN
 }
 
 /// Check a state block against the law; returns the typed view.
+#[inline]
 fn checked_state<'a>(
     law: &laws::Law,
     block: &'a mut [f64; STATE_LEN],
 ) -> Result<&'a mut BondState> {
     let st = BondState::from_slice_mut(block);
     let bad = |what: &str| Err(Error::new(Status::InvalidState, format!("state: {what}")));
-    if LawKind::all().iter().all(|k| k.state_tag() != st.tag) {
-        return bad("tag is not a dembond state tag (was the block filled by create?)");
-    }
     if st.tag != law.kind.state_tag() {
+        if LawKind::all().iter().all(|k| k.state_tag() != st.tag) {
+            return bad("tag is not a dembond state tag (was the block filled by create?)");
+        }
         return Err(Error::new(
             Status::LawMismatch,
             format!(
@@ -561,6 +568,7 @@ pub fn update_validated(
 
 /// One update with a validated law, without building the response. The state is untouched on
 /// error.
+#[inline]
 fn step_validated(
     law: &laws::Law,
     block: &mut [f64; STATE_LEN],

@@ -15,7 +15,7 @@ use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// ABI version of this library; compare with `dembond_abi_version()` at run time.
-pub const DEMBOND_ABI_VERSION: u32 = 1;
+pub const DEMBOND_ABI_VERSION: u32 = 2;
 /// Number of doubles in one bond state block.
 pub const DEMBOND_STATE_LEN: usize = 16;
 /// Slot of the normal force F_n (N, compression positive) in the state block.

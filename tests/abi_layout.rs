@@ -7,7 +7,7 @@ mod common;
 
 use dembond::api::{AreaKind, Geometry, LawParams, Response, Status, StrengthUnit, ABI_VERSION};
 use dembond::ffi::*;
-use dembond::laws::LawKind;
+use dembond::laws::{InversionMethod, LawKind};
 use std::collections::BTreeMap;
 use std::mem::{offset_of, size_of};
 
@@ -53,6 +53,14 @@ fn rust_side() -> BTreeMap<String, u64> {
         "DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING",
         LawKind::ExponentialSoftening as usize,
     );
+    for (m, name) in InversionMethod::all().iter().zip([
+        "PAPER",
+        "PAPER_FROM_ESTIMATE",
+        "LOG_NEWTON",
+        "LAMBERT_W",
+    ]) {
+        put(&format!("DEMBOND_INVERSION_METHOD_{name}"), *m as usize);
+    }
     put("DEMBOND_STRENGTH_UNIT_FORCE", StrengthUnit::Force as usize);
     put(
         "DEMBOND_STRENGTH_UNIT_STRESS",
@@ -96,7 +104,7 @@ fn rust_side() -> BTreeMap<String, u64> {
         fracture_energy,
         newton_tolerance,
         newton_max_iterations,
-        reserved
+        inversion
     );
     fields!(
         "DembondGeometry",
@@ -145,7 +153,7 @@ fn header_rust_and_the_frozen_table_agree() {
     let table = parse(&std::fs::read_to_string(&table_path).unwrap_or_else(|_| {
         panic!("no frozen table {table_path}: a new ABI version needs its own table")
     }));
-    assert_eq!(c.len(), 63, "every fact printed");
+    assert_eq!(c.len(), 67, "every fact printed");
     assert_eq!(c, rust, "the header (C) and the Rust types agree");
     assert_eq!(
         c, table,

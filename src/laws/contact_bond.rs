@@ -7,19 +7,23 @@
 //! 1.64 N/m for the limestone of Table 3 with R̄ = 0.5 mm), and the rest of the step is taken by
 //! the frictional contact that remains (Coulomb friction in compression, nothing in tension).
 
-use super::{frictional_contact, norm3, Law, Step};
+use super::{frictional_contact, Law, Step};
 use crate::state::BondState;
 
 /// Points sampled along a failing step to find where it first leaves the surface (the safe region
 /// is not convex in compression, so a segment can leave it and come back).
 const SAMPLES: usize = 16;
 
+#[inline]
 fn fails(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
-    -f_n > st.strength_normal || norm3(f_s) > st.strength_shear + law.friction * f_n.max(0.0)
+    // |F_s| > cap compared as squares (cap > 0): no square root on the common path.
+    let cap = st.strength_shear + law.friction * f_n.max(0.0);
+    -f_n > st.strength_normal || f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2] > cap * cap
 }
 
 /// Update with trial forces `f_n`, `f_s` reached by the increments `du_n`, `du_s` (the state's
 /// approach already includes `du_n`).
+#[inline]
 pub fn update(
     law: &Law,
     st: &mut BondState,
@@ -33,6 +37,25 @@ pub fn update(
         st.force_shear = f_s;
         return Step::default();
     }
+    // Scalars, not arrays, across the call (see softening::update).
+    let [s0, s1, s2] = f_s;
+    let [d0, d1, d2] = du_s;
+    break_on_path(law, st, [f_n, s0, s1, s2], du_n, d0, d1, d2)
+}
+
+/// The step that leaves the surface: break where the elastic path meets it. `trial` is
+/// (F_n, F_s) of the elastic trial; `du_n`, `d0..d2` the step's increments.
+#[inline(never)]
+fn break_on_path(
+    law: &Law,
+    st: &mut BondState,
+    trial: [f64; 4],
+    du_n: f64,
+    d0: f64,
+    d1: f64,
+    d2: f64,
+) -> Step {
+    let (f_n, f_s, du_s) = (trial[0], [trial[1], trial[2], trial[3]], [d0, d1, d2]);
     // The elastic path F(λ) = F_0 + λ(F_trial − F_0), λ in [0, 1]: its first failing point.
     let (n0, s0) = (st.force_normal, st.force_shear);
     let at = |l: f64| -> (f64, [f64; 3]) {

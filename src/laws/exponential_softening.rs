@@ -11,7 +11,7 @@
 //!   iterations for every D_f < 1. Both are exact inverses; the fallback is flagged.
 
 use super::curve::{Inversion, SofteningCurve};
-use super::Newton;
+use super::{InversionMethod, Newton};
 
 /// The bond is treated as broken once its softened strength falls below this fraction of S.
 /// The energy of the exponential tail left unworked is then below 1e-6 of A·g_f.
@@ -52,8 +52,12 @@ impl ExponentialCurve {
     /// The paper's Newton–Raphson, Eq. (15), started at u_e. Returns κ, the iteration count and
     /// whether it converged (|Δκ| ≤ tolerance within the cap, all iterates finite).
     pub fn newton_paper(&self, damage: f64, newton: &Newton) -> (f64, u32, bool) {
+        self.newton_paper_from(self.u_e, damage, newton)
+    }
+
+    /// The paper's Newton–Raphson on Eq. (9) from the start `u`.
+    pub fn newton_paper_from(&self, mut u: f64, damage: f64, newton: &Newton) -> (f64, u32, bool) {
         let (u_e, delta) = (self.u_e, self.delta);
-        let mut u = u_e;
         for it in 1..=newton.max_iterations {
             let e = (-(u - u_e) / delta).exp();
             let d = 1.0 - u_e / u * e; // Eq. (9)
@@ -74,9 +78,8 @@ impl ExponentialCurve {
     /// y + ln y = c + ln c − ln(1 − D_f). Newton on that increasing concave function from y = c
     /// converges monotonically in a handful of iterations for any D_f < 1.
     pub fn newton_log(&self, damage: f64) -> (f64, u32) {
-        let c = self.u_e / self.delta;
-        let target = c + c.ln() - (-damage).ln_1p();
-        let mut y = c;
+        let target = self.log_target(damage);
+        let mut y = self.u_e / self.delta;
         for it in 1..=64 {
             let step = (y + y.ln() - target) / (1.0 + 1.0 / y);
             y -= step;
@@ -86,6 +89,47 @@ impl ExponentialCurve {
         }
         (y * self.delta, 64)
     }
+
+    /// The target T = c + ln c − ln(1 − D_f) of the log form y + ln y = T (c = u_e/δ).
+    fn log_target(&self, damage: f64) -> f64 {
+        let c = self.u_e / self.delta;
+        c + c.ln() - (-damage).ln_1p()
+    }
+
+    /// Closed-form inverse: y + ln y = T is y·e^y = e^T, so κ = δ·W₀(e^T) (Lambert W, principal
+    /// branch). W₀ is evaluated from T itself, so e^T never overflows: Winitzki's estimate
+    /// W ≈ L(1 − ln(1 + L)/(2 + L)), L = ln(1 + e^T), then two steps of Fritsch's iteration
+    /// (Fritsch, Shafer & Crowley 1973, fourth order), which bring it to round-off.
+    pub fn kappa_lambert_w(&self, damage: f64) -> f64 {
+        self.delta * lambert_w0_of_exp(self.log_target(damage))
+    }
+}
+
+/// W₀(e^t) for any finite t: the y > 0 with y + ln y = t.
+pub fn lambert_w0_of_exp(t: f64) -> f64 {
+    let mut w = winitzki_w0_of_exp(t);
+    if w < f64::MIN_POSITIVE {
+        // e^t below the smallest normal: W₀(x) = x to round-off.
+        return t.exp();
+    }
+    for _ in 0..2 {
+        // Fritsch: z = ln(x/w) − w, q = 2(1 + w)(1 + w + 2z/3), w ← w(1 + z/(1 + w)·(q − z)/(q − 2z)).
+        let z = t - w.ln() - w;
+        let q = 2.0 * (1.0 + w) * (1.0 + w + 2.0 * z / 3.0);
+        w *= 1.0 + z / (1.0 + w) * (q - z) / (q - 2.0 * z);
+    }
+    w
+}
+
+/// Winitzki's estimate of W₀(e^t) (relative error below 2 %): L(1 − ln(1 + L)/(2 + L)) with
+/// L = ln(1 + e^t), computed without overflow for large t.
+pub fn winitzki_w0_of_exp(t: f64) -> f64 {
+    let l = if t > 0.0 {
+        t + (-t).exp().ln_1p()
+    } else {
+        t.exp().ln_1p()
+    };
+    l * (1.0 - (1.0 + l).ln() / (2.0 + l))
 }
 
 impl SofteningCurve for ExponentialCurve {
@@ -109,7 +153,18 @@ impl SofteningCurve for ExponentialCurve {
                 fallback: false,
             };
         }
-        let (kappa, iterations, converged) = self.newton_paper(damage, newton);
+        let (kappa, iterations, converged) = match newton.method {
+            InversionMethod::Paper => self.newton_paper(damage, newton),
+            InversionMethod::PaperFromEstimate => {
+                let start = self.delta * winitzki_w0_of_exp(self.log_target(damage));
+                self.newton_paper_from(start.max(self.u_e), damage, newton)
+            }
+            InversionMethod::LogNewton => {
+                let (kappa, iterations) = self.newton_log(damage);
+                (kappa, iterations, true)
+            }
+            InversionMethod::LambertW => (self.kappa_lambert_w(damage), 0, true),
+        };
         if converged {
             return Inversion {
                 kappa,
@@ -172,6 +227,54 @@ mod tests {
             assert!(
                 (k_log - kappa).abs() < 1e-9 * kappa,
                 "log {k_log} vs {kappa}"
+            );
+        }
+    }
+
+    /// Every method inverts Eq. (9) to the conditioning of D_f itself (a rounding of D_f moves κ
+    /// by ε/(dD_f/dκ)). Near D_f → 1 the paper's form evaluates 1 − (u_e/κ)e^(…) and loses more
+    /// digits (about 2e-7 of κ at κ = u_e + 20δ); the log forms do not.
+    #[test]
+    fn every_inversion_method_is_an_exact_inverse() {
+        let c = table1_curve();
+        for method in InversionMethod::all() {
+            let newton = Newton {
+                method,
+                ..Newton::default()
+            };
+            for &x in &[1e-6, 1e-3, 0.1, 1.0, 3.0, 8.0, 20.0] {
+                let kappa = c.u_e + x * c.delta;
+                let d = c.damage(kappa);
+                let inv = c.kappa_from_damage(d, &newton);
+                let slope = (1.0 - d) * (1.0 / kappa + 1.0 / c.delta);
+                let paper_form = matches!(
+                    method,
+                    InversionMethod::Paper | InversionMethod::PaperFromEstimate
+                );
+                let digits = if paper_form { 64.0 } else { 4.0 };
+                let tol = 1e-12 * kappa + digits * f64::EPSILON / slope;
+                assert!(
+                    (inv.kappa - kappa).abs() < tol,
+                    "{method:?} at x = {x}: {} vs {kappa}",
+                    inv.kappa
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn lambert_w_of_exp_holds_from_tiny_to_huge_arguments() {
+        for &t in &[-700.0, -30.0, -1.0, 0.0, 0.5, 1.0, 5.0, 40.0, 700.0, 1e6] {
+            let w = lambert_w0_of_exp(t);
+            let residual = (w + w.ln() - t).abs();
+            assert!(
+                residual <= 8.0 * f64::EPSILON * t.abs().max(1.0),
+                "t = {t}: W = {w}, residual {residual}"
+            );
+            let est = winitzki_w0_of_exp(t);
+            assert!(
+                (est - w).abs() <= 0.02 * w,
+                "Winitzki at t = {t}: {est} vs {w}"
             );
         }
     }

@@ -66,13 +66,59 @@ impl LawKind {
     }
 }
 
-/// Options of the Newton–Raphson inversion of Eq. (15).
+/// How the exponential law recovers κ from its state D_f (Eq. (15)). The discriminants are the
+/// ABI's `DEMBOND_INVERSION_METHOD_*` values; the paper's method is the default and the reference.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum InversionMethod {
+    /// The paper's Newton–Raphson on Eq. (9), started at u_e; log-space fallback past the cap.
+    #[default]
+    Paper = 0,
+    /// The paper's Newton–Raphson started from the closed-form estimate instead of u_e.
+    PaperFromEstimate = 1,
+    /// Newton on the log form y + ln y = T (y = κ/δ), started at y = u_e/δ (the fallback alone).
+    LogNewton = 2,
+    /// Closed form: κ = δ·W₀(e^T), Lambert W by Winitzki's estimate and two Fritsch steps; no
+    /// loop, no tolerance.
+    LambertW = 3,
+}
+
+impl InversionMethod {
+    /// All methods, in ABI order.
+    pub fn all() -> [InversionMethod; 4] {
+        [
+            InversionMethod::Paper,
+            InversionMethod::PaperFromEstimate,
+            InversionMethod::LogNewton,
+            InversionMethod::LambertW,
+        ]
+    }
+
+    /// From the ABI value.
+    pub fn from_id(id: u32) -> Option<InversionMethod> {
+        InversionMethod::all().into_iter().find(|m| *m as u32 == id)
+    }
+
+    /// A short name for reports.
+    pub fn key(self) -> &'static str {
+        match self {
+            InversionMethod::Paper => "paper_newton",
+            InversionMethod::PaperFromEstimate => "paper_newton_from_estimate",
+            InversionMethod::LogNewton => "log_newton",
+            InversionMethod::LambertW => "lambert_w",
+        }
+    }
+}
+
+/// Options of the inversion of Eq. (15).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Newton {
     /// Stop when the Newton step is below this displacement (m). The paper: 1e-6 μm.
     pub tolerance: f64,
     /// Iteration cap before the log-space fallback takes over.
     pub max_iterations: u32,
+    /// Which inversion (the tolerance and cap apply to the paper's Newton–Raphson).
+    pub method: InversionMethod,
 }
 
 impl Default for Newton {
@@ -80,6 +126,7 @@ impl Default for Newton {
         Newton {
             tolerance: 1e-12,
             max_iterations: 50,
+            method: InversionMethod::Paper,
         }
     }
 }
@@ -146,6 +193,7 @@ pub fn create(law: &Law, strength: &BondStrength, overlap: f64) -> BondState {
 
 /// Advance one bond by the displacement increments `du_n` (normal, m, compression positive) and
 /// `du_s` (shear, m, in the tangent plane). The caller has validated the inputs and the state.
+#[inline]
 pub fn update(law: &Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Step {
     st.approach += du_n;
     if st.is_broken() {

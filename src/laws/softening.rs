@@ -38,7 +38,28 @@ impl FromBond for super::linear_softening::LinearCurve {
 }
 
 /// Update with trial forces `f_n`, `f_s`.
+#[inline]
 pub fn update<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
+    if st.damage == 0.0 && inside_initial_surface(law, st, f_n, f_s) {
+        accept(st, f_n, f_s); // the common elastic case, inlined into the caller's loop
+        return Step::default();
+    }
+    // Shear components as scalars: an array passed to an outlined function lives in memory, and
+    // the elastic path's vector load of it stalled on store forwarding (a fifth of its time).
+    update_inelastic::<C>(law, st, f_n, f_s[0], f_s[1], f_s[2])
+}
+
+/// Everything but the intact elastic case.
+#[inline(never)]
+fn update_inelastic<C: FromBond>(
+    law: &Law,
+    st: &mut BondState,
+    f_n: f64,
+    s0: f64,
+    s1: f64,
+    s2: f64,
+) -> Step {
+    let f_s = [s0, s1, s2];
     let f_n = close_crack(law, st, f_n);
     if st.damage >= 1.0 {
         // D_f = 1 leaves no strength and Eq. (9) has no finite κ: the bond is broken.
@@ -47,7 +68,7 @@ pub fn update<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3
         return Step::default();
     }
     if st.damage == 0.0 && inside_initial_surface(law, st, f_n, f_s) {
-        accept(st, f_n, f_s); // the common elastic case, without the directional quantities
+        accept(st, f_n, f_s); // reached when the crack cap brought the force back inside
         return Step::default();
     }
     if f_n <= 0.0 {
@@ -77,17 +98,23 @@ fn close_crack(law: &Law, st: &mut BondState, f_n: f64) -> f64 {
 
 /// The initial yield surface of Eq. (7): F_n²/S_n² + F_s²/S_s² ≤ 1 in tension (F_n ≤ 0),
 /// |F_s| ≤ S_s + μF_n in compression.
+#[inline]
 fn inside_initial_surface(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
     let s2 = f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
     if f_n <= 0.0 {
-        let (a, b) = (f_n / st.strength_normal, 1.0 / st.strength_shear);
-        a * a + s2 * b * b <= 1.0
+        // F_n²/S_n² + F_s²/S_s² ≤ 1, multiplied out (no division on the common path).
+        let (sn2, ss2) = (
+            st.strength_normal * st.strength_normal,
+            st.strength_shear * st.strength_shear,
+        );
+        f_n * f_n * ss2 + s2 * sn2 <= sn2 * ss2
     } else {
         let cap = st.strength_shear + law.friction * f_n;
         s2 <= cap * cap
     }
 }
 
+#[inline]
 fn accept(st: &mut BondState, f_n: f64, f_s: [f64; 3]) {
     st.force_normal = f_n;
     st.force_shear = f_s;

@@ -1,0 +1,426 @@
+//! Cost of one bond update, and of the inversion of Eq. (15). Prints figures; no assertions.
+//!
+//! ```text
+//! cargo bench --bench laws              # full: 1e5 and 1e6 bonds
+//! cargo bench --bench laws -- --quick   # 1e4 and 1e5 bonds, fewer repetitions
+//! DEMBOND_BENCH_FILTER="exponential_softening elastic api::update_batch" cargo bench --bench laws
+//! ```
+//!
+//! Part 1, ns per update for each law and each state (elastic; softening, i.e. loading on the
+//! softening branch so that every update inverts Eq. (15); broken and open; compression-shear on
+//! the Mohr–Coulomb branch), through four entries: the batched Rust entry (`api::update_batch`),
+//! the batched C entry (`dembond_bond_update_batch_2d`), the single-bond C entry
+//! (`dembond_bond_update_2d`, which validates the parameters at every call) and the single-bond
+//! Rust entry with a pre-validated law (`api::update_validated`). A batched update reads and
+//! writes the 128-byte state and reads 16 bytes of increments: 272 bytes of traffic per bond,
+//! from which the implied bandwidth follows. One thread; the best of three timings.
+//!
+//! Part 2, the inversion of Eq. (15) alone: ns per call and the error in κ of each method
+//! (the paper's Newton–Raphson at several tolerances, from u_e and from the closed-form estimate;
+//! the log-form Newton; the Lambert-W closed form), against the exact inverse of the stored D_f.
+
+use dembond::api::{self, LawParams};
+use dembond::ffi;
+use dembond::laws::curve::SofteningCurve;
+use dembond::laws::exponential_softening::{lambert_w0_of_exp, ExponentialCurve};
+use dembond::laws::{InversionMethod, LawKind, Newton};
+use dembond::state::{BondState, STATE_LEN};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// The paper's section 3.1 bond: K_n, K_s (N/m), S_n = S_s (N), μ, g_f (N/m), R (m), t = 1 m.
+fn params(law: LawKind) -> LawParams {
+    LawParams::new(law, 33e9, 16.5e9, 35e3, 35e3, 0.5, 25.0)
+}
+
+const RADIUS: f64 = 5e-3;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Elastic,
+    Softening,
+    Broken,
+    CompressionShear,
+}
+
+impl Kind {
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Elastic => "elastic",
+            Kind::Softening => "softening",
+            Kind::Broken => "broken",
+            Kind::CompressionShear => "compression-shear",
+        }
+    }
+}
+
+/// Deterministic numbers in [0, 1) (a 64-bit LCG), so that bonds differ a little.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Bonds in the state `kind`, and the increments of one repetition (`sign` alternates them where
+/// the state must not drift). None where the law has no such state (a contact bond does not soften).
+struct Batch {
+    states: Vec<[f64; STATE_LEN]>,
+    du_n: Vec<f64>,
+    du_s: Vec<f64>,
+    alternate: bool,
+}
+
+fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
+    if kind == Kind::Softening && law == LawKind::ContactBond {
+        return None;
+    }
+    let p = params(law);
+    let checked = p.validate().expect("valid parameters");
+    let geometry = api::Geometry::disk_2d(RADIUS, RADIUS, 1.0);
+    let fresh = api::create(&p, &geometry).expect("bond");
+    let u_e = 35e3 / 33e9;
+    let mut rng = Lcg(7);
+    let mut states = Vec::with_capacity(n);
+    let mut du_n = Vec::with_capacity(n);
+    let mut du_s = Vec::with_capacity(n);
+    // One prepared bond per distinct angle (64 of them), copied: preparing 1e6 bonds one by one
+    // along their own paths would take longer than the measurement.
+    let mut templates = Vec::new();
+    for a in 0..64 {
+        let alpha = (a as f64 / 64.0) * 50f64.to_radians(); // tension directions 0–50°
+        let (c, s) = (alpha.cos(), alpha.sin());
+        let mut st = fresh;
+        let mut go = |st: &mut [f64; STATE_LEN], dn: f64, ds: f64, steps: usize| {
+            for _ in 0..steps {
+                api::update_validated(
+                    &checked,
+                    st,
+                    dn / steps as f64,
+                    [ds / steps as f64, 0.0, 0.0],
+                )
+                .expect("prepare");
+            }
+        };
+        let (dn, ds, alternate) = match kind {
+            // Half the elastic limit, then ± a small opening.
+            Kind::Elastic => {
+                go(&mut st, -0.5 * u_e * c, 0.5 * u_e * s, 1);
+                (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
+            }
+            // Into the softening branch (κ ≈ u_e + a fraction of the decay length), then keep opening.
+            Kind::Softening => {
+                go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
+                (-1e-5 * u_e * c, 1e-5 * u_e * s, false)
+            }
+            // Far past failure, then ± a small opening (no contact).
+            Kind::Broken => {
+                go(&mut st, -400.0 * u_e * c, 400.0 * u_e * s, 4000);
+                (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
+            }
+            // Compressed to half the tensile strength, sheared onto the Mohr–Coulomb branch (the
+            // contact bond to half its shear cap), then keep shearing.
+            Kind::CompressionShear => {
+                go(&mut st, 0.5 * u_e, 0.0, 1);
+                if law == LawKind::ContactBond {
+                    go(&mut st, 0.0, 0.5 * u_e * (1.0 + 0.25), 1);
+                    (0.0, 1e-4 * u_e, true)
+                } else {
+                    go(&mut st, 0.0, 4.0 * u_e * 2.0, 400);
+                    (0.0, 1e-5 * u_e, false)
+                }
+            }
+        };
+        let b = BondState::from_slice(&st);
+        let ok = match kind {
+            Kind::Elastic => b.damage == 0.0 && !b.is_broken(),
+            Kind::Softening | Kind::CompressionShear if law != LawKind::ContactBond => {
+                b.damage > 0.0 && !b.is_broken()
+            }
+            Kind::CompressionShear => b.damage == 0.0 && !b.is_broken(),
+            Kind::Broken => b.is_broken(),
+            Kind::Softening => false,
+        };
+        assert!(ok, "{} {}: state not reached", law.key(), kind.name());
+        templates.push((st, dn, ds, alternate));
+    }
+    let mut alternate_all = true;
+    for _ in 0..n {
+        let (st, dn, ds, alternate) = templates[(rng.next() * 64.0) as usize];
+        states.push(st);
+        du_n.push(dn);
+        du_s.push(ds);
+        alternate_all &= alternate;
+    }
+    Some(Batch {
+        states,
+        du_n,
+        du_s,
+        alternate: alternate_all,
+    })
+}
+
+#[derive(Clone, Copy)]
+enum Entry {
+    RustBatch,
+    CBatch,
+    CSingle,
+    RustSingle,
+}
+
+impl Entry {
+    fn name(self) -> &'static str {
+        match self {
+            Entry::RustBatch => "api::update_batch",
+            Entry::CBatch => "dembond_bond_update_batch_2d",
+            Entry::CSingle => "dembond_bond_update_2d",
+            Entry::RustSingle => "api::update_validated",
+        }
+    }
+}
+
+/// ns per update: `reps` passes over the batch, the best of three.
+fn time(law: LawKind, batch: &Batch, entry: Entry, reps: usize) -> f64 {
+    let p = params(law);
+    let checked = p.validate().unwrap();
+    let neg_n: Vec<f64> = batch.du_n.iter().map(|d| -d).collect();
+    let neg_s: Vec<f64> = batch.du_s.iter().map(|d| -d).collect();
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let mut states = batch.states.clone();
+        let t = Instant::now();
+        for r in 0..reps {
+            let (dn, ds) = if batch.alternate && r % 2 == 1 {
+                (&neg_n, &neg_s)
+            } else {
+                (&batch.du_n, &batch.du_s)
+            };
+            match entry {
+                Entry::RustBatch => {
+                    api::update_batch::<1>(&p, &mut states, dn, ds, None).expect("update")
+                }
+                Entry::CBatch => {
+                    let status = ffi::dembond_bond_update_batch_2d(
+                        &p,
+                        states.len(),
+                        states.as_mut_ptr() as *mut f64,
+                        dn.as_ptr(),
+                        ds.as_ptr(),
+                        std::ptr::null_mut(),
+                        std::ptr::null_mut(),
+                    );
+                    assert_eq!(status, api::Status::Ok);
+                }
+                Entry::CSingle => {
+                    for (k, st) in states.iter_mut().enumerate() {
+                        let status = ffi::dembond_bond_update_2d(
+                            &p,
+                            st.as_mut_ptr(),
+                            dn[k],
+                            ds[k],
+                            std::ptr::null_mut(),
+                        );
+                        debug_assert_eq!(status, api::Status::Ok);
+                    }
+                }
+                Entry::RustSingle => {
+                    for (k, st) in states.iter_mut().enumerate() {
+                        let _ = black_box(api::update_validated(
+                            &checked,
+                            st,
+                            dn[k],
+                            [ds[k], 0.0, 0.0],
+                        ));
+                    }
+                }
+            }
+        }
+        let wall = t.elapsed().as_secs_f64();
+        black_box(&states);
+        best = best.min(wall);
+    }
+    best * 1e9 / (reps * batch.states.len()) as f64
+}
+
+fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
+    // DEMBOND_BENCH_FILTER="exponential_softening elastic" keeps the rows whose label contains it.
+    let filter = std::env::var("DEMBOND_BENCH_FILTER").ok();
+    println!("## ns per bond update (one thread, best of 3)");
+    println!(
+        "state block {} B, increments 16 B: a batched update moves 272 B (state read and written)",
+        STATE_LEN * 8
+    );
+    println!(
+        "{:<22} {:<18} {:>9} {:<30} {:>9} {:>9}",
+        "law", "state", "bonds", "entry", "ns", "GB/s"
+    );
+    for law in LawKind::all() {
+        for kind in [
+            Kind::Elastic,
+            Kind::Softening,
+            Kind::Broken,
+            Kind::CompressionShear,
+        ] {
+            for &n in sizes {
+                let Some(batch) = prepare(law, kind, n) else {
+                    println!(
+                        "{:<22} {:<18} {:>9} n/a (the law does not soften)",
+                        law.key(),
+                        kind.name(),
+                        n
+                    );
+                    continue;
+                };
+                let entries: &[Entry] = if n == sizes[0] {
+                    &[
+                        Entry::RustBatch,
+                        Entry::CBatch,
+                        Entry::CSingle,
+                        Entry::RustSingle,
+                    ]
+                } else {
+                    &[Entry::RustBatch, Entry::CBatch]
+                };
+                for &e in entries {
+                    let label = format!("{} {} {}", law.key(), kind.name(), e.name());
+                    if !filter.as_ref().is_none_or(|f| label.contains(f.as_str())) {
+                        continue;
+                    }
+                    let ns = time(law, &batch, e, reps_for(n));
+                    println!(
+                        "{:<22} {:<18} {:>9} {:<30} {:>9.2} {:>9.2}",
+                        law.key(),
+                        kind.name(),
+                        n,
+                        e.name(),
+                        ns,
+                        272.0 / ns
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The exact inverse of the stored D_f: Newton on the log form polished from the true κ.
+fn reference(curve: &ExponentialCurve, damage: f64, kappa_true: f64) -> f64 {
+    let c = curve.u_e / curve.delta;
+    let t = c + c.ln() - (-damage).ln_1p();
+    let mut y = kappa_true / curve.delta;
+    for _ in 0..8 {
+        y -= (y + y.ln() - t) / (1.0 + 1.0 / y);
+    }
+    debug_assert!((y - lambert_w0_of_exp(t)).abs() <= 1e-12 * y);
+    y * curve.delta
+}
+
+fn part2(calls: usize) {
+    println!();
+    println!("## Inversion of Eq. (15): ns per call and relative error in kappa");
+    println!("curve: section 3.1, alpha = 0 (S = 35 kN, K = 33 GN/m, A g_f = 0.25 J)");
+    let curve = ExponentialCurve::new(35e3, 33e9, 2.0 * RADIUS * 25.0);
+    // Damage values spread over the softening branch, x = (kappa - u_e)/delta up to 13.8, where
+    // the bond breaks (S_sof = 1e-6 S).
+    let xs: Vec<f64> = (0..calls)
+        .map(|k| 13.8 * ((k as f64 + 0.5) / calls as f64).powi(2))
+        .collect();
+    let truth: Vec<f64> = xs.iter().map(|x| curve.u_e + x * curve.delta).collect();
+    let damages: Vec<f64> = truth.iter().map(|k| curve.damage(*k)).collect();
+    let refs: Vec<f64> = damages
+        .iter()
+        .zip(&truth)
+        .map(|(d, k)| reference(&curve, *d, *k))
+        .collect();
+    let mut settings: Vec<(String, Newton)> = vec![];
+    for tol in [1e-6, 1e-9, 1e-12, 1e-15] {
+        for method in [InversionMethod::Paper, InversionMethod::PaperFromEstimate] {
+            settings.push((
+                format!("{} tol {tol:.0e} m", method.key()),
+                Newton {
+                    tolerance: tol,
+                    max_iterations: 50,
+                    method,
+                },
+            ));
+        }
+    }
+    for method in [InversionMethod::LogNewton, InversionMethod::LambertW] {
+        settings.push((
+            method.key().to_string(),
+            Newton {
+                method,
+                ..Newton::default()
+            },
+        ));
+    }
+    println!(
+        "{:<44} {:>8} {:>12} {:>12} {:>10} {:>9}",
+        "method", "ns", "max rel err", "mean rel err", "mean iter", "fallback"
+    );
+    for (name, newton) in settings {
+        let mut best = f64::INFINITY;
+        let mut out = vec![0.0; calls];
+        for _ in 0..3 {
+            let t = Instant::now();
+            for (o, d) in out.iter_mut().zip(&damages) {
+                *o = curve.kappa_from_damage(black_box(*d), &newton).kappa;
+            }
+            best = best.min(t.elapsed().as_secs_f64());
+            black_box(&out);
+        }
+        let (mut max_err, mut sum_err, mut iters, mut fallbacks) = (0.0f64, 0.0, 0u64, 0u64);
+        for (d, r) in damages.iter().zip(&refs) {
+            let inv = curve.kappa_from_damage(*d, &newton);
+            let e = (inv.kappa - r).abs() / r;
+            max_err = max_err.max(e);
+            sum_err += e;
+            iters += inv.iterations as u64;
+            fallbacks += inv.fallback as u64;
+        }
+        println!(
+            "{:<44} {:>8.1} {:>12.2e} {:>12.2e} {:>10.2} {:>9}",
+            name,
+            best * 1e9 / calls as f64,
+            max_err,
+            sum_err / calls as f64,
+            iters as f64 / calls as f64,
+            fallbacks
+        );
+    }
+    // The lower bound of a state that stored kappa (no inversion): the forward evaluations the
+    // update needs once kappa is known. It is exact only while the loading direction is fixed:
+    // D_f is the direction-independent state of Eq. (15), kappa is not (u_e and u_f depend on alpha).
+    let mut best = f64::INFINITY;
+    let mut acc = 0.0;
+    for _ in 0..3 {
+        let t = Instant::now();
+        for k in &truth {
+            let k = black_box(*k);
+            acc += curve.softened_strength(k) + curve.plastic_displacement(k);
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    black_box(acc);
+    println!(
+        "{:<44} {:>8.1} {:>12} (lower bound: forward terms only; kappa is direction-dependent)",
+        "stored kappa (no inversion)",
+        best * 1e9 / calls as f64,
+        "exact"
+    );
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    if quick {
+        part1(&[10_000, 100_000], |n| if n < 50_000 { 40 } else { 4 });
+        part2(20_000);
+    } else {
+        part1(&[100_000, 1_000_000], |n| if n > 200_000 { 6 } else { 20 });
+        part2(200_000);
+    }
+}
