@@ -96,7 +96,7 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
         let alpha = (a as f64 / 64.0) * 50f64.to_radians(); // tension directions 0–50°
         let (c, s) = (alpha.cos(), alpha.sin());
         let mut st = fresh;
-        let mut go = |st: &mut [f64; STATE_LEN], dn: f64, ds: f64, steps: usize| {
+        let go = |st: &mut [f64; STATE_LEN], dn: f64, ds: f64, steps: usize| {
             for _ in 0..steps {
                 api::update_validated(
                     &checked,
