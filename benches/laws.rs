@@ -33,6 +33,26 @@ fn params(law: LawKind) -> LawParams {
     LawParams::new(law, 33e9, 16.5e9, 35e3, 35e3, 0.5, 25.0)
 }
 
+/// A law with its inversion method (only the exponential law has a choice).
+#[derive(Clone, Copy)]
+struct Variant(LawKind, InversionMethod);
+
+impl Variant {
+    fn params(self) -> LawParams {
+        let mut p = params(self.0);
+        p.inversion = self.1 as u32;
+        p
+    }
+
+    fn name(self) -> String {
+        if self.0 == LawKind::ExponentialSoftening {
+            format!("{}/{}", self.0.key(), self.1.key())
+        } else {
+            self.0.key().to_string()
+        }
+    }
+}
+
 const RADIUS: f64 = 5e-3;
 
 #[derive(Clone, Copy, PartialEq)]
@@ -185,8 +205,8 @@ impl Entry {
 }
 
 /// ns per update: `reps` passes over the batch, the best of three.
-fn time(law: LawKind, batch: &Batch, entry: Entry, reps: usize) -> f64 {
-    let p = params(law);
+fn time(variant: Variant, batch: &Batch, entry: Entry, reps: usize) -> f64 {
+    let p = variant.params();
     let checked = p.validate().unwrap();
     let neg_n: Vec<f64> = batch.du_n.iter().map(|d| -d).collect();
     let neg_s: Vec<f64> = batch.du_s.iter().map(|d| -d).collect();
@@ -256,10 +276,21 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
         STATE_LEN * 8
     );
     println!(
-        "{:<22} {:<18} {:>9} {:<30} {:>9} {:>9}",
-        "law", "state", "bonds", "entry", "ns", "GB/s"
+        "{:<48} {:<18} {:>9} {:<30} {:>9} {:>9}",
+        "law/inversion", "state", "bonds", "entry", "ns", "GB/s"
     );
-    for law in LawKind::all() {
+    let variants = [
+        Variant(LawKind::ContactBond, InversionMethod::Paper),
+        Variant(LawKind::LinearSoftening, InversionMethod::Paper),
+        Variant(LawKind::ExponentialSoftening, InversionMethod::Paper),
+        Variant(
+            LawKind::ExponentialSoftening,
+            InversionMethod::PaperFromPrevious,
+        ),
+        Variant(LawKind::ExponentialSoftening, InversionMethod::LambertW),
+    ];
+    for variant in variants {
+        let law = variant.0;
         for kind in [
             Kind::Elastic,
             Kind::Softening,
@@ -287,14 +318,14 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
                     &[Entry::RustBatch, Entry::CBatch]
                 };
                 for &e in entries {
-                    let label = format!("{} {} {}", law.key(), kind.name(), e.name());
+                    let label = format!("{} {} {}", variant.name(), kind.name(), e.name());
                     if !filter.as_ref().is_none_or(|f| label.contains(f.as_str())) {
                         continue;
                     }
-                    let ns = time(law, &batch, e, reps_for(n));
+                    let ns = time(variant, &batch, e, reps_for(n));
                     println!(
-                        "{:<22} {:<18} {:>9} {:<30} {:>9.2} {:>9.2}",
-                        law.key(),
+                        "{:<48} {:<18} {:>9} {:<30} {:>9.2} {:>9.2}",
+                        variant.name(),
                         kind.name(),
                         n,
                         e.name(),
@@ -336,7 +367,12 @@ fn part2(calls: usize) {
         .zip(&truth)
         .map(|(d, k)| reference(&curve, *d, *k))
         .collect();
-    let mut settings: Vec<(String, Newton)> = vec![];
+    // Hints for the warm start: the bond's previous kappa in the same direction (exact), or
+    // after the direction turned (here: 1 % off).
+    let exact_hints: Vec<f64> = truth.iter().map(|k| curve.hint(*k)).collect();
+    let off_hints: Vec<f64> = exact_hints.iter().map(|h| 1.01 * h).collect();
+    let no_hints = vec![0.0; calls];
+    let mut settings: Vec<(String, Newton, &[f64])> = vec![];
     for tol in [1e-6, 1e-9, 1e-12, 1e-15] {
         for method in [InversionMethod::Paper, InversionMethod::PaperFromEstimate] {
             settings.push((
@@ -346,6 +382,7 @@ fn part2(calls: usize) {
                     max_iterations: 50,
                     method,
                 },
+                &no_hints,
             ));
         }
     }
@@ -356,26 +393,43 @@ fn part2(calls: usize) {
                 method,
                 ..Newton::default()
             },
+            &no_hints,
         ));
     }
+    let warm = Newton {
+        method: InversionMethod::PaperFromPrevious,
+        ..Newton::default()
+    };
+    settings.push((
+        "paper_newton_from_previous, same direction".into(),
+        warm,
+        &exact_hints,
+    ));
+    settings.push((
+        "paper_newton_from_previous, hint 1 % off".into(),
+        warm,
+        &off_hints,
+    ));
     println!(
         "{:<44} {:>8} {:>12} {:>12} {:>10} {:>9}",
         "method", "ns", "max rel err", "mean rel err", "mean iter", "fallback"
     );
-    for (name, newton) in settings {
+    for (name, newton, hints) in settings {
         let mut best = f64::INFINITY;
         let mut out = vec![0.0; calls];
         for _ in 0..3 {
             let t = Instant::now();
-            for (o, d) in out.iter_mut().zip(&damages) {
-                *o = curve.kappa_from_damage(black_box(*d), &newton).kappa;
+            for ((o, d), h) in out.iter_mut().zip(&damages).zip(hints) {
+                *o = curve
+                    .kappa_from_damage_hinted(black_box(*d), &newton, *h)
+                    .kappa;
             }
             best = best.min(t.elapsed().as_secs_f64());
             black_box(&out);
         }
         let (mut max_err, mut sum_err, mut iters, mut fallbacks) = (0.0f64, 0.0, 0u64, 0u64);
-        for (d, r) in damages.iter().zip(&refs) {
-            let inv = curve.kappa_from_damage(*d, &newton);
+        for ((d, r), h) in damages.iter().zip(&refs).zip(hints) {
+            let inv = curve.kappa_from_damage_hinted(*d, &newton, *h);
             let e = (inv.kappa - r).abs() / r;
             max_err = max_err.max(e);
             sum_err += e;

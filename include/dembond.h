@@ -116,6 +116,10 @@ enum DembondInversionMethod
   // Closed form: κ = δ·W₀(e^T), Lambert W by Winitzki's estimate and two Fritsch steps; no
   // loop, no tolerance.
   DEMBOND_INVERSION_METHOD_LAMBERT_W = 3,
+  // The paper's Newton–Raphson started from the κ of the bond's previous update (the state's
+  // `inversion_hint`), or from u_e when there is none: one iteration while the loading
+  // direction holds.
+  DEMBOND_INVERSION_METHOD_PAPER_FROM_PREVIOUS = 4,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

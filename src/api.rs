@@ -299,7 +299,7 @@ impl LawParams {
         let method = InversionMethod::from_id(self.inversion).ok_or_else(|| {
             param(format!(
                 "inversion: unknown method {} (0 paper Newton-Raphson, 1 paper from the \
-                 closed-form estimate, 2 log-form Newton, 3 Lambert W)",
+                 closed-form estimate, 2 log-form Newton, 3 Lambert W, 4 paper from the previous κ)",
                 self.inversion
             ))
         })?;

@@ -49,8 +49,10 @@ pub struct BondState {
     /// Approach (m) at which the intact bond carries no normal force: min(overlap at creation, 0).
     /// A damaged bond never pushes harder than K_n·(approach − this), the intact bond's force.
     pub approach_reference: f64,
-    /// Reserved for future laws; zero.
-    pub reserved: f64,
+    /// The exponential law's last κ, as (κ − u_e)/(u_f − u_e) in the direction it was found in: a
+    /// starting guess for the inversion of Eq. (15) (`DEMBOND_INVERSION_METHOD_PAPER_FROM_PREVIOUS`),
+    /// never part of the physical state. Zero, or any value, is safe: a bad guess costs iterations.
+    pub inversion_hint: f64,
 }
 
 const _: () = assert!(std::mem::size_of::<BondState>() == STATE_LEN * 8);

@@ -58,6 +58,7 @@ fn rust_side() -> BTreeMap<String, u64> {
         "PAPER_FROM_ESTIMATE",
         "LOG_NEWTON",
         "LAMBERT_W",
+        "PAPER_FROM_PREVIOUS",
     ]) {
         put(&format!("DEMBOND_INVERSION_METHOD_{name}"), *m as usize);
     }
@@ -153,7 +154,7 @@ fn header_rust_and_the_frozen_table_agree() {
     let table = parse(&std::fs::read_to_string(&table_path).unwrap_or_else(|_| {
         panic!("no frozen table {table_path}: a new ABI version needs its own table")
     }));
-    assert_eq!(c.len(), 67, "every fact printed");
+    assert_eq!(c.len(), 68, "every fact printed");
     assert_eq!(c, rust, "the header (C) and the Rust types agree");
     assert_eq!(
         c, table,

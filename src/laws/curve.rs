@@ -54,4 +54,38 @@ pub trait SofteningCurve {
     fn plastic_displacement(&self, kappa: f64) -> f64 {
         kappa - self.softened_strength(kappa) / self.stiffness()
     }
+
+    /// The point of the curve for a stored D_f: κ by the inversion of Eq. (15) (from `hint`, a
+    /// starting guess written by [`SofteningCurve::hint`] at the bond's last update, where the
+    /// method uses one), and the softened strength there, S_sof = (1 − D_f)Kκ by Eq. (9)–(10),
+    /// which needs no further evaluation of the curve.
+    fn at_damage(&self, damage: f64, newton: &Newton, hint: f64) -> (Inversion, f64) {
+        let inv = self.kappa_from_damage_hinted(damage, newton, hint);
+        (inv, (1.0 - damage) * self.stiffness() * inv.kappa)
+    }
+
+    /// True when the bond counts as broken at κ, whose softened strength `strength` is known.
+    fn is_exhausted_at(&self, kappa: f64, _strength: f64) -> bool {
+        self.is_exhausted(kappa)
+    }
+
+    /// [`SofteningCurve::kappa_from_damage`] with a starting guess (ignored by default).
+    fn kappa_from_damage_hinted(&self, damage: f64, newton: &Newton, _hint: f64) -> Inversion {
+        self.kappa_from_damage(damage, newton)
+    }
+
+    /// The starting guess to keep for the next inversion at κ (dimensionless; 0 = none).
+    fn hint(&self, _kappa: f64) -> f64 {
+        0.0
+    }
+
+    /// Advance from (κ_old, S_sof(κ_old)) to κ_new > κ_old: the new softened strength and the
+    /// energy dissipated between them, G(κ_new) − G(κ_old). The default evaluates the curve;
+    /// a law overrides it where an incremental form is cheaper.
+    fn advance(&self, kappa_old: f64, _strength_old: f64, kappa_new: f64) -> (f64, f64) {
+        (
+            self.softened_strength(kappa_new),
+            self.dissipated(kappa_new) - self.dissipated(kappa_old),
+        )
+    }
 }

@@ -16,9 +16,10 @@ impl Direction {
     /// Direction of a force with tensile normal part `tension` = −F_n ≥ 0 and shear magnitude
     /// `shear` ≥ 0, whose resultant is `resultant` > 0.
     pub fn of_force(tension: f64, shear: f64, resultant: f64) -> Self {
+        let inv = 1.0 / resultant;
         Direction {
-            cos: tension / resultant,
-            sin: shear / resultant,
+            cos: tension * inv,
+            sin: shear * inv,
         }
     }
 
@@ -33,7 +34,8 @@ impl Direction {
 
     /// Equivalent stiffness K_α of Eq. (6) (N/m): 1 / (cos²α/K_n + sin²α/K_s).
     pub fn stiffness(&self, kn: f64, ks: f64) -> f64 {
-        1.0 / (self.cos * self.cos / kn + self.sin * self.sin / ks)
+        // = 1 / (cos²α/K_n + sin²α/K_s), with one division.
+        kn * ks / (self.cos * self.cos * ks + self.sin * self.sin * kn)
     }
 
     /// Strength S_α on the elliptic yield surface, Eq. (8) (N).
@@ -45,6 +47,11 @@ impl Direction {
     /// K_α cos²α / K_n (the shear spring holds the rest). On the paper's single-contact path this
     /// is also g_n / g_α of Table 1, because the plastic displacement follows the elastic one.
     pub fn normal_energy_share(&self, kn: f64, ks: f64) -> f64 {
-        self.stiffness(kn, ks) * self.cos * self.cos / kn
+        self.normal_energy_share_with(self.stiffness(kn, ks), kn)
+    }
+
+    /// [`Direction::normal_energy_share`] when K_α = `k` is already known.
+    pub fn normal_energy_share_with(&self, k: f64, kn: f64) -> f64 {
+        k * self.cos * self.cos / kn
     }
 }

@@ -57,11 +57,12 @@ impl ExponentialCurve {
 
     /// The paper's Newton–Raphson on Eq. (9) from the start `u`.
     pub fn newton_paper_from(&self, mut u: f64, damage: f64, newton: &Newton) -> (f64, u32, bool) {
-        let (u_e, delta) = (self.u_e, self.delta);
+        let (u_e, inv_delta) = (self.u_e, 1.0 / self.delta);
         for it in 1..=newton.max_iterations {
-            let e = (-(u - u_e) / delta).exp();
-            let d = 1.0 - u_e / u * e; // Eq. (9)
-            let slope = u_e / u * e * (1.0 / u + 1.0 / delta); // dD_f/dκ
+            let inv_u = 1.0 / u;
+            let a = u_e * inv_u * (-(u - u_e) * inv_delta).exp(); // 1 − D_f(u), Eq. (9)
+            let d = 1.0 - a;
+            let slope = a * (inv_u + inv_delta); // dD_f/dκ
             let step = (d - damage) / slope;
             if !step.is_finite() {
                 return (u, it, false);
@@ -146,6 +147,29 @@ impl SofteningCurve for ExponentialCurve {
     }
 
     fn kappa_from_damage(&self, damage: f64, newton: &Newton) -> Inversion {
+        self.kappa_from_damage_hinted(damage, newton, 0.0)
+    }
+
+    fn hint(&self, kappa: f64) -> f64 {
+        (kappa - self.u_e) / self.delta
+    }
+
+    /// S_sof(κ_new) = S_sof(κ_old)·e^(−Δx) with Δx = (κ_new − κ_old)/δ, and from G(κ) of
+    /// [`SofteningCurve::dissipated`] in e = S_sof/S: G_new − G_old = (e_old − e_new)·S·(u_e(e_old +
+    /// e_new)/2 + δ). One `exp_m1`, exact to round-off for small steps.
+    fn advance(&self, kappa_old: f64, strength_old: f64, kappa_new: f64) -> (f64, f64) {
+        let m = (-(kappa_new - kappa_old) / self.delta).exp_m1(); // e_new/e_old − 1 ∈ (−1, 0]
+        let strength_new = strength_old * (1.0 + m);
+        let e_old = strength_old / self.s;
+        let g = -m * strength_old * (0.5 * self.u_e * e_old * (2.0 + m) + self.delta);
+        (strength_new, g)
+    }
+
+    fn is_exhausted_at(&self, _kappa: f64, strength: f64) -> bool {
+        strength <= BREAK_STRENGTH_RATIO * self.s
+    }
+
+    fn kappa_from_damage_hinted(&self, damage: f64, newton: &Newton, hint: f64) -> Inversion {
         if damage <= 0.0 {
             return Inversion {
                 kappa: self.u_e,
@@ -164,6 +188,14 @@ impl SofteningCurve for ExponentialCurve {
                 (kappa, iterations, true)
             }
             InversionMethod::LambertW => (self.kappa_lambert_w(damage), 0, true),
+            InversionMethod::PaperFromPrevious => {
+                let start = self.u_e + hint * self.delta;
+                if hint > 0.0 && start.is_finite() {
+                    self.newton_paper_from(start, damage, newton)
+                } else {
+                    self.newton_paper(damage, newton)
+                }
+            }
         };
         if converged {
             return Inversion {

@@ -81,16 +81,21 @@ pub enum InversionMethod {
     /// Closed form: κ = δ·W₀(e^T), Lambert W by Winitzki's estimate and two Fritsch steps; no
     /// loop, no tolerance.
     LambertW = 3,
+    /// The paper's Newton–Raphson started from the κ of the bond's previous update (the state's
+    /// `inversion_hint`), or from u_e when there is none: one iteration while the loading
+    /// direction holds.
+    PaperFromPrevious = 4,
 }
 
 impl InversionMethod {
     /// All methods, in ABI order.
-    pub fn all() -> [InversionMethod; 4] {
+    pub fn all() -> [InversionMethod; 5] {
         [
             InversionMethod::Paper,
             InversionMethod::PaperFromEstimate,
             InversionMethod::LogNewton,
             InversionMethod::LambertW,
+            InversionMethod::PaperFromPrevious,
         ]
     }
 
@@ -106,6 +111,7 @@ impl InversionMethod {
             InversionMethod::PaperFromEstimate => "paper_newton_from_estimate",
             InversionMethod::LogNewton => "log_newton",
             InversionMethod::LambertW => "lambert_w",
+            InversionMethod::PaperFromPrevious => "paper_newton_from_previous",
         }
     }
 }

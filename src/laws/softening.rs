@@ -19,6 +19,12 @@ use super::direction::Direction;
 use super::{frictional_contact, norm3, scale3, Law, Step};
 use crate::state::BondState;
 
+/// A force within this factor of the current strength is on the yield surface, not beyond it:
+/// the strength recovered from the stored D_f (Eq. (9)–(10) after the inversion of Eq. (15))
+/// carries a few ulps of round-off, and an elastic reload to the point where softening stopped
+/// must not soften again.
+const ON_SURFACE: f64 = 1.0 + 4.0 * f64::EPSILON;
+
 /// A softening curve built from a bond's strength, stiffness and fracture work.
 pub trait FromBond: SofteningCurve {
     /// Curve with strength `s` (N), stiffness `k` (N/m) and fracture work `work` = A·g_f (J).
@@ -131,28 +137,30 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
     let k = dir.stiffness(law.kn, law.ks); // Eq. (6)
     let s = dir.strength(st.strength_normal, st.strength_shear); // Eq. (8)
     let curve = C::from_bond(s, k, st.fracture_work);
-    let old = curve.kappa_from_damage(st.damage, &law.newton); // Eq. (15)
+    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, st.inversion_hint); // Eq. (15)
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
     };
-    if resultant <= curve.softened_strength(old.kappa) {
+    st.inversion_hint = curve.hint(old.kappa);
+    if resultant <= strength_old * ON_SURFACE {
         accept(st, f_n, f_s); // inside the current yield surface: elastic
         return step;
     }
-    let kappa = curve.plastic_displacement(old.kappa) + resultant / k; // Eq. (16)
+    let kappa = st.damage * old.kappa + resultant / k; // Eq. (16), u_p = D_f κ (Eq. (11))
     if kappa <= old.kappa {
         accept(st, f_n, f_s); // on the surface to round-off
         return step;
     }
-    let g = curve.dissipated(kappa) - curve.dissipated(old.kappa);
-    let share_n = dir.normal_energy_share(law.kn, law.ks);
+    let (strength, g) = curve.advance(old.kappa, strength_old, kappa);
+    let share_n = dir.normal_energy_share_with(k, law.kn);
     st.dissipated_normal += g * share_n;
     st.dissipated_shear += g * (1.0 - share_n);
-    let scale = curve.softened_strength(kappa) / resultant; // Eq. (17)
+    let scale = strength / resultant; // Eq. (17)
     accept(st, f_n * scale, scale3(f_s, scale));
-    st.damage = curve.damage(kappa).max(st.damage);
-    if curve.is_exhausted(kappa) {
+    st.damage = (1.0 - strength / (k * kappa)).max(st.damage); // Eq. (9)
+    st.inversion_hint = curve.hint(kappa);
+    if curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
     }
     step
@@ -163,27 +171,30 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
     let friction = law.friction * f_n;
     let excess = shear - friction; // F_s − μF_n, the ordinate of Fig. 5 in shear
     let curve = C::from_bond(st.strength_shear, law.ks, st.fracture_work);
-    let old = curve.kappa_from_damage(st.damage, &law.newton);
+    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, st.inversion_hint);
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
     };
-    if excess <= curve.softened_strength(old.kappa) {
+    st.inversion_hint = curve.hint(old.kappa);
+    if excess <= strength_old * ON_SURFACE {
         accept(st, f_n, f_s);
         return step;
     }
-    let slip_old = curve.plastic_displacement(old.kappa);
+    let slip_old = st.damage * old.kappa; // u_p = D_f κ, Eq. (11)
     let kappa = slip_old + excess / law.ks; // Eq. (16) with u_s
     if kappa <= old.kappa {
         accept(st, f_n, f_s);
         return step;
     }
-    st.dissipated_shear += curve.dissipated(kappa) - curve.dissipated(old.kappa);
-    st.friction_work += friction * (curve.plastic_displacement(kappa) - slip_old);
-    let magnitude = curve.softened_strength(kappa) + friction;
+    let (strength, g) = curve.advance(old.kappa, strength_old, kappa);
+    st.dissipated_shear += g;
+    st.friction_work += friction * (kappa - strength / law.ks - slip_old);
+    let magnitude = strength + friction;
     accept(st, f_n, scale3(f_s, magnitude / shear));
-    st.damage = curve.damage(kappa).max(st.damage);
-    if curve.is_exhausted(kappa) {
+    st.damage = (1.0 - strength / (law.ks * kappa)).max(st.damage);
+    st.inversion_hint = curve.hint(kappa);
+    if curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
     }
     step
