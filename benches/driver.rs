@@ -1,26 +1,28 @@
-//! Driver throughput on the paper's tension specimen: particle-steps and bond updates per second,
-//! one thread and two. Run with `cargo bench --bench driver [-- SCENE.toml]` (prints figures; no
-//! assertions). Without a scene it uses the embedded paper scene.
+//! Driver throughput: particle-steps and bond updates per second, one thread and two. Prints
+//! figures; no assertions.
+//!
+//! ```text
+//! cargo bench --bench driver                 # the side-by-side scene, then the tension specimen
+//! cargo bench --bench driver -- SCENE.toml   # a tension scene file instead of the paper's
+//! ```
+//!
+//! - The side-by-side scene ([`dembond::driver::lattice`]): 10,000 disks in a hexagonal layer,
+//!   29,601 bonds (the paper's exponential law with the tension scene's parameters), pulled in
+//!   tension for 2,000 steps: the scene the YADE and LAMMPS speed scripts under `hosts/` run.
+//! - The paper's tension specimen (section 3.2), 5,000 steps.
 
+use dembond::driver::lattice::HexLayer;
+use dembond::driver::model::Model;
 use dembond::driver::scene::Scene;
 use dembond::driver::tension;
 use std::time::Instant;
 
-fn main() {
-    let scene = match std::env::args().skip(1).find(|a| a.ends_with(".toml")) {
-        Some(path) => {
-            Scene::parse(&std::fs::read_to_string(&path).expect("scene file")).expect("scene")
-        }
-        None => Scene::uniaxial_tension(),
-    };
-    let mut quiet = |_: &str| {};
-    let specimen = tension::build(&scene, &mut quiet).expect("specimen");
-    let steps = 5000;
+/// Time `steps` cycles of `model` for each thread configuration; prints one row each.
+fn measure(name: &str, model: &Model, steps: usize) {
     println!(
-        "tension specimen: {} particles, {} bonds, {} steps per measurement",
-        specimen.model.particles.len(),
-        specimen.model.bonds.len(),
-        steps
+        "{name}: {} particles, {} bonds, {steps} steps per measurement (best of 3)",
+        model.particles.len(),
+        model.bonds.len(),
     );
     println!(
         "{:<34} {:>10} {:>18} {:>18}",
@@ -35,19 +37,50 @@ fn main() {
             .num_threads(threads)
             .build()
             .expect("pool");
-        let mut model = specimen.model.clone();
-        if force_parallel {
-            model.parallel_min_bonds = 0;
-        }
-        let wall = pool.install(|| {
-            let t = Instant::now();
-            for _ in 0..steps {
-                model.cycle().expect("cycle");
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let mut m = model.clone();
+            if force_parallel {
+                m.parallel_min_bonds = 0;
             }
-            t.elapsed().as_secs_f64()
-        });
-        let ps = (model.particles.len() * steps) as f64 / wall;
-        let bs = (model.bonds.len() * steps) as f64 / wall;
-        println!("{label:<34} {wall:>10.3} {ps:>18.4e} {bs:>18.4e}");
+            let wall = pool.install(|| {
+                let t = Instant::now();
+                for _ in 0..steps {
+                    m.cycle().expect("cycle");
+                }
+                t.elapsed().as_secs_f64()
+            });
+            best = best.min(wall);
+        }
+        let ps = (model.particles.len() * steps) as f64 / best;
+        let bs = (model.bonds.len() * steps) as f64 / best;
+        println!("{label:<34} {best:>10.3} {ps:>18.4e} {bs:>18.4e}");
     }
+}
+
+fn main() {
+    // DEMBOND_BENCH_STEPS=N overrides the step counts (for profilers).
+    let steps = |default: usize| {
+        std::env::var("DEMBOND_BENCH_STEPS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(default)
+    };
+    let only_layer = std::env::var("DEMBOND_BENCH_LAYER_ONLY").is_ok();
+    let scene = match std::env::args().skip(1).find(|a| a.ends_with(".toml")) {
+        Some(path) => {
+            Scene::parse(&std::fs::read_to_string(&path).expect("scene file")).expect("scene")
+        }
+        None => Scene::uniaxial_tension(),
+    };
+    let params = scene.law_params().expect("law");
+    let layer = HexLayer::default().build(&params).expect("layer");
+    measure("side-by-side hexagonal layer", &layer, steps(2000));
+    if only_layer {
+        return;
+    }
+    println!();
+    let mut quiet = |_: &str| {};
+    let specimen = tension::build(&scene, &mut quiet).expect("specimen");
+    measure("tension specimen", &specimen.model, steps(5000));
 }

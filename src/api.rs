@@ -474,12 +474,54 @@ pub fn create(params: &LawParams, geometry: &Geometry) -> Result<[f64; STATE_LEN
 }
 
 /// Check a state block against the law; returns the typed view.
-#[inline]
+///
+/// The common case costs a few compares: the tag, the ranges of D_f and of the broken flag, the
+/// signs of the strengths and of the fracture work, combined without branches, and one sum that
+/// is finite when every force, displacement, strength and energy is (a NaN or an infinity
+/// propagates). Only when that fails is each value checked to name the fault.
+#[inline(always)]
 fn checked_state<'a>(
     law: &laws::Law,
     block: &'a mut [f64; STATE_LEN],
 ) -> Result<&'a mut BondState> {
     let st = BondState::from_slice_mut(block);
+    let work_ok = if law.kind.softens() {
+        st.fracture_work > 0.0
+    } else {
+        st.fracture_work == 0.0
+    };
+    let sum = st.force_normal
+        + st.force_shear[0]
+        + st.force_shear[1]
+        + st.force_shear[2]
+        + st.approach
+        + st.approach_reference
+        + st.dissipated_normal
+        + st.dissipated_shear
+        + st.friction_work
+        + st.strength_normal
+        + st.strength_shear
+        + st.fracture_work;
+    let ok = (st.tag == law.kind.state_tag())
+        & (st.damage >= 0.0)
+        & (st.damage <= 1.0)
+        & ((st.broken == 0.0) | (st.broken == 1.0))
+        & (st.strength_normal > 0.0)
+        & (st.strength_shear > 0.0)
+        & work_ok
+        & sum.is_finite();
+    if ok {
+        return Ok(st);
+    }
+    diagnose_state(law, st)?;
+    Ok(st)
+}
+
+/// The slow path of [`checked_state`]: which check failed (or none, when the finite values of
+/// the sum only overflowed it).
+#[cold]
+#[inline(never)]
+fn diagnose_state(law: &laws::Law, st: &BondState) -> Result<()> {
     let bad = |what: &str| Err(Error::new(Status::InvalidState, format!("state: {what}")));
     if st.tag != law.kind.state_tag() {
         if LawKind::all().iter().all(|k| k.state_tag() != st.tag) {
@@ -512,29 +554,17 @@ fn checked_state<'a>(
     if !(strengths_ok && work_ok) {
         return bad("strength or fracture work is not positive and finite");
     }
-    // One sum is finite when every term is (a NaN or an infinity propagates); only when it is
-    // not (or the finite terms overflow) are they checked one by one.
-    let sum = st.force_normal
-        + st.force_shear[0]
-        + st.force_shear[1]
-        + st.force_shear[2]
-        + st.approach
-        + st.approach_reference
-        + st.dissipated_normal
-        + st.dissipated_shear
-        + st.friction_work;
-    let finite = sum.is_finite()
-        || (st.force_normal.is_finite()
-            && st.force_shear.iter().all(|f| f.is_finite())
-            && st.approach.is_finite()
-            && st.approach_reference.is_finite()
-            && st.dissipated_normal.is_finite()
-            && st.dissipated_shear.is_finite()
-            && st.friction_work.is_finite());
+    let finite = st.force_normal.is_finite()
+        && st.force_shear.iter().all(|f| f.is_finite())
+        && st.approach.is_finite()
+        && st.approach_reference.is_finite()
+        && st.dissipated_normal.is_finite()
+        && st.dissipated_shear.is_finite()
+        && st.friction_work.is_finite();
     if !finite {
         return bad("a force, displacement or energy is not finite");
     }
-    Ok(st)
+    Ok(())
 }
 
 fn response(law: &laws::Law, st: &BondState, step: Step) -> Response {
@@ -568,7 +598,7 @@ pub fn update_validated(
 
 /// One update with a validated law, without building the response. The state is untouched on
 /// error.
-#[inline]
+#[inline(always)]
 fn step_validated(
     law: &laws::Law,
     block: &mut [f64; STATE_LEN],

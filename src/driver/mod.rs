@@ -7,6 +7,7 @@
 //! - [`tension`]: the uniaxial tension case (section 3.2);
 //! - [`bending`]: the notched three-point-bending beam (sections 3.3–4);
 //! - [`calibration`]: uniaxial compression and Brazilian tests (section 4.1);
+//! - [`lattice`]: the hexagonal side-by-side speed scene;
 //! - [`paper`]: the studies of sections 3.3–4, spread over the cores, and their reports;
 //! - [`checkpoint`], [`export`], [`output`]: restart files, model export, charts.
 
@@ -14,6 +15,7 @@ pub mod bending;
 pub mod calibration;
 pub mod checkpoint;
 pub mod export;
+pub mod lattice;
 pub mod model;
 pub mod output;
 pub mod packing;

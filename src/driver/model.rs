@@ -452,13 +452,11 @@ impl Model {
                 let (mut f, mut t) = ([0.0f64; 2], 0.0f64);
                 for &e in &adjacency[start[q] as usize..start[q + 1] as usize] {
                     let [fx, fy, f_s] = contrib[(e >> 1) as usize];
-                    if e & 1 == 1 {
-                        f[0] += fx;
-                        f[1] += fy;
-                    } else {
-                        f[0] -= fx;
-                        f[1] -= fy;
-                    }
+                    // +1 on the bond's second particle, −1 on its first (no branch to mispredict;
+                    // ±x is exact, so the sums are those of the branching form to the bit).
+                    let sign = (2 * (e & 1) as i32 - 1) as f64;
+                    f[0] += sign * fx;
+                    f[1] += sign * fy;
                     t += r[q] * f_s;
                 }
                 force[k] = f;

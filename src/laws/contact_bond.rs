@@ -23,7 +23,7 @@ fn fails(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
 
 /// Update with trial forces `f_n`, `f_s` reached by the increments `du_n`, `du_s` (the state's
 /// approach already includes `du_n`).
-#[inline]
+#[inline(always)]
 pub fn update(
     law: &Law,
     st: &mut BondState,

@@ -199,7 +199,7 @@ pub fn create(law: &Law, strength: &BondStrength, overlap: f64) -> BondState {
 
 /// Advance one bond by the displacement increments `du_n` (normal, m, compression positive) and
 /// `du_s` (shear, m, in the tangent plane). The caller has validated the inputs and the state.
-#[inline]
+#[inline(always)]
 pub fn update(law: &Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Step {
     st.approach += du_n;
     if st.is_broken() {

@@ -44,7 +44,7 @@ impl FromBond for super::linear_softening::LinearCurve {
 }
 
 /// Update with trial forces `f_n`, `f_s`.
-#[inline]
+#[inline(always)]
 pub fn update<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
     if st.damage == 0.0 && inside_initial_surface(law, st, f_n, f_s) {
         accept(st, f_n, f_s); // the common elastic case, inlined into the caller's loop
