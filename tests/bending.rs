@@ -109,6 +109,7 @@ fn a_notched_beam_balances_its_energy_and_reports_consistent_figures() {
         "{}",
         r.kinetic_over_elastic_max_prepeak
     );
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
 }
 
 #[test]

@@ -329,6 +329,10 @@ fn quick_paper_tension_balances_energy_and_the_c_host_matches_it() {
         num(&s, "kinetic_over_elastic_max_prepeak") < 0.05,
         "quasi-static before the peak"
     );
+    assert!(
+        s["warnings"].as_array().unwrap().is_empty(),
+        "a quasi-static run has no warning"
+    );
     let steps = s["steps"].as_u64().unwrap();
     let every = 200; // output_every of the paper scene
     let c = Command::new(&exe)

@@ -398,6 +398,8 @@ pub struct BendingResult {
     /// Largest kinetic/elastic energy ratio before the peak, over the rows whose load is above
     /// half the peak (quasi-static check; earlier, the beam's steady motion dominates K).
     pub kinetic_over_elastic_max_prepeak: f64,
+    /// What a user must know about the run (too fast a loading); empty when none.
+    pub warnings: Vec<String>,
     /// Whether the load fell below the stop fraction of its peak.
     pub completed: bool,
     /// Particles.
@@ -564,6 +566,7 @@ pub fn load(
         let too_far = deflection >= l.max_deflection_m;
         let mut done = false;
         if model.step.is_multiple_of(every) || too_far {
+            model.check_stable(elastic0, beam.critical_dt)?;
             let load = load_sum / load_count as f64;
             (load_sum, load_count) = (0.0, 0);
             let r = row(&model, deflection, load);
@@ -634,6 +637,9 @@ pub fn load(
         external_work_j: last[5],
         g_micro_j: last[7],
         kinetic_over_elastic_max_prepeak: kinetic_ratio,
+        warnings: super::model::loading_rate_warning(kinetic_ratio, l.velocity_m_per_s)
+            .into_iter()
+            .collect(),
         completed,
         n_particles: model.particles.len(),
         n_bonds: model.bonds.len(),
@@ -642,6 +648,9 @@ pub fn load(
         wall_s: start.elapsed().as_secs_f64(),
         rows,
     };
+    for w in &result.warnings {
+        eprintln!("dembond: warning (D = {d} m, {}): {w}", scene.bond.law);
+    }
     Ok(Finished {
         result,
         model,

@@ -10,6 +10,26 @@ use crate::laws::LawKind;
 use crate::state::{BondState, STATE_LEN};
 use rayon::prelude::*;
 
+/// Above this kinetic/elastic energy ratio before the peak a run is not quasi-static: its peak
+/// load carries inertia (measured on the D = 50 mm beam: +6 % at 0.04 m/s, where K/U stays below
+/// this; the tension tests hold it under 0.05 as well). Runs that pass it say so in their summary.
+pub const QUASI_STATIC_KINETIC_RATIO: f64 = 0.05;
+
+/// The warning for a kinetic/elastic ratio `ratio` before the peak, if it is too high.
+pub fn loading_rate_warning(ratio: f64, velocity: f64) -> Option<String> {
+    (ratio > QUASI_STATIC_KINETIC_RATIO).then(|| {
+        format!(
+            "loading too fast for a quasi-static result: the kinetic/elastic energy ratio reached \
+             {ratio:.3} before the peak (quasi-static: below {QUASI_STATIC_KINETIC_RATIO}); lower \
+             the loading velocity ({velocity} m/s)"
+        )
+    })
+}
+
+/// Energy created by the integrator, as a fraction of the energy in play, above which
+/// [`Model::check_stable`] stops a run.
+pub const STABILITY_ENERGY_FRACTION: f64 = 0.05;
+
 /// Bonds per parallel work item.
 const CHUNK: usize = 2048;
 
@@ -574,6 +594,32 @@ impl Model {
         self.energy.external_work += work;
         self.step += 1;
         Ok(())
+    }
+
+    /// Detect an unstable integration from the energy balance. The bonds, friction and damping
+    /// only store or dissipate, so U + G + friction + damping + K can never exceed the work put in
+    /// W plus the energy the model started with (`initial_energy` = U_0 + K_0, J): a stable run
+    /// closes it to about 1e-6 of W. Above the critical time step the integrator creates energy
+    /// (local damping then bounds the amplitude, so K alone need not grow); more than 5 % created,
+    /// or any non-finite energy, is an error that names the time step and what to change.
+    pub fn check_stable(&self, initial_energy: f64, critical_dt: f64) -> Result<(), String> {
+        let t = self.bond_totals();
+        let k = self.particles.kinetic_energy();
+        let held = t.elastic + t.fracture + t.friction + self.energy.damping_work + k;
+        let given = self.energy.external_work + initial_energy;
+        let created = held - given;
+        let finite = held.is_finite() && given.is_finite();
+        if finite && created <= STABILITY_ENERGY_FRACTION * given.abs().max(held.abs()) {
+            return Ok(());
+        }
+        Err(format!(
+            "unstable integration at step {}: the integrator created {created:.3e} J (held \
+             {held:.3e} J, given {given:.3e} J); the time step {:.3e} s is {:.2} x the estimated \
+             critical step {critical_dt:.3e} s: lower integration.timestep_safety",
+            self.step,
+            self.dt,
+            self.dt / critical_dt
+        ))
     }
 
     /// Totals over all bonds, from their states.

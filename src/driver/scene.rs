@@ -113,10 +113,15 @@ pub struct Loading {
 pub struct Integration {
     /// Local non-viscous damping coefficient (0 ≤ α < 1).
     pub damping: f64,
-    /// Fraction of the estimated critical time step (0 < f ≤ 1).
+    /// Fraction of the estimated critical time step (0 < f ≤ 1, or up to 4 with
+    /// `allow_above_critical`).
     pub timestep_safety: f64,
     /// Steps between curve rows.
     pub output_every: u64,
+    /// Accept a time step above the estimated critical one (for stability studies; the run stops
+    /// with an error when the integration becomes unstable). Default false.
+    #[serde(default)]
+    pub allow_above_critical: bool,
 }
 
 /// A scene error naming the key.
@@ -316,12 +321,22 @@ pub fn validate_integration(i: &Integration) -> Result<(), SceneError> {
         "must be within 0 and 1",
         i.damping,
     )?;
-    check(
-        i.timestep_safety > 0.0 && i.timestep_safety <= 1.0,
-        "integration.timestep_safety",
-        "must be a positive fraction of the critical time step (0 < f <= 1)",
-        i.timestep_safety,
-    )?;
+    if i.allow_above_critical {
+        check(
+            i.timestep_safety > 0.0 && i.timestep_safety <= 4.0,
+            "integration.timestep_safety",
+            "must be within 0 and 4 with allow_above_critical",
+            i.timestep_safety,
+        )?;
+    } else {
+        check(
+            i.timestep_safety > 0.0 && i.timestep_safety <= 1.0,
+            "integration.timestep_safety",
+            "must be a positive fraction of the critical time step (0 < f <= 1; above 1 \
+             needs integration.allow_above_critical = true)",
+            i.timestep_safety,
+        )?;
+    }
     check(
         i.output_every > 0,
         "integration.output_every",

@@ -224,6 +224,8 @@ pub struct Summary {
     pub full_balance_residual_rel: f64,
     /// Largest kinetic / elastic energy ratio over the pre-peak rows (quasi-static check).
     pub kinetic_over_elastic_max_prepeak: f64,
+    /// What a user must know about the run (too fast a loading); empty when none.
+    pub warnings: Vec<String>,
     /// Peak stress F/(width·t) (Pa).
     pub peak_stress_pa: f64,
     /// Grip separation at the peak (m).
@@ -396,6 +398,8 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
         let too_far = run.displacement() >= max_d;
         let step = run.model.step;
         if step.is_multiple_of(every) || done || too_far {
+            run.model
+                .check_stable(run.elastic0 + run.kinetic0, critical_dt)?;
             run.rows.push(run.row(f));
             let frac = (run.displacement() / max_d).min(1.0);
             bar.set_position((frac * 1000.0) as u64);
@@ -459,6 +463,9 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
         full_balance_residual_rel: (w + run.elastic0 + run.kinetic0 - u - g - fr - damp - k)
             / w.abs().max(f64::MIN_POSITIVE),
         kinetic_over_elastic_max_prepeak: kinetic_ratio,
+        warnings: super::model::loading_rate_warning(kinetic_ratio, run.velocity)
+            .into_iter()
+            .collect(),
         peak_stress_pa: run.peak_force / (run.width * run.thickness),
         peak_displacement_m: run.peak_displacement,
         final_displacement_m: run.displacement(),
@@ -478,6 +485,9 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
         paper: PaperTension::default(),
     };
     write_outputs(&opts.out, &run, &summary)?;
+    for w in &summary.warnings {
+        eprintln!("dembond: warning: {w}");
+    }
     say(&format!(
         "W = {:.4} J, U = {:.4} J, G_micro = {:.4} J, G_macro = {:.4} J, gap {:.4}%, peak {:.3} MPa",
         w,
