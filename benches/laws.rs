@@ -285,7 +285,7 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
         Variant(LawKind::ExponentialSoftening, InversionMethod::Paper),
         Variant(
             LawKind::ExponentialSoftening,
-            InversionMethod::PaperFromPrevious,
+            InversionMethod::PaperFromForce,
         ),
         Variant(LawKind::ExponentialSoftening, InversionMethod::LambertW),
     ];
@@ -367,10 +367,12 @@ fn part2(calls: usize) {
         .zip(&truth)
         .map(|(d, k)| reference(&curve, *d, *k))
         .collect();
-    // Hints for the warm start: the bond's previous kappa in the same direction (exact), or
-    // after the direction turned (here: 1 % off).
-    let exact_hints: Vec<f64> = truth.iter().map(|k| curve.hint(*k)).collect();
-    let off_hints: Vec<f64> = exact_hints.iter().map(|h| 1.01 * h).collect();
+    // Starts for the paper's iteration from the force: the kappa the stored force implies is
+    // exact while the bond keeps softening in one direction; after the direction turned, or on
+    // unloading, it is off (here: 1 % above and 10 % below).
+    let exact_hints: Vec<f64> = truth.clone();
+    let off_hints: Vec<f64> = truth.iter().map(|k| 1.01 * k).collect();
+    let low_hints: Vec<f64> = truth.iter().map(|k| 0.9 * k).collect();
     let no_hints = vec![0.0; calls];
     let mut settings: Vec<(String, Newton, &[f64])> = vec![];
     for tol in [1e-6, 1e-9, 1e-12, 1e-15] {
@@ -397,18 +399,23 @@ fn part2(calls: usize) {
         ));
     }
     let warm = Newton {
-        method: InversionMethod::PaperFromPrevious,
+        method: InversionMethod::PaperFromForce,
         ..Newton::default()
     };
     settings.push((
-        "paper_newton_from_previous, same direction".into(),
+        "paper_newton_from_force, on the surface".into(),
         warm,
         &exact_hints,
     ));
     settings.push((
-        "paper_newton_from_previous, hint 1 % off".into(),
+        "paper_newton_from_force, start 1 % above".into(),
         warm,
         &off_hints,
+    ));
+    settings.push((
+        "paper_newton_from_force, start 10 % below".into(),
+        warm,
+        &low_hints,
     ));
     println!(
         "{:<44} {:>8} {:>12} {:>12} {:>10} {:>9}",
@@ -421,7 +428,7 @@ fn part2(calls: usize) {
             let t = Instant::now();
             for ((o, d), h) in out.iter_mut().zip(&damages).zip(hints) {
                 *o = curve
-                    .kappa_from_damage_hinted(black_box(*d), &newton, *h)
+                    .kappa_from_damage_from(black_box(*d), &newton, *h)
                     .kappa;
             }
             best = best.min(t.elapsed().as_secs_f64());
@@ -429,7 +436,7 @@ fn part2(calls: usize) {
         }
         let (mut max_err, mut sum_err, mut iters, mut fallbacks) = (0.0f64, 0.0, 0u64, 0u64);
         for ((d, r), h) in damages.iter().zip(&refs).zip(hints) {
-            let inv = curve.kappa_from_damage_hinted(*d, &newton, *h);
+            let inv = curve.kappa_from_damage_from(*d, &newton, *h);
             let e = (inv.kappa - r).abs() / r;
             max_err = max_err.max(e);
             sum_err += e;

@@ -116,10 +116,11 @@ enum DembondInversionMethod
   // Closed form: κ = δ·W₀(e^T), Lambert W by Winitzki's estimate and two Fritsch steps; no
   // loop, no tolerance.
   DEMBOND_INVERSION_METHOD_LAMBERT_W = 3,
-  // The paper's Newton–Raphson started from the κ of the bond's previous update (the state's
-  // `inversion_hint`), or from u_e when there is none: one iteration while the loading
-  // direction holds.
-  DEMBOND_INVERSION_METHOD_PAPER_FROM_PREVIOUS = 4,
+  // The paper's Newton–Raphson started from the κ that the bond's current force implies,
+  // F_α/((1 − D_f)K_α) by Eq. (10) (exact while the bond stays on its yield surface, that is
+  // while it keeps softening; below the root on unloading), never below u_e: one iteration while
+  // a softening bond keeps its direction.
+  DEMBOND_INVERSION_METHOD_PAPER_FROM_FORCE = 4,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

@@ -299,7 +299,7 @@ impl LawParams {
         let method = InversionMethod::from_id(self.inversion).ok_or_else(|| {
             param(format!(
                 "inversion: unknown method {} (0 paper Newton-Raphson, 1 paper from the \
-                 closed-form estimate, 2 log-form Newton, 3 Lambert W, 4 paper from the previous κ)",
+                 closed-form estimate, 2 log-form Newton, 3 Lambert W, 4 paper from the κ of the force)",
                 self.inversion
             ))
         })?;
@@ -496,6 +496,7 @@ fn checked_state<'a>(
         + st.force_shear[2]
         + st.approach
         + st.approach_reference
+        + st.approach_plastic
         + st.dissipated_normal
         + st.dissipated_shear
         + st.friction_work
@@ -558,6 +559,7 @@ fn diagnose_state(law: &laws::Law, st: &BondState) -> Result<()> {
         && st.force_shear.iter().all(|f| f.is_finite())
         && st.approach.is_finite()
         && st.approach_reference.is_finite()
+        && st.approach_plastic.is_finite()
         && st.dissipated_normal.is_finite()
         && st.dissipated_shear.is_finite()
         && st.friction_work.is_finite();
@@ -611,8 +613,33 @@ fn step_validated(
             format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
         ));
     }
-    let backup = *block;
     let st = checked_state(law, block)?;
+    // The common case, with nothing to restore: the new forces and approach are written only
+    // when finite (an elastic step changes no energy account).
+    if let Some((f_n, f_s)) = laws::try_elastic(law, st, du_n, du_s) {
+        let approach = st.approach + du_n;
+        let f2 = f_n * f_n + f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
+        if (f2 + approach).is_finite() {
+            st.approach = approach;
+            st.force_normal = f_n;
+            st.force_shear = f_s;
+            return Ok(Step::default());
+        }
+    }
+    step_general(law, block, du_n, du_s)
+}
+
+/// [`step_validated`] for every other case: the law's full update on a validated state, undone
+/// when it overflows.
+#[inline(never)]
+fn step_general(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    let backup = *block;
+    let st = BondState::from_slice_mut(block);
     let step = laws::update(law, st, du_n, du_s);
     // Scalar reads of what the law has just stored as scalars: a vector load of two of them
     // would wait for both stores (a store-forwarding stall measured at a third of this function).

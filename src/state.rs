@@ -49,10 +49,11 @@ pub struct BondState {
     /// Approach (m) at which the intact bond carries no normal force: min(overlap at creation, 0).
     /// A damaged bond never pushes harder than K_n·(approach − this), the intact bond's force.
     pub approach_reference: f64,
-    /// The exponential law's last κ, as (κ − u_e)/(u_f − u_e) in the direction it was found in: a
-    /// starting guess for the inversion of Eq. (15) (`DEMBOND_INVERSION_METHOD_PAPER_FROM_PREVIOUS`),
-    /// never part of the physical state. Zero, or any value, is safe: a bad guess costs iterations.
-    pub inversion_hint: f64,
+    /// Plastic approach (m): the approach at which a damaged bond's normal spring carries no force,
+    /// its plastic displacement of Eq. (11) on the normal. Equal to `approach_reference` at
+    /// creation; moved only when softening scales the forces (Eq. (17)), never by crack closure,
+    /// so a bond unloaded past it and reloaded finds its force again where it left it.
+    pub approach_plastic: f64,
 }
 
 const _: () = assert!(std::mem::size_of::<BondState>() == STATE_LEN * 8);

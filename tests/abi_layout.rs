@@ -58,7 +58,7 @@ fn rust_side() -> BTreeMap<String, u64> {
         "PAPER_FROM_ESTIMATE",
         "LOG_NEWTON",
         "LAMBERT_W",
-        "PAPER_FROM_PREVIOUS",
+        "PAPER_FROM_FORCE",
     ]) {
         put(&format!("DEMBOND_INVERSION_METHOD_{name}"), *m as usize);
     }

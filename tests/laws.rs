@@ -374,3 +374,56 @@ fn snap_back_is_refused_with_the_largest_admissible_radius() {
         e.message
     );
 }
+
+#[test]
+fn unloading_past_the_plastic_displacement_and_reloading_returns_to_the_curve() {
+    // Pure tension: soften to κ₁ = u_e + δ (S_sof = S/e), unload to κ₁/2, which is below the
+    // plastic displacement u_p = D_f κ₁ (the crack stays open, crack closure holds the force at
+    // zero), and reload to κ₁. The bond must carry S_sof(κ₁) again there, having dissipated
+    // nothing on the excursion (found by the YADE cross-check, hosts/yade: the incremental force
+    // had forgotten u_p once the closure cap held it, and came back at 0.22 S instead of 0.37 S).
+    for kind in [LawKind::ExponentialSoftening, LawKind::LinearSoftening] {
+        let (params, geometry) = common::section31(kind);
+        let mut st = api::create(&params, &geometry).unwrap();
+        let (s, k) = (35e3, 33e9);
+        let u_e = s / k;
+        let u_f = match kind {
+            LawKind::ExponentialSoftening => s / (2.0 * k) + 2.0 * 5e-3 * 25.0 / s,
+            _ => 2.0 * 2.0 * 5e-3 * 25.0 / s,
+        };
+        let kappa1 = match kind {
+            LawKind::ExponentialSoftening => u_f, // u_e + δ
+            _ => 0.5 * (u_e + u_f),
+        };
+        let steps = 4000;
+        let go = |st: &mut [f64; STATE_LEN], from: f64, to: f64| {
+            let mut r = Response::default();
+            for _ in 0..steps {
+                r = api::update_2d(&params, st, -(to - from) / steps as f64, 0.0).unwrap();
+            }
+            r
+        };
+        let at_peak = go(&mut st, 0.0, kappa1);
+        let u_p = at_peak.damage * kappa1;
+        assert!(0.5 * kappa1 < u_p, "{kind:?}: the excursion goes below u_p");
+        let low = go(&mut st, kappa1, 0.5 * kappa1);
+        assert_eq!(
+            low.force_normal, 0.0,
+            "{kind:?}: the open crack carries nothing"
+        );
+        let back = go(&mut st, 0.5 * kappa1, kappa1);
+        let tol = 1e-9 * s;
+        assert!(
+            (back.force_normal - at_peak.force_normal).abs() < tol,
+            "{kind:?}: back at κ₁ the force is {} N, it left with {} N",
+            back.force_normal,
+            at_peak.force_normal
+        );
+        assert!(
+            (back.dissipated_normal - at_peak.dissipated_normal).abs() < 1e-12 * 0.25,
+            "{kind:?}: the excursion dissipated {} J",
+            back.dissipated_normal - at_peak.dissipated_normal
+        );
+        assert_eq!(back.damage, at_peak.damage, "{kind:?}: no new damage");
+    }
+}

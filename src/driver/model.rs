@@ -304,6 +304,9 @@ pub struct Model {
     adjacency: Vec<u32>,
     /// Force on the driven particles from the bonds at the last step, summed per particle (N).
     driven_force_prev: Vec<[f64; 2]>,
+    /// What the bond pass reads of each particle, packed: x, y, v_x, v_y, ω·r (one record per
+    /// particle instead of four arrays: fewer cache lines and bounds checks per bond).
+    kinematics: Vec<[f64; 5]>,
 }
 
 impl Model {
@@ -321,6 +324,7 @@ impl Model {
             adjacency_start: vec![],
             adjacency: vec![],
             driven_force_prev: vec![[0.0; 2]; n],
+            kinematics: vec![],
         };
         m.build_adjacency();
         m.bond_forces(false).expect("no update, no error");
@@ -376,6 +380,17 @@ impl Model {
         let dt = self.dt;
         let parallel = self.parallel();
         let p = &self.particles;
+        self.kinematics.clear();
+        self.kinematics.extend((0..p.len()).map(|q| {
+            [
+                p.x[q][0],
+                p.x[q][1],
+                p.v[q][0],
+                p.v[q][1],
+                p.omega[q] * p.r[q],
+            ]
+        }));
+        let kin = &self.kinematics;
         let b = &mut self.bonds;
         let (bi, bj, params) = (&b.i, &b.j, &b.params);
         let chunk = |c: usize,
@@ -385,14 +400,18 @@ impl Model {
                      contrib: &mut [[f64; 3]]|
          -> api::Result<()> {
             let base = c * CHUNK;
+            let (bi, bj) = (
+                &bi[base..base + states.len()],
+                &bj[base..base + states.len()],
+            );
             for k in 0..states.len() {
-                let (a, q) = (bi[base + k] as usize, bj[base + k] as usize);
-                let [dx, dy] = [p.x[q][0] - p.x[a][0], p.x[q][1] - p.x[a][1]];
+                let (ka, kq) = (kin[bi[k] as usize], kin[bj[k] as usize]);
+                let [dx, dy] = [kq[0] - ka[0], kq[1] - ka[1]];
                 let inv = 1.0 / (dx * dx + dy * dy).sqrt();
                 let (nx, ny) = (dx * inv, dy * inv);
-                let spin = p.omega[a] * p.r[a] + p.omega[q] * p.r[q];
-                let vx = p.v[q][0] - p.v[a][0] + spin * ny; // v_rel − spin·t, t = (−n_y, n_x)
-                let vy = p.v[q][1] - p.v[a][1] - spin * nx;
+                let spin = ka[4] + kq[4];
+                let vx = kq[2] - ka[2] + spin * ny; // v_rel − spin·t, t = (−n_y, n_x)
+                let vy = kq[3] - ka[3] - spin * nx;
                 du_n[k] = -(vx * nx + vy * ny) * dt;
                 du_s[k] = (-vx * ny + vy * nx) * dt;
                 contrib[k] = [nx, ny, 0.0];

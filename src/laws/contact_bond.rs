@@ -14,8 +14,8 @@ use crate::state::BondState;
 /// is not convex in compression, so a segment can leave it and come back).
 const SAMPLES: usize = 16;
 
-#[inline]
-fn fails(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
+#[inline(always)]
+pub(crate) fn fails(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
     // |F_s| > cap compared as squares (cap > 0): no square root on the common path.
     let cap = st.strength_shear + law.friction * f_n.max(0.0);
     -f_n > st.strength_normal || f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2] > cap * cap

@@ -55,12 +55,11 @@ pub trait SofteningCurve {
         kappa - self.softened_strength(kappa) / self.stiffness()
     }
 
-    /// The point of the curve for a stored D_f: κ by the inversion of Eq. (15) (from `hint`, a
-    /// starting guess written by [`SofteningCurve::hint`] at the bond's last update, where the
-    /// method uses one), and the softened strength there, S_sof = (1 − D_f)Kκ by Eq. (9)–(10),
-    /// which needs no further evaluation of the curve.
-    fn at_damage(&self, damage: f64, newton: &Newton, hint: f64) -> (Inversion, f64) {
-        let inv = self.kappa_from_damage_hinted(damage, newton, hint);
+    /// The point of the curve for a stored D_f: κ by the inversion of Eq. (15) (from `guess`, a
+    /// starting κ in m, where the method uses one; 0 = none), and the softened strength there,
+    /// S_sof = (1 − D_f)Kκ by Eq. (9)–(10), which needs no further evaluation of the curve.
+    fn at_damage(&self, damage: f64, newton: &Newton, guess: f64) -> (Inversion, f64) {
+        let inv = self.kappa_from_damage_from(damage, newton, guess);
         (inv, (1.0 - damage) * self.stiffness() * inv.kappa)
     }
 
@@ -69,14 +68,9 @@ pub trait SofteningCurve {
         self.is_exhausted(kappa)
     }
 
-    /// [`SofteningCurve::kappa_from_damage`] with a starting guess (ignored by default).
-    fn kappa_from_damage_hinted(&self, damage: f64, newton: &Newton, _hint: f64) -> Inversion {
+    /// [`SofteningCurve::kappa_from_damage`] with a starting guess κ (m; ignored by default).
+    fn kappa_from_damage_from(&self, damage: f64, newton: &Newton, _guess: f64) -> Inversion {
         self.kappa_from_damage(damage, newton)
-    }
-
-    /// The starting guess to keep for the next inversion at κ (dimensionless; 0 = none).
-    fn hint(&self, _kappa: f64) -> f64 {
-        0.0
     }
 
     /// Advance from (κ_old, S_sof(κ_old)) to κ_new > κ_old: the new softened strength and the

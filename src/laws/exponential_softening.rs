@@ -67,7 +67,9 @@ impl ExponentialCurve {
             if !step.is_finite() {
                 return (u, it, false);
             }
-            u -= step;
+            // Never below u_e: from the paper's start at u_e the iterates rise monotonically and
+            // this never binds; from a guess to the right it keeps the first step in range.
+            u = (u - step).max(u_e);
             if step.abs() <= newton.tolerance {
                 return (u, it, true);
             }
@@ -147,11 +149,7 @@ impl SofteningCurve for ExponentialCurve {
     }
 
     fn kappa_from_damage(&self, damage: f64, newton: &Newton) -> Inversion {
-        self.kappa_from_damage_hinted(damage, newton, 0.0)
-    }
-
-    fn hint(&self, kappa: f64) -> f64 {
-        (kappa - self.u_e) / self.delta
+        self.kappa_from_damage_from(damage, newton, 0.0)
     }
 
     /// S_sof(κ_new) = S_sof(κ_old)·e^(−Δx) with Δx = (κ_new − κ_old)/δ, and from G(κ) of
@@ -169,7 +167,7 @@ impl SofteningCurve for ExponentialCurve {
         strength <= BREAK_STRENGTH_RATIO * self.s
     }
 
-    fn kappa_from_damage_hinted(&self, damage: f64, newton: &Newton, hint: f64) -> Inversion {
+    fn kappa_from_damage_from(&self, damage: f64, newton: &Newton, guess: f64) -> Inversion {
         if damage <= 0.0 {
             return Inversion {
                 kappa: self.u_e,
@@ -188,13 +186,16 @@ impl SofteningCurve for ExponentialCurve {
                 (kappa, iterations, true)
             }
             InversionMethod::LambertW => (self.kappa_lambert_w(damage), 0, true),
-            InversionMethod::PaperFromPrevious => {
-                let start = self.u_e + hint * self.delta;
-                if hint > 0.0 && start.is_finite() {
-                    self.newton_paper_from(start, damage, newton)
+            InversionMethod::PaperFromForce => {
+                // Never below u_e, where the paper starts; from either side the iteration on the
+                // concave D_f(κ) then converges (from the right its first step lands left of the
+                // root, never below u_e with the clamp of newton_paper_from).
+                let start = if guess.is_finite() {
+                    guess.max(self.u_e)
                 } else {
-                    self.newton_paper(damage, newton)
-                }
+                    self.u_e
+                };
+                self.newton_paper_from(start, damage, newton)
             }
         };
         if converged {

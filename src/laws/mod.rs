@@ -81,10 +81,11 @@ pub enum InversionMethod {
     /// Closed form: κ = δ·W₀(e^T), Lambert W by Winitzki's estimate and two Fritsch steps; no
     /// loop, no tolerance.
     LambertW = 3,
-    /// The paper's Newton–Raphson started from the κ of the bond's previous update (the state's
-    /// `inversion_hint`), or from u_e when there is none: one iteration while the loading
-    /// direction holds.
-    PaperFromPrevious = 4,
+    /// The paper's Newton–Raphson started from the κ that the bond's current force implies,
+    /// F_α/((1 − D_f)K_α) by Eq. (10) (exact while the bond stays on its yield surface, that is
+    /// while it keeps softening; below the root on unloading), never below u_e: one iteration while
+    /// a softening bond keeps its direction.
+    PaperFromForce = 4,
 }
 
 impl InversionMethod {
@@ -95,7 +96,7 @@ impl InversionMethod {
             InversionMethod::PaperFromEstimate,
             InversionMethod::LogNewton,
             InversionMethod::LambertW,
-            InversionMethod::PaperFromPrevious,
+            InversionMethod::PaperFromForce,
         ]
     }
 
@@ -111,7 +112,7 @@ impl InversionMethod {
             InversionMethod::PaperFromEstimate => "paper_newton_from_estimate",
             InversionMethod::LogNewton => "log_newton",
             InversionMethod::LambertW => "lambert_w",
-            InversionMethod::PaperFromPrevious => "paper_newton_from_previous",
+            InversionMethod::PaperFromForce => "paper_newton_from_force",
         }
     }
 }
@@ -190,6 +191,7 @@ pub fn create(law: &Law, strength: &BondStrength, overlap: f64) -> BondState {
         force_normal: law.kn * overlap.max(0.0),
         approach: overlap,
         approach_reference: overlap.min(0.0),
+        approach_plastic: overlap.min(0.0),
         strength_normal: strength.normal,
         strength_shear: strength.shear,
         fracture_work: strength.fracture_work,
@@ -206,8 +208,15 @@ pub fn update(law: &Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Step 
         frictional_contact::slide(law, st, du_s);
         return Step::default();
     }
-    // Elastic trial forces (section 2.4): ΔF_n = K_n Δu_n, ΔF_s = K_s Δu_s.
-    let f_n = st.force_normal + law.kn * du_n;
+    // Elastic trial forces (section 2.4): ΔF_n = K_n Δu_n, ΔF_s = K_s Δu_s. A damaged bond's normal
+    // force is taken from its plastic approach instead, F_n = K_n(approach − approach_plastic): the
+    // same while nothing caps it, and right again after crack closure has capped it (the stored
+    // force then no longer remembers where the spring is unloaded).
+    let f_n = if st.damage > 0.0 {
+        law.kn * (st.approach - st.approach_plastic)
+    } else {
+        st.force_normal + law.kn * du_n
+    };
     let f_s = std::array::from_fn(|i| st.force_shear[i] + law.ks * du_s[i]);
     match law.kind {
         LawKind::ContactBond => contact_bond::update(law, st, f_n, f_s, du_n, du_s),
@@ -218,6 +227,34 @@ pub fn update(law: &Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Step 
             softening::update::<exponential_softening::ExponentialCurve>(law, st, f_n, f_s)
         }
     }
+}
+
+/// The common case of [`update`] without touching the state: an intact bond whose elastic trial
+/// forces stay inside the initial yield surface (Eq. (7); the contact bond's strength). Returns
+/// those trial forces (F_n, F_s), or None when the general update is needed. [`update`] gives the
+/// same forces in that case; a caller that stores them and adds `du_n` to the approach has done
+/// the whole update.
+#[inline(always)]
+pub fn try_elastic(
+    law: &Law,
+    st: &BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Option<(f64, [f64; 3])> {
+    if st.is_broken() || st.damage != 0.0 {
+        return None;
+    }
+    let f_n = st.force_normal + law.kn * du_n;
+    let f_s = [
+        st.force_shear[0] + law.ks * du_s[0],
+        st.force_shear[1] + law.ks * du_s[1],
+        st.force_shear[2] + law.ks * du_s[2],
+    ];
+    let inside = match law.kind {
+        LawKind::ContactBond => !contact_bond::fails(law, st, f_n, f_s),
+        _ => softening::inside_initial_surface(law, st, f_n, f_s),
+    };
+    inside.then_some((f_n, f_s))
 }
 
 /// Elastic energy stored in the bond's springs (J): F_n²/(2K_n) + |F_s|²/(2K_s), which equals

@@ -84,28 +84,23 @@ fn update_inelastic<C: FromBond>(
     }
 }
 
-/// Crack closure (the paper is silent on it): the incremental normal force of a damaged bond
-/// restarts from its plastic state, so a bond whose crack is still open could push. It is capped by
+/// Crack closure (the paper is silent on it): a damaged bond's normal spring is unloaded at its
+/// plastic approach, so a bond whose crack is still open could push. Its compression is capped by
 /// the intact bond's force at the same approach, K_n·(approach − reference), so that an open crack
-/// carries no compression. The work the cap withholds over the step (trapezoidal, from the old
-/// force F_0 to the capped one) is counted as normal dissipation: ½(F_0 + F_cap)(F_trial − F_cap)/K_n.
-fn close_crack(law: &Law, st: &mut BondState, f_n: f64) -> f64 {
+/// carries no compression. The normal force is then a continuous, path-independent function of the
+/// approach at fixed D_f (K_n(a − a_p) in tension, 0 while the crack is open, K_n(a − a_ref) once it
+/// has closed) whose potential is F_n²/(2K_n): the cap stores and dissipates nothing.
+fn close_crack(law: &Law, st: &BondState, f_n: f64) -> f64 {
     if st.damage == 0.0 || f_n <= 0.0 {
         return f_n;
     }
-    let cap = (law.kn * (st.approach - st.approach_reference)).max(0.0);
-    if f_n <= cap {
-        return f_n;
-    }
-    let f0 = st.force_normal.max(0.0);
-    st.dissipated_normal += 0.5 * (f0 + cap) * (f_n - cap) / law.kn;
-    cap
+    f_n.min((law.kn * (st.approach - st.approach_reference)).max(0.0))
 }
 
 /// The initial yield surface of Eq. (7): F_n²/S_n² + F_s²/S_s² ≤ 1 in tension (F_n ≤ 0),
 /// |F_s| ≤ S_s + μF_n in compression.
-#[inline]
-fn inside_initial_surface(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
+#[inline(always)]
+pub(crate) fn inside_initial_surface(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
     let s2 = f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
     if f_n <= 0.0 {
         // F_n²/S_n² + F_s²/S_s² ≤ 1, multiplied out (no division on the common path).
@@ -126,6 +121,15 @@ fn accept(st: &mut BondState, f_n: f64, f_s: [f64; 3]) {
     st.force_shear = f_s;
 }
 
+/// The resultant of the stored force if it is on the tension side (Eq. (1)), else 0.
+fn tension_resultant(st: &BondState) -> f64 {
+    if st.force_normal > 0.0 {
+        0.0
+    } else {
+        st.force_normal.hypot(norm3(st.force_shear))
+    }
+}
+
 fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
     let shear = norm3(f_s);
     let resultant = f_n.hypot(shear); // Eq. (1)
@@ -137,12 +141,15 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
     let k = dir.stiffness(law.kn, law.ks); // Eq. (6)
     let s = dir.strength(st.strength_normal, st.strength_shear); // Eq. (8)
     let curve = C::from_bond(s, k, st.fracture_work);
-    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, st.inversion_hint); // Eq. (15)
+    // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
+    // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
+    let stored = tension_resultant(st);
+    let guess = stored / ((1.0 - st.damage) * k);
+    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, guess); // Eq. (15)
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
     };
-    st.inversion_hint = curve.hint(old.kappa);
     if resultant <= strength_old * ON_SURFACE {
         accept(st, f_n, f_s); // inside the current yield surface: elastic
         return step;
@@ -158,8 +165,8 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
     st.dissipated_shear += g * (1.0 - share_n);
     let scale = strength / resultant; // Eq. (17)
     accept(st, f_n * scale, scale3(f_s, scale));
+    st.approach_plastic = st.approach - st.force_normal / law.kn; // where F_n unloads to zero
     st.damage = (1.0 - strength / (k * kappa)).max(st.damage); // Eq. (9)
-    st.inversion_hint = curve.hint(kappa);
     if curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
     }
@@ -171,12 +178,13 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
     let friction = law.friction * f_n;
     let excess = shear - friction; // F_s − μF_n, the ordinate of Fig. 5 in shear
     let curve = C::from_bond(st.strength_shear, law.ks, st.fracture_work);
-    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, st.inversion_hint);
+    let stored = norm3(st.force_shear) - law.friction * st.force_normal.max(0.0);
+    let guess = stored / ((1.0 - st.damage) * law.ks); // as in tension_shear
+    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, guess);
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
     };
-    st.inversion_hint = curve.hint(old.kappa);
     if excess <= strength_old * ON_SURFACE {
         accept(st, f_n, f_s);
         return step;
@@ -193,7 +201,6 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
     let magnitude = strength + friction;
     accept(st, f_n, scale3(f_s, magnitude / shear));
     st.damage = (1.0 - strength / (law.ks * kappa)).max(st.damage);
-    st.inversion_hint = curve.hint(kappa);
     if curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
     }
