@@ -152,8 +152,10 @@ def deep_path(c):
 
 
 def deep_case(name, b, c, rec, excursion):
-    """CPM: secant down to kappa_1/2 and back, then the curve again (asserted). Ours: measured and
-    reported, not asserted (see README: the plastic opening is not kept once the force is capped)."""
+    """CPM: secant down to kappa_1/2 and back, then the curve again. Ours: elastic down to its
+    plastic displacement u_p = D kappa_1, zero while the crack is open, and back on its curve at
+    kappa_1 with nothing dissipated on the way (it keeps its plastic approach; this case found the
+    bug that it did not). All asserted."""
     u, fy = rec["u"], rec["f"]
     n = len(u)
     ours = drive_ours(make_bond(b), u)
@@ -177,13 +179,18 @@ def deep_case(name, b, c, rec, excursion):
                 g_ours_before=ours["G"][k1] / W, g_ours_after=ours["G"][last] / W,
                 g_cpm_before=(wy[k1] - rec["elastic"][k1]) / W, g_cpm_after=g_cpm_last / W,
                 f_ours_end=fo[-1] / S, f_cpm_end=fy[-1] / S)
-    print("INFO  %s ours (not asserted): F reaches 0 at u/kappa_1 = %.4f (u_p/kappa_1 = %.4f) and "
-          "stays 0 down to kappa_1/2; on reloading it restarts at kappa_1/2 with slope K, so back at "
-          "kappa_1 it carries F/S = %.4f (CPM %.4f, curve %.4f) having dissipated %.4f A g_f more "
-          "(G/A g_f %.4f -> %.4f; CPM %.4f -> %.4f)"
-          % (name, info["u_zero_over_kappa1"], info["up_over_kappa1"], info["f_ours_at_kappa1_after"],
-             info["f_cpm_at_kappa1_after"], f1 / S, info["g_ours_after"] - info["g_ours_before"],
-             info["g_ours_before"], info["g_ours_after"], info["g_cpm_before"], info["g_cpm_after"]))
+    check(name + " ours unloads to zero at its plastic displacement",
+          abs(info["u_zero_over_kappa1"] - info["up_over_kappa1"]) <= 2e-3,
+          "F = 0 first at u/kappa_1 = %.4f, u_p/kappa_1 = %.4f (one step is %.1e of kappa_1)"
+          % (info["u_zero_over_kappa1"], info["up_over_kappa1"], (u[first] - u[first + 1]) / kap))
+    check(name + " ours back on its curve at kappa_1 after the excursion",
+          abs(fo[last] - f1) <= 1e-9 * S,
+          "F/S = %.10f after, %.10f before (CPM %.4f)" % (fo[last] / S, f1 / S, fy[last] / S))
+    dg = info["g_ours_after"] - info["g_ours_before"]
+    check(name + " ours dissipates nothing on the excursion", abs(dg) <= 1e-9,
+          "dG/(A g_f) = %.2e (G/A g_f %.4f -> %.4f; CPM %.4f -> %.4f)"
+          % (dg, info["g_ours_before"], info["g_ours_after"], info["g_cpm_before"],
+             info["g_cpm_after"]))
     RESULTS["cases"][name] = dict(steps=n, **info)
 
 
