@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The project's test command (README, .ci/run): formatting, lints, then every test in release mode.
+# The project's test command (README, .ci/run): formatting, lints, then every test in release mode,
+# then the cross-checks against other DEM codes. It installs what those need first (YADE from
+# Debian, about a minute the first time; nothing when present), so it passes on a fresh machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash hosts/yade/install.sh
 cargo fmt --check
 cargo clippy --release --all-targets -- -D warnings
 cargo test --release
+bash hosts/yade/check.sh       # YADE cross-checks (hosts/yade/README.md); YADE missing fails
 bash scripts/sanitize.sh --quick
