@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (README, .ci/run): formatting, lints, then every test in release mode,
-# then the cross-checks against other DEM codes. It installs what those need first (YADE from
-# Debian, about a minute the first time; nothing when present), so it passes on a fresh machine.
+# then the hosts and cross-checks against other DEM codes. It installs what those need first (YADE
+# from Debian, the LAMMPS wheel and MPICH from PyPI into a venv under target/; about two minutes
+# the first time, nothing when present), so it passes on a fresh machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash hosts/yade/install.sh
@@ -9,4 +10,5 @@ cargo fmt --check
 cargo clippy --release --all-targets -- -D warnings
 cargo test --release
 bash hosts/yade/check.sh       # YADE cross-checks (hosts/yade/README.md); YADE missing fails
+bash hosts/lammps/check.sh     # the LAMMPS plugin host and BPM check (hosts/lammps/README.md)
 bash scripts/sanitize.sh --quick

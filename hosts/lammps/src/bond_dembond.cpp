@@ -1,0 +1,529 @@
+/* bond_style dembond: the dembond C ABI inside LAMMPS. See hosts/lammps/README.md. */
+#include "bond_dembond.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_dembond_history.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <mpi.h>
+
+using namespace LAMMPS_NS;
+
+static const char *const HISTORY_ID = "DEMBOND_HISTORY";
+static constexpr int NEXTRA = 8;
+
+static const char *law_key(uint32_t law)
+{
+  switch (law) {
+    case DEMBOND_LAW_KIND_CONTACT_BOND: return "contact_bond";
+    case DEMBOND_LAW_KIND_LINEAR_SOFTENING: return "linear_softening";
+    case DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING: return "exponential_softening";
+    default: return "unknown";
+  }
+}
+
+BondDembond::BondDembond(LAMMPS *lmp) :
+    Bond(lmp), history(nullptr), break_flag(0), max_length(0.0), dirty(false), cache_lastcall(-1),
+    cache_generation(-1), cache_moves(-1), cache_nbondlist(-1), cache_nlocal(-1)
+{
+  if (dembond_abi_version() != DEMBOND_ABI_VERSION)
+    error->all(FLERR, "bond dembond: libdembond ABI {} but the plugin was built for ABI {}",
+               dembond_abi_version(), DEMBOND_ABI_VERSION);
+  partial_flag = 1;
+  writedata = 1;
+  single_extra = NEXTRA;
+  svector = new double[NEXTRA];
+}
+
+BondDembond::~BondDembond()
+{
+  // the history fix outlives us (LAMMPS deletes force before modify): drop its hook to us
+  if (history && modify && modify->get_fix_by_id(HISTORY_ID) == history) history->sync = nullptr;
+  delete[] svector;
+  if (allocated) memory->destroy(setflag);
+}
+
+void BondDembond::allocate()
+{
+  allocated = 1;
+  const int n = atom->nbondtypes;
+  params.assign(n + 1, DembondLawParams{});
+  geometry.assign(n + 1, DembondGeometry{});
+  memory->create(setflag, n + 1, "bond:setflag");
+  for (int i = 1; i <= n; i++) setflag[i] = 0;
+}
+
+/* bond_style dembond [break yes|no] */
+void BondDembond::settings(int narg, char **arg)
+{
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "break") == 0 && iarg + 1 < narg) {
+      break_flag = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else
+      error->all(FLERR, "bond_style dembond: unknown or incomplete keyword {}", arg[iarg]);
+  }
+}
+
+/* bond_coeff N law kn K ks K tensile S shear S [friction MU] [gf G] [strength force|stress]
+                [thickness T] [area A] [area_kind disk2d|sphere] [newton_tolerance X]
+                [newton_max_iterations N] [inversion paper|paper_from_estimate|log_newton|lambert_w] */
+void BondDembond::coeff(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "bond_coeff dembond: expected: N law kn .. ks .. tensile .. shear ..");
+  if (!allocated) allocate();
+  int ilo, ihi;
+  utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
+
+  DembondLawParams p{};
+  DembondGeometry g{};
+  g.area_kind = DEMBOND_AREA_KIND_DISK2D;
+  g.thickness = 1.0;
+  p.strength_unit = DEMBOND_STRENGTH_UNIT_FORCE;
+  const std::string law = arg[1];
+  if (law == "contact_bond" || law == "contact-bond")
+    p.law = DEMBOND_LAW_KIND_CONTACT_BOND;
+  else if (law == "linear_softening" || law == "linear-softening")
+    p.law = DEMBOND_LAW_KIND_LINEAR_SOFTENING;
+  else if (law == "exponential_softening" || law == "exponential-softening")
+    p.law = DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING;
+  else
+    error->all(FLERR, "bond_coeff dembond: unknown law {} (contact_bond, linear_softening, "
+                      "exponential_softening)", law);
+
+  bool have_kn = false, have_ks = false, have_st = false, have_ss = false, have_gf = false;
+  for (int iarg = 2; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg) error->all(FLERR, "bond_coeff dembond: keyword {} needs a value", key);
+    const char *val = arg[iarg + 1];
+    auto num = [&]() { return utils::numeric(FLERR, val, false, lmp); };
+    if (key == "kn") { p.kn = num(); have_kn = true; }
+    else if (key == "ks") { p.ks = num(); have_ks = true; }
+    else if (key == "tensile") { p.tensile_strength = num(); have_st = true; }
+    else if (key == "shear") { p.shear_strength = num(); have_ss = true; }
+    else if (key == "friction") p.friction = num();
+    else if (key == "gf" || key == "fracture_energy") { p.fracture_energy = num(); have_gf = true; }
+    else if (key == "strength") {
+      if (strcmp(val, "force") == 0) p.strength_unit = DEMBOND_STRENGTH_UNIT_FORCE;
+      else if (strcmp(val, "stress") == 0) p.strength_unit = DEMBOND_STRENGTH_UNIT_STRESS;
+      else error->all(FLERR, "bond_coeff dembond: strength must be force or stress, got {}", val);
+    } else if (key == "thickness") g.thickness = num();
+    else if (key == "area") { g.area = num(); g.area_kind = DEMBOND_AREA_KIND_GIVEN; }
+    else if (key == "area_kind") {
+      if (strcmp(val, "disk2d") == 0) g.area_kind = DEMBOND_AREA_KIND_DISK2D;
+      else if (strcmp(val, "sphere") == 0) g.area_kind = DEMBOND_AREA_KIND_SPHERE;
+      else error->all(FLERR, "bond_coeff dembond: area_kind must be disk2d or sphere, got {}", val);
+    } else if (key == "newton_tolerance") p.newton_tolerance = num();
+    else if (key == "inversion") {
+      if (strcmp(val, "paper") == 0) p.inversion = DEMBOND_INVERSION_METHOD_PAPER;
+      else if (strcmp(val, "paper_from_estimate") == 0) p.inversion = DEMBOND_INVERSION_METHOD_PAPER_FROM_ESTIMATE;
+      else if (strcmp(val, "log_newton") == 0) p.inversion = DEMBOND_INVERSION_METHOD_LOG_NEWTON;
+      else if (strcmp(val, "lambert_w") == 0) p.inversion = DEMBOND_INVERSION_METHOD_LAMBERT_W;
+      else error->all(FLERR, "bond_coeff dembond: inversion must be paper, paper_from_estimate, "
+                             "log_newton or lambert_w, got {}", val);
+    } else if (key == "newton_max_iterations")
+      p.newton_max_iterations = (uint32_t) utils::inumeric(FLERR, val, false, lmp);
+    else
+      error->all(FLERR, "bond_coeff dembond: unknown keyword {}", key);
+  }
+  if (!(have_kn && have_ks && have_st && have_ss))
+    error->all(FLERR, "bond_coeff dembond: kn, ks, tensile and shear are required");
+  if (p.law != DEMBOND_LAW_KIND_CONTACT_BOND && !have_gf)
+    error->all(FLERR, "bond_coeff dembond: law {} needs gf (fracture energy, J/m^2)", law);
+  if (p.law == DEMBOND_LAW_KIND_CONTACT_BOND && !have_gf) p.fracture_energy = 1.0;  // ignored
+
+  // Check the parameters with a nominal geometry (the radius is checked per bond at creation).
+  DembondGeometry probe = g;
+  probe.radius_1 = probe.radius_2 = 1.0;
+  if (probe.area_kind == DEMBOND_AREA_KIND_GIVEN && !(probe.area > 0)) probe.area = 1.0;
+  const int st = dembond_bond_validate(&p, &probe);
+  if (st != DEMBOND_STATUS_OK && st != DEMBOND_STATUS_SNAP_BACK) {
+    char msg[512];
+    dembond_last_error_message(msg, sizeof msg);
+    error->all(FLERR, "bond_coeff dembond: {}", msg);
+  }
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    params[i] = p;
+    geometry[i] = g;
+    setflag[i] = 1;
+    count++;
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for bond coefficients");
+}
+
+void BondDembond::ensure_history()
+{
+  if (history) return;
+  Fix *fix = modify->get_fix_by_id(HISTORY_ID);
+  if (!fix) fix = modify->add_fix(fmt::format("{} all DEMBOND/HISTORY", HISTORY_ID));
+  history = dynamic_cast<FixDembondHistory *>(fix);
+  if (!history) error->all(FLERR, "bond dembond: fix {} is not a DEMBOND/HISTORY fix", HISTORY_ID);
+  history->sync = [this]() { sync(); };
+}
+
+void BondDembond::sync()
+{
+  if (!dirty) return;
+  if (cache_moves != history->moves)
+    error->one(FLERR, "bond dembond: internal error: atoms moved before the bond states were saved");
+  constexpr int S = FixDembondHistory::STATE_OFFSET;
+  constexpr int L = DEMBOND_STATE_LEN;
+  for (size_t type = 1; type < by_type.size(); type++) {
+    const std::vector<int> &list = by_type[type];
+    for (size_t q = 0; q < list.size(); q++) {
+      const Ref &r = refs[list[q]];
+      const double *st = &store[type][q * L];
+      if (r.k1 >= 0) std::memcpy(history->block(r.i1, r.k1) + S, st, sizeof(double) * L);
+      if (r.k2 >= 0) std::memcpy(history->block(r.i2, r.k2) + S, st, sizeof(double) * L);
+    }
+  }
+  dirty = false;
+}
+
+void BondDembond::init_style()
+{
+  if (domain->dimension != 2)
+    error->all(FLERR, "bond dembond: only 2D disks (dimension 2) are implemented");
+  if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "bond dembond needs atom radius, omega and torque (atom_style sphere + bond)");
+  if (force->newton_bond)
+    error->all(FLERR, "bond dembond needs newton_bond off (newton on off): both atoms keep the state");
+  if (!comm->ghost_velocity) error->all(FLERR, "bond dembond needs comm_modify vel yes");
+  for (int i = 1; i <= atom->nbondtypes; i++)
+    if (!setflag[i]) error->all(FLERR, "bond dembond: bond_coeff missing for type {}", i);
+  ensure_history();
+}
+
+[[noreturn]] void BondDembond::fail(int status, const char *what)
+{
+  char msg[512];
+  dembond_last_error_message(msg, sizeof msg);
+  error->one(FLERR, "bond dembond: {} failed: {} ({})", what, msg, dembond_status_message(status));
+  throw;    // not reached
+}
+
+void BondDembond::create_state(int type, int i1, int i2, double *block)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  DembondGeometry g = geometry[type];
+  g.radius_1 = radius[i1];
+  g.radius_2 = radius[i2];
+  const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1];
+  g.overlap = radius[i1] + radius[i2] - std::hypot(dx, dy);
+  const int st = dembond_bond_create(&params[type], &g, block + FixDembondHistory::STATE_OFFSET);
+  if (st != DEMBOND_STATUS_OK) fail(st, "bond creation");
+}
+
+void BondDembond::rebuild_refs()
+{
+  // the states held since the last build must be back in the blocks (pre_exchange, post_run)
+  if (dirty) {
+    if (cache_moves == history->moves) sync();
+    else error->one(FLERR, "bond dembond: internal error: bond states not saved before atoms moved");
+  }
+  const tagint *tag = atom->tag;
+  tagint **bond_atom = atom->bond_atom;
+  const int *num_bond = atom->num_bond;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  const int len = FixDembondHistory::block_len();
+  constexpr int S = FixDembondHistory::STATE_OFFSET;
+  auto slot_of = [&](int i, tagint partner) {
+    for (int m = 0; m < num_bond[i]; m++)
+      if (bond_atom[i][m] == partner) return m;
+    return -1;
+  };
+  refs.assign(nbondlist, Ref{});
+  by_type.assign(atom->nbondtypes + 1, {});
+  for (int n = 0; n < nbondlist; n++) {
+    Ref &r = refs[n];
+    r.i1 = bondlist[n][0];
+    r.i2 = bondlist[n][1];
+    r.type = bondlist[n][2];
+    r.k1 = r.k2 = r.m1 = r.m2 = -1;
+    if (r.type <= 0) {
+      r.type = 0;
+      continue;
+    }
+    double *b1 = nullptr, *b2 = nullptr;
+    if (r.i1 < nlocal) {
+      b1 = history->claim(r.i1, tag[r.i2], r.type);
+      r.m1 = slot_of(r.i1, tag[r.i2]);
+    }
+    if (r.i2 < nlocal) {
+      b2 = history->claim(r.i2, tag[r.i1], r.type);
+      r.m2 = slot_of(r.i2, tag[r.i1]);
+    }
+    double *b = b1 ? b1 : b2;
+    if (b[S] == 0.0) create_state(r.type, r.i1, r.i2, b);
+    if (b1 && b2 && b2[S] == 0.0) std::memcpy(b2 + S, b1 + S, sizeof(double) * DEMBOND_STATE_LEN);
+    by_type[r.type].push_back(n);
+  }
+  // slot indices after all claims (a claim may reuse a slot but never moves another)
+  for (int n = 0; n < nbondlist; n++) {
+    Ref &r = refs[n];
+    if (!r.type) continue;
+    if (r.i1 < nlocal) r.k1 = history->index_of(r.i1, tag[r.i2]);
+    if (r.i2 < nlocal) r.k2 = history->index_of(r.i2, tag[r.i1]);
+  }
+  (void) len;
+  store.assign(by_type.size(), {});
+  for (size_t type = 1; type < by_type.size(); type++) {
+    const std::vector<int> &list = by_type[type];
+    store[type].resize(list.size() * DEMBOND_STATE_LEN);
+    for (size_t q = 0; q < list.size(); q++) {
+      const Ref &r = refs[list[q]];
+      const double *b = r.k1 >= 0 ? history->block(r.i1, r.k1) : history->block(r.i2, r.k2);
+      std::memcpy(&store[type][q * DEMBOND_STATE_LEN], b + S, sizeof(double) * DEMBOND_STATE_LEN);
+    }
+  }
+  cache_moves = history->moves;
+  cache_lastcall = neighbor->lastcall;
+  cache_generation = history->generation;
+  cache_nbondlist = nbondlist;
+  cache_nlocal = nlocal;
+}
+
+void BondDembond::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  ensure_history();
+  if (cache_lastcall != neighbor->lastcall || cache_generation != history->generation ||
+      cache_moves != history->moves || cache_nbondlist != neighbor->nbondlist ||
+      cache_nlocal != atom->nlocal)
+    rebuild_refs();
+
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  double **omega = atom->omega, **torque = atom->torque;
+  const double *radius = atom->radius;
+  int **bond_type = atom->bond_type;
+  const int *num_bond = atom->num_bond;
+  const int nlocal = atom->nlocal;
+  const int newton_bond = force->newton_bond;
+  int **bondlist = neighbor->bondlist;
+  const int nslot = atom->bond_per_atom;
+  const double dt = update->dt;
+  const bool advance = !update->setupflag;
+  constexpr int S = FixDembondHistory::STATE_OFFSET;
+  constexpr int L = DEMBOND_STATE_LEN;
+
+  contrib.assign((size_t) nlocal * nslot * 3, 0.0);
+  bool any_broke = false;
+
+  for (int type = 1; type < (int) by_type.size(); type++) {
+    const std::vector<int> &list = by_type[type];
+    const size_t count = list.size();
+    if (!count) continue;
+    double *states = store[type].data();
+    du_n.resize(count);
+    du_s.resize(count);
+    normal.resize(2 * count);
+
+    // The driver's kinematics (src/driver/model.rs): normal from i1 to i2, increments from the
+    // half-step velocities that LAMMPS holds when forces are computed.
+    for (size_t q = 0; q < count; q++) {
+      const Ref &r = refs[list[q]];
+      const int i1 = r.i1, i2 = r.i2;
+      const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1];
+      const double inv = 1.0 / sqrt(dx * dx + dy * dy);
+      const double nx = dx * inv, ny = dy * inv;
+      normal[2 * q] = nx;
+      normal[2 * q + 1] = ny;
+      const double spin = omega[i1][2] * radius[i1] + omega[i2][2] * radius[i2];
+      const double vx = v[i2][0] - v[i1][0] + spin * ny;    // v_rel - spin t, t = (-ny, nx)
+      const double vy = v[i2][1] - v[i1][1] - spin * nx;
+      du_n[q] = -(vx * nx + vy * ny) * dt;    // approach, compression positive
+      du_s[q] = (-vx * ny + vy * nx) * dt;
+    }
+    if (advance) {
+      size_t failed = 0;
+      const int st = dembond_bond_update_batch_2d(&params[type], count, states, du_n.data(),
+                                                   du_s.data(), nullptr, &failed);
+      dirty = true;
+      if (st != DEMBOND_STATUS_OK) fail(st, "bond update");
+    }
+
+    // Forces into per-slot contributions.
+    for (size_t q = 0; q < count; q++) {
+      const int n = list[q];
+      Ref &r = refs[n];
+      const double *s = &states[q * L];
+      const double nx = normal[2 * q], ny = normal[2 * q + 1];
+      const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
+      const double cx = f_n * nx + f_s * ny, cy = f_n * ny - f_s * nx;    // force on i2
+      if (r.m1 >= 0) {
+        double *c = &contrib[((size_t) r.i1 * nslot + r.m1) * 3];
+        c[0] = -cx;
+        c[1] = -cy;
+        c[2] = f_s;
+      }
+      if (r.m2 >= 0) {
+        double *c = &contrib[((size_t) r.i2 * nslot + r.m2) * 3];
+        c[0] = cx;
+        c[1] = cy;
+        c[2] = f_s;
+      }
+      if (evflag) {
+        const double ebond =
+            eflag ? 0.5 * f_n * f_n / params[type].kn + 0.5 * f_s * f_s / params[type].ks : 0.0;
+        const double dx = x[r.i2][0] - x[r.i1][0], dy = x[r.i2][1] - x[r.i1][1];
+        ev_tally_xyz(r.i1, r.i2, nlocal, newton_bond, ebond, -cx, -cy, 0.0, -dx, -dy, 0.0);
+      }
+      if (break_flag && advance && s[DEMBOND_SLOT_BROKEN] != 0.0) {
+        // As LAMMPS BPM: the broken bond becomes type 0 (its history keeps the energies).
+        bondlist[n][2] = 0;
+        if (r.m1 >= 0) bond_type[r.i1][r.m1] = 0;
+        if (r.m2 >= 0) bond_type[r.i2][r.m2] = 0;
+        r.type = 0;
+        any_broke = true;
+      }
+    }
+  }
+  if (any_broke) {
+    // Broken bonds leave the batch: save their final state in the blocks, close the gaps.
+    for (size_t type = 1; type < by_type.size(); type++) {
+      std::vector<int> &list = by_type[type];
+      double *st = store[type].data();
+      size_t w = 0;
+      for (size_t q = 0; q < list.size(); q++) {
+        const Ref &r = refs[list[q]];
+        if (!r.type) {
+          if (r.k1 >= 0) std::memcpy(history->block(r.i1, r.k1) + S, st + q * L, sizeof(double) * L);
+          if (r.k2 >= 0) std::memcpy(history->block(r.i2, r.k2) + S, st + q * L, sizeof(double) * L);
+          continue;
+        }
+        if (w != q) std::memmove(st + w * L, st + q * L, sizeof(double) * L);
+        list[w++] = list[q];
+      }
+      list.resize(w);
+      store[type].resize(w * L);
+    }
+  }
+
+  // Sum each atom's bonds in the order of its bond list (the data file's order, kept through
+  // migration): the same sums whatever the domain decomposition, and the same as the driver's.
+  for (int i = 0; i < nlocal; i++) {
+    double sx = 0.0, sy = 0.0, t = 0.0;
+    const double *c = &contrib[(size_t) i * nslot * 3];
+    for (int m = 0; m < num_bond[i]; m++) {
+      sx += c[3 * m];
+      sy += c[3 * m + 1];
+      t += radius[i] * c[3 * m + 2];
+    }
+    f[i][0] += sx;
+    f[i][1] += sy;
+    torque[i][2] += t;
+  }
+}
+
+double BondDembond::equilibrium_distance(int /*i*/)
+{
+  if (max_length == 0.0) {
+    double local = 0.0;
+    double **x = atom->x;
+    for (int i = 0; i < atom->nlocal; i++)
+      for (int m = 0; m < atom->num_bond[i]; m++) {
+        const int j = atom->map(atom->bond_atom[i][m]);
+        if (j < 0) continue;
+        double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        domain->minimum_image(FLERR, dx, dy, dz);
+        local = std::max(local, sqrt(dx * dx + dy * dy + dz * dz));
+      }
+    MPI_Allreduce(&local, &max_length, 1, MPI_DOUBLE, MPI_MAX, world);
+  }
+  return max_length / 1.5;    // Comm multiplies the estimate by 1.5
+}
+
+void BondDembond::write_restart(FILE *fp)
+{
+  const int n = atom->nbondtypes;
+  fwrite(&params[1], sizeof(DembondLawParams), n, fp);
+  fwrite(&geometry[1], sizeof(DembondGeometry), n, fp);
+}
+
+void BondDembond::read_restart(FILE *fp)
+{
+  allocate();
+  const int n = atom->nbondtypes;
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &params[1], sizeof(DembondLawParams), n, fp, nullptr, error);
+    utils::sfread(FLERR, &geometry[1], sizeof(DembondGeometry), n, fp, nullptr, error);
+  }
+  MPI_Bcast(&params[1], (int) (n * sizeof(DembondLawParams)), MPI_BYTE, 0, world);
+  MPI_Bcast(&geometry[1], (int) (n * sizeof(DembondGeometry)), MPI_BYTE, 0, world);
+  for (int i = 1; i <= n; i++) setflag[i] = 1;
+}
+
+void BondDembond::write_restart_settings(FILE *fp)
+{
+  fwrite(&break_flag, sizeof(int), 1, fp);
+}
+
+void BondDembond::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &break_flag, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&break_flag, 1, MPI_INT, 0, world);
+}
+
+void BondDembond::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->nbondtypes; i++) {
+    const DembondLawParams &p = params[i];
+    const DembondGeometry &g = geometry[i];
+    fmt::print(fp, "{} {} kn {:.17g} ks {:.17g} tensile {:.17g} shear {:.17g} friction {:.17g} "
+                   "gf {:.17g} strength {} thickness {:.17g}", i, law_key(p.law), p.kn, p.ks,
+               p.tensile_strength, p.shear_strength, p.friction, p.fracture_energy,
+               p.strength_unit == DEMBOND_STRENGTH_UNIT_STRESS ? "stress" : "force", g.thickness);
+    if (g.area_kind == DEMBOND_AREA_KIND_GIVEN) fmt::print(fp, " area {:.17g}", g.area);
+    if (g.area_kind == DEMBOND_AREA_KIND_SPHERE) fmt::print(fp, " area_kind sphere");
+    fmt::print(fp, "\n");
+  }
+}
+
+/* compute bond/local: `force` is F_n (compression positive, LAMMPS' repulsive-positive sign);
+   b1 F_n, b2 F_s, b3 damage, b4 broken, b5 dissipated fracture energy (normal + shear),
+   b6 normal part, b7 shear part, b8 friction work; engpot is the elastic energy. */
+double BondDembond::single(int type, double rsq, int i, int j, double &fforce)
+{
+  for (int k = 0; k < NEXTRA; k++) svector[k] = 0.0;
+  fforce = 0.0;
+  if (type <= 0 || !history) return 0.0;
+  sync();
+  const double *b = history->find(i, atom->tag[j]);
+  if (!b && j < atom->nlocal) b = history->find(j, atom->tag[i]);
+  if (!b || b[FixDembondHistory::STATE_OFFSET] == 0.0) return 0.0;
+  const double *s = b + FixDembondHistory::STATE_OFFSET;
+  const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
+  const double r = sqrt(rsq);
+  fforce = r > 0.0 ? f_n / r : 0.0;
+  svector[0] = f_n;
+  svector[1] = f_s;
+  svector[2] = s[DEMBOND_SLOT_DAMAGE];
+  svector[3] = s[DEMBOND_SLOT_BROKEN];
+  svector[4] = s[DEMBOND_SLOT_DISSIPATED_NORMAL] + s[DEMBOND_SLOT_DISSIPATED_SHEAR];
+  svector[5] = s[DEMBOND_SLOT_DISSIPATED_NORMAL];
+  svector[6] = s[DEMBOND_SLOT_DISSIPATED_SHEAR];
+  svector[7] = s[DEMBOND_SLOT_FRICTION_WORK];
+  return 0.5 * f_n * f_n / params[type].kn + 0.5 * f_s * f_s / params[type].ks;
+}
+
+void *BondDembond::extract(const char *str, int &dim)
+{
+  dim = 0;
+  if (strcmp(str, "break") == 0) return (void *) &break_flag;
+  return nullptr;
+}

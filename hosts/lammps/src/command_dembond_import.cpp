@@ -1,0 +1,77 @@
+#include "command_dembond_import.h"
+
+#include "atom.h"
+#include "bond_dembond.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_dembond_history.h"
+#include "force.h"
+
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <mpi.h>
+#include <sstream>
+#include <string>
+
+using namespace LAMMPS_NS;
+
+static double from_hex(const std::string &h)
+{
+  const uint64_t u = std::strtoull(h.c_str(), nullptr, 16);
+  double x;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
+
+void DembondImport::command(int narg, char **arg)
+{
+  if (narg != 1 && narg != 3) error->all(FLERR, "Illegal dembond/import command: FILE [tag_offset N]");
+  tagint offset = 1;
+  if (narg == 3) {
+    if (strcmp(arg[1], "tag_offset") != 0) error->all(FLERR, "dembond/import: unknown keyword {}", arg[1]);
+    offset = utils::tnumeric(FLERR, arg[2], false, lmp);
+  }
+  auto bond = dynamic_cast<BondDembond *>(force->bond_match("dembond"));
+  if (!bond) error->all(FLERR, "dembond/import needs bond_style dembond");
+  bond->ensure_history();
+  FixDembondHistory *h = bond->history;
+  bond->sync();    // the blocks must hold the current states before some are replaced
+
+  FILE *fp = fopen(arg[0], "r");
+  if (!fp) error->one(FLERR, "dembond/import: cannot open {}", arg[0]);
+  bigint seen = 0, set_local = 0;
+  char line[4096];
+  while (fgets(line, sizeof line, fp)) {
+    if (line[0] != 'b' || line[1] != ' ') continue;
+    std::istringstream in(line + 2);
+    long long a, c;
+    in >> a >> c;
+    double state[DEMBOND_STATE_LEN];
+    for (int k = 0; k < DEMBOND_STATE_LEN; k++) {
+      std::string hex;
+      if (!(in >> hex)) error->one(FLERR, "dembond/import: short bond line in {}", arg[0]);
+      state[k] = from_hex(hex);
+    }
+    seen++;
+    const tagint ta = (tagint) a + offset, tc = (tagint) c + offset;
+    const tagint pair[2][2] = {{ta, tc}, {tc, ta}};
+    for (auto &p : pair) {
+      const int i = atom->map(p[0]);
+      if (i < 0 || i >= atom->nlocal) continue;
+      int type = 0;
+      for (int m = 0; m < atom->num_bond[i]; m++)
+        if (atom->bond_atom[i][m] == p[1]) type = atom->bond_type[i][m];
+      if (type <= 0) error->one(FLERR, "dembond/import: atoms {} and {} have no bond", p[0], p[1]);
+      double *b = h->claim(i, p[1], type);
+      std::memcpy(b + FixDembondHistory::STATE_OFFSET, state, sizeof state);
+      set_local++;
+    }
+  }
+  fclose(fp);
+  h->generation++;    // the bond style re-reads the blocks at its next force computation
+  bigint total = 0;
+  MPI_Allreduce(&set_local, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "dembond/import: {} bond states from {} ({} atom copies)\n", seen, arg[0], total);
+}

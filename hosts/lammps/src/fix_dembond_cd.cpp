@@ -1,0 +1,93 @@
+#include "fix_dembond_cd.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <mpi.h>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixDembondCD::FixDembondCD(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), alpha(0.0), inertia_factor(0.5), damping_work(0.0), driven(0)
+{
+  int iarg = 3;
+  while (iarg < narg) {
+    if (iarg + 1 >= narg) error->all(FLERR, "fix dembond/cd: keyword {} needs a value", arg[iarg]);
+    if (strcmp(arg[iarg], "damping") == 0) {
+      alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (alpha < 0.0 || alpha >= 1.0) error->all(FLERR, "fix dembond/cd: damping must be in [0, 1)");
+    } else if (strcmp(arg[iarg], "driven") == 0) {
+      driven = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+    } else if (strcmp(arg[iarg], "inertia") == 0) {
+      if (strcmp(arg[iarg + 1], "disk") == 0) inertia_factor = 0.5;
+      else if (strcmp(arg[iarg + 1], "sphere") == 0) inertia_factor = 0.4;
+      else error->all(FLERR, "fix dembond/cd: inertia must be disk or sphere");
+    } else
+      error->all(FLERR, "fix dembond/cd: unknown keyword {}", arg[iarg]);
+    iarg += 2;
+  }
+  time_integrate = 1;
+  scalar_flag = 1;
+  global_freq = 1;
+  extscalar = 1;
+}
+
+int FixDembondCD::setmask()
+{
+  return INITIAL_INTEGRATE;
+}
+
+void FixDembondCD::init()
+{
+  if (!atom->rmass_flag || !atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "fix dembond/cd needs per-atom mass, radius, omega and torque (atom_style sphere)");
+  if (domain->dimension != 2) error->all(FLERR, "fix dembond/cd is for 2D disks (dimension 2)");
+}
+
+/* Exactly the arithmetic of Model::motion in src/driver/model.rs, so that a LAMMPS run on a
+   packing exported by the driver follows the same trajectory. */
+void FixDembondCD::initial_integrate(int /*vflag*/)
+{
+  double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const double *rmass = atom->rmass, *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  double work = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if (driven) {
+      x[i][0] += v[i][0] * dt;
+      x[i][1] += v[i][1] * dt;
+      continue;
+    }
+    const double m = rmass[i];
+    for (int d = 0; d < 2; d++) {
+      const double fd_ = f[i][d], vel = v[i][d];
+      const double fd = -alpha * std::fabs(fd_) * std::copysign(1.0, vel) * (double) (vel != 0.0);
+      const double v_new = vel + (fd_ + fd) / m * dt;
+      work -= fd * 0.5 * (vel + v_new) * dt;
+      v[i][d] = v_new;
+      x[i][d] += v_new * dt;
+    }
+    const double inertia = inertia_factor * m * radius[i] * radius[i];
+    const double t = torque[i][2], om = omega[i][2];
+    const double td = -alpha * std::fabs(t) * std::copysign(1.0, om) * (double) (om != 0.0);
+    const double w_new = om + (t + td) / inertia * dt;
+    work -= td * 0.5 * (om + w_new) * dt;
+    omega[i][2] = w_new;
+  }
+  damping_work += work;    // this rank's part; summed over ranks in compute_scalar()
+}
+
+double FixDembondCD::compute_scalar()
+{
+  double sum = 0.0;
+  MPI_Allreduce(&damping_work, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
+  return sum;
+}

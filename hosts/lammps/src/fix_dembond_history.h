@@ -1,0 +1,71 @@
+/* Per-bond history of the dembond bond style, stored with the atoms.
+ *
+ * Every atom carries one block per bond slot (atom->bond_per_atom of them):
+ *   [0] partner atom tag (0: free slot), [1] bond type, [2..2+DEMBOND_STATE_LEN) the dembond state.
+ * With `newton_bond off` both atoms of a bond hold a copy; the bond style updates the copies of
+ * its local atoms identically. The blocks travel with their atom between MPI ranks
+ * (pack_exchange) and go into restart files (pack_restart), so the state of a bond needs no
+ * side table: it lives in the same place as LAMMPS' own per-atom bond arrays.
+ *
+ * The wheel of LAMMPS that this host targets does not ship the headers of FixBondHistory or
+ * BondBPM, so this is our own fix with the same role (it is not derived from LAMMPS code). */
+#ifndef DEMBOND_FIX_DEMBOND_HISTORY_H
+#define DEMBOND_FIX_DEMBOND_HISTORY_H
+
+#include "fix.h"
+
+#include <functional>
+
+namespace LAMMPS_NS {
+
+class FixDembondHistory : public Fix {
+ public:
+  static constexpr int STATE_OFFSET = 2;
+  static int block_len();
+
+  FixDembondHistory(class LAMMPS *, int, char **);
+  ~FixDembondHistory() override;
+  int setmask() override;
+  void setup_pre_exchange() override;
+  void pre_exchange() override;
+  void post_run() override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  /* The block of local atom i for its bond with `partner`, or nullptr. */
+  double *find(int i, tagint partner) const;
+  /* The block of local atom i for its bond with `partner`, claimed (zeroed) if absent. */
+  double *claim(int i, tagint partner, int type);
+  /* Number of slots per atom. */
+  int slots() const { return nslot; }
+  /* Block k of local atom i. */
+  double *block(int i, int k) const { return hist[i] + k * block_len(); }
+  /* Slot index of `partner` in atom i's blocks, or -1. */
+  int index_of(int i, tagint partner) const;
+  /* Bumped whenever atoms or their blocks move or blocks are claimed (invalidates caches). */
+  bigint generation;
+  /* Bumped whenever atoms change place in memory (copy, exchange, restart): block (i, k) may now
+     belong to another atom. */
+  bigint moves;
+  /* Set by the bond style: writes the states it holds between re-neighbourings back into the
+     blocks. Called before atoms move (pre_exchange), after a run and before a restart is written. */
+  std::function<void()> sync;
+
+ private:
+  int nslot;
+  double **hist;
+  int used(int i) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
