@@ -11,7 +11,7 @@ libs="-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc"
 out=target/sanitize
 mkdir -p "$out"
 # A small exported model for the C DEM loop.
-./target/release/dembond run tests/data/small_tension.toml --out "$out/run" --quiet --max-steps 1 \
+./target/release/dembond run scenes/small_tension.toml --out "$out/run" --quiet --max-steps 1 \
   --export-packing "$out/model.txt"
 programs=(single_contact minimal abi_layout tension_host)
 args_for() {

@@ -72,6 +72,32 @@ enum PaperCase {
     All,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum StudyName {
+    /// Inversion of Eq. (15): method, tolerance and cap against error in κ and ns.
+    Newton,
+    /// Time step as a fraction of the critical one (0.1 … 2): energy balance and cost.
+    Timestep,
+    /// Loading rate, tension and three-point bending: peak error against cost.
+    Rate,
+    /// Mean particle radius of a D = 100 mm beam: K_IC error against cost.
+    Radius,
+    /// All of them, with one index report.
+    All,
+}
+
+impl StudyName {
+    fn key(self) -> &'static str {
+        match self {
+            StudyName::Newton => "newton",
+            StudyName::Timestep => "timestep",
+            StudyName::Rate => "rate",
+            StudyName::Radius => "radius",
+            StudyName::All => "all",
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene file (scenes/*.toml).
@@ -100,6 +126,19 @@ enum Command {
         stop_fraction: f64,
         #[command(flatten)]
         flags: RunFlags,
+    },
+    /// Accuracy against cost (issue 6): run one study and chart its error against its cost with
+    /// the Pareto front (DIR/NAME/points.csv, pareto.svg, report.md; DIR/report.md).
+    Study {
+        /// Which study.
+        #[arg(value_enum)]
+        name: StudyName,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Fewer settings and coarser specimens (about a minute in all).
+        #[arg(long)]
+        quick: bool,
     },
     /// Single-contact explorer (section 3.1): impose displacement along the direction whose
     /// resultant force lies at angle α until the force falls below 1e-4 of its peak.
@@ -257,6 +296,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 std::fs::read_to_string(&scene).map_err(|e| format!("{}: {e}", scene.display()))?;
             run_scene(&text, flags)
         }
+        Command::Study { name, out, quick } => dembond::driver::study::run(name.key(), &out, quick),
         Command::Paper {
             case: PaperCase::Tension,
             quick,

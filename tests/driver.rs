@@ -8,7 +8,7 @@ use dembond::driver::tension;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const SMALL: &str = include_str!("data/small_tension.toml");
+const SMALL: &str = include_str!("../scenes/small_tension.toml");
 
 fn dembond(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_dembond"))
@@ -17,11 +17,11 @@ fn dembond(args: &[&str]) -> std::process::Output {
         .expect("dembond runs")
 }
 
-/// `dembond run tests/data/small_tension.toml --out DIR --quiet EXTRA...`
+/// `dembond run scenes/small_tension.toml --out DIR --quiet EXTRA...`
 fn run_small(dir: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec![
         "run",
-        "tests/data/small_tension.toml",
+        "scenes/small_tension.toml",
         "--out",
         dir.to_str().unwrap(),
         "--quiet",
@@ -436,7 +436,7 @@ fn a_run_killed_after_its_checkpoint_resumes_to_the_same_curve() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_dembond"))
         .args([
             "run",
-            "tests/data/small_tension.toml",
+            "scenes/small_tension.toml",
             "--out",
             dir.to_str().unwrap(),
             "--quiet",

@@ -8,7 +8,7 @@ mod common;
 
 use std::process::Command;
 
-const SMALL: &str = include_str!("data/small_tension.toml");
+const SMALL: &str = include_str!("../scenes/small_tension.toml");
 
 fn run_scene(name: &str, text: &str) -> (std::process::Output, std::path::PathBuf) {
     let dir = common::target_dir().join("test_out").join(name);

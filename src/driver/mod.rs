@@ -9,6 +9,7 @@
 //! - [`calibration`]: uniaxial compression and Brazilian tests (section 4.1);
 //! - [`lattice`]: the hexagonal side-by-side speed scene;
 //! - [`paper`]: the studies of sections 3.3–4, spread over the cores, and their reports;
+//! - [`study`]: accuracy against cost (Pareto charts) of the driver's and the laws' settings;
 //! - [`checkpoint`], [`export`], [`output`]: restart files, model export, charts.
 
 pub mod bending;
@@ -21,4 +22,5 @@ pub mod output;
 pub mod packing;
 pub mod paper;
 pub mod scene;
+pub mod study;
 pub mod tension;

@@ -95,6 +95,22 @@ struct Micro {
     fracture_energy: f64,
 }
 
+/// The size-dependency beam (section 3.3: σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m) of depth `d`
+/// and mean radius `r_mean`, seed 1, at the studies' velocity and stop fraction.
+pub(crate) fn size_dependency_scene(law: LawKind, d: f64, r_mean: f64) -> BendingScene {
+    let micro = size_dependency_micro(&paper()["size_dependency"]);
+    beam_scene(law, d, r_mean, 1, micro, STUDY_STOP_FRACTION)
+}
+
+/// The bond parameters of section 3.3 from paper_data.toml's `[size_dependency]`.
+fn size_dependency_micro(sd: &toml::Value) -> Micro {
+    Micro {
+        tensile: sd["tensile_strength_pa"].as_float().unwrap_or(6e6),
+        shear: sd["shear_strength_pa"].as_float().unwrap_or(12e6),
+        fracture_energy: sd["fracture_energy_n_per_m"].as_float().unwrap_or(61.0),
+    }
+}
+
 /// A beam scene from the embedded defaults with depth `d`, mean radius `r_mean`, seed and law.
 fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro, stop: f64) -> BendingScene {
     let mut s = BendingScene::parse(THREE_POINT_BENDING).expect("the embedded scene is valid");
@@ -117,7 +133,7 @@ fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro, stop: f64)
 }
 
 /// One run of a study.
-struct Job {
+pub(crate) struct Job {
     name: String,
     scene: BendingScene,
     /// Index of a shared packing and the factor to scale it by, if the packing is shared.
@@ -127,6 +143,16 @@ struct Job {
 }
 
 impl Job {
+    /// A run of `scene` with its own packing and no crack picture.
+    pub(crate) fn new(name: String, scene: BendingScene) -> Self {
+        Job {
+            name,
+            scene,
+            packing: None,
+            picture: false,
+        }
+    }
+
     /// Relative cost, for scheduling the largest runs first: particles × steps ∝ (D/R̄)³.
     fn cost(&self) -> f64 {
         let r = 0.5 * (self.scene.packing.radius_min_m + self.scene.packing.radius_max_m);
@@ -135,7 +161,7 @@ impl Job {
 }
 
 /// Run the jobs over the cores, largest first; each run's files go to `out/runs/NAME/`.
-fn run_jobs(
+pub(crate) fn run_jobs(
     jobs: Vec<Job>,
     packings: &[(Particles, PackingReport)],
     opts: &StudyOptions,
@@ -353,11 +379,7 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
     let start = Instant::now();
     let data = paper();
     let sd = &data["size_dependency"];
-    let micro = Micro {
-        tensile: sd["tensile_strength_pa"].as_float().unwrap_or(6e6),
-        shear: sd["shear_strength_pa"].as_float().unwrap_or(12e6),
-        fracture_energy: sd["fracture_energy_n_per_m"].as_float().unwrap_or(61.0),
-    };
+    let micro = size_dependency_micro(sd);
     let (depth, radii) = if opts.quick {
         (0.05, vec![1.0e-3, 0.8e-3, 0.65e-3])
     } else {

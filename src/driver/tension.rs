@@ -222,7 +222,8 @@ pub struct Summary {
     pub kinetic_energy_j: f64,
     /// (W + U_0 + K_0 − U − G − friction − damping − K) / W.
     pub full_balance_residual_rel: f64,
-    /// Largest kinetic / elastic energy ratio over the pre-peak rows (quasi-static check).
+    /// Largest kinetic / elastic energy ratio over the pre-peak rows above half the peak force
+    /// (quasi-static check).
     pub kinetic_over_elastic_max_prepeak: f64,
     /// What a user must know about the run (too fast a loading); empty when none.
     pub warnings: Vec<String>,
@@ -440,10 +441,12 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
     let (w, u, g, fr, damp, k) = (last[5], last[6], last[7], last[8], last[9], last[10]);
     let g_macro = w - (u - run.elastic0);
     let totals = run.model.bond_totals();
+    // Over the rows before the peak that carry more than half of it (earlier, the start of the
+    // loading's velocity field dominates K while U is still the small locked-in energy).
     let kinetic_ratio = run
         .rows
         .iter()
-        .filter(|r| r[2] <= run.peak_displacement && r[6] > 0.0)
+        .filter(|r| r[2] <= run.peak_displacement && r[3] > 0.5 * run.peak_force && r[6] > 0.0)
         .map(|r| r[10] / r[6])
         .fold(0.0, f64::max);
     let summary = Summary {
