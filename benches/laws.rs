@@ -298,10 +298,15 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
             Kind::CompressionShear,
         ] {
             for &n in sizes {
+                if variant.1 != InversionMethod::Paper
+                    && !matches!(kind, Kind::Softening | Kind::CompressionShear)
+                {
+                    continue; // the inversion only runs on the softening branches
+                }
                 let Some(batch) = prepare(law, kind, n) else {
                     println!(
-                        "{:<22} {:<18} {:>9} n/a (the law does not soften)",
-                        law.key(),
+                        "{:<48} {:<18} {:>9} n/a (the law does not soften)",
+                        variant.name(),
                         kind.name(),
                         n
                     );

@@ -615,11 +615,11 @@ pub fn load(
     }
     let peak_load = peak * t_report;
     let report_t = scene.specimen.report_thickness_m;
-    let kinetic_ratio = rows
-        .iter()
-        .filter(|r| r[1] <= peak_defl && r[4] > 0.5 * peak && r[6] > 0.0)
-        .map(|r| r[10] / r[6])
-        .fold(0.0, f64::max);
+    let kinetic_ratio = super::model::kinetic_ratio_before_peak(
+        &rows,
+        |r| r[1] <= peak_defl,
+        |r| r[4] > 0.5 * peak,
+    );
     let last = *rows.last().expect("rows");
     let at_peak = crack_extent(&model, &snapshot.x, &snapshot.states, mid, a, d);
     let result = BendingResult {

@@ -15,6 +15,25 @@ use rayon::prelude::*;
 /// this; the tension tests hold it under 0.05 as well). Runs that pass it say so in their summary.
 pub const QUASI_STATIC_KINETIC_RATIO: f64 = 0.05;
 
+/// The largest kinetic/elastic energy ratio (columns 10 and 6 of both cases' curve rows) over the
+/// rows before the peak (`before`) that carry more than half of it (`loaded`): earlier, the start
+/// of the loading dominates K while U is still small. When none does, the peak came within an
+/// output interval of the start, and every row before it counts, so that too fast a loading is
+/// still caught.
+pub fn kinetic_ratio_before_peak(
+    rows: &[[f64; 13]],
+    before: impl Fn(&[f64; 13]) -> bool,
+    loaded: impl Fn(&[f64; 13]) -> bool,
+) -> f64 {
+    let over = |keep: &dyn Fn(&[f64; 13]) -> bool| {
+        rows.iter()
+            .filter(|r| r[6] > 0.0 && before(r) && keep(r))
+            .map(|r| r[10] / r[6])
+            .reduce(f64::max)
+    };
+    over(&loaded).or_else(|| over(&|_| true)).unwrap_or(0.0)
+}
+
 /// The warning for a kinetic/elastic ratio `ratio` before the peak, if it is too high.
 pub fn loading_rate_warning(ratio: f64, velocity: f64) -> Option<String> {
     (ratio > QUASI_STATIC_KINETIC_RATIO).then(|| {

@@ -443,12 +443,11 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
     let totals = run.model.bond_totals();
     // Over the rows before the peak that carry more than half of it (earlier, the start of the
     // loading's velocity field dominates K while U is still the small locked-in energy).
-    let kinetic_ratio = run
-        .rows
-        .iter()
-        .filter(|r| r[2] <= run.peak_displacement && r[3] > 0.5 * run.peak_force && r[6] > 0.0)
-        .map(|r| r[10] / r[6])
-        .fold(0.0, f64::max);
+    let kinetic_ratio = super::model::kinetic_ratio_before_peak(
+        &run.rows,
+        |r| r[2] <= run.peak_displacement,
+        |r| r[3] > 0.5 * run.peak_force,
+    );
     let summary = Summary {
         case: scene.case.clone(),
         law: law.key().into(),

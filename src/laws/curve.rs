@@ -6,7 +6,7 @@
 //! damage function (Eq. (15)); the damage, the plastic displacement and the dissipated energy
 //! follow from them in the same way for both.
 
-use crate::laws::Newton;
+use crate::laws::{InversionMethod, Newton};
 
 /// Result of inverting the damage function D_f(κ) for κ.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,10 +55,20 @@ pub trait SofteningCurve {
         kappa - self.softened_strength(kappa) / self.stiffness()
     }
 
-    /// The point of the curve for a stored D_f: κ by the inversion of Eq. (15) (from `guess`, a
-    /// starting κ in m, where the method uses one; 0 = none), and the softened strength there,
-    /// S_sof = (1 − D_f)Kκ by Eq. (9)–(10), which needs no further evaluation of the curve.
-    fn at_damage(&self, damage: f64, newton: &Newton, guess: f64) -> (Inversion, f64) {
+    /// The point of the curve for a stored D_f: κ by the inversion of Eq. (15) (from `guess()`,
+    /// a starting κ in m, evaluated only by a method that uses one), and the softened strength
+    /// there, S_sof = (1 − D_f)Kκ by Eq. (9)–(10), which needs no further evaluation of the curve.
+    fn at_damage(
+        &self,
+        damage: f64,
+        newton: &Newton,
+        guess: impl FnOnce() -> f64,
+    ) -> (Inversion, f64) {
+        let guess = if newton.method == InversionMethod::PaperFromForce {
+            guess()
+        } else {
+            0.0
+        };
         let inv = self.kappa_from_damage_from(damage, newton, guess);
         (inv, (1.0 - damage) * self.stiffness() * inv.kappa)
     }

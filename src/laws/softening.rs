@@ -126,13 +126,16 @@ fn tension_resultant(st: &BondState) -> f64 {
     if st.force_normal > 0.0 {
         0.0
     } else {
-        st.force_normal.hypot(norm3(st.force_shear))
+        let s = st.force_shear;
+        (st.force_normal * st.force_normal + s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt()
     }
 }
 
 fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
     let shear = norm3(f_s);
-    let resultant = f_n.hypot(shear); // Eq. (1)
+    // Eq. (1); a plain square root (hypot's overflow guard is the caller's: a non-finite result is
+    // refused and the state restored).
+    let resultant = (f_n * f_n + shear * shear).sqrt();
     if resultant == 0.0 {
         accept(st, f_n, f_s);
         return Step::default();
@@ -143,8 +146,7 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
     let curve = C::from_bond(s, k, st.fracture_work);
     // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
     // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
-    let stored = tension_resultant(st);
-    let guess = stored / ((1.0 - st.damage) * k);
+    let guess = || tension_resultant(st) / ((1.0 - st.damage) * k);
     let (old, strength_old) = curve.at_damage(st.damage, &law.newton, guess); // Eq. (15)
     let step = Step {
         iterations: old.iterations,
@@ -178,8 +180,10 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
     let friction = law.friction * f_n;
     let excess = shear - friction; // F_s − μF_n, the ordinate of Fig. 5 in shear
     let curve = C::from_bond(st.strength_shear, law.ks, st.fracture_work);
-    let stored = norm3(st.force_shear) - law.friction * st.force_normal.max(0.0);
-    let guess = stored / ((1.0 - st.damage) * law.ks); // as in tension_shear
+    let guess = || {
+        let stored = norm3(st.force_shear) - law.friction * st.force_normal.max(0.0);
+        stored / ((1.0 - st.damage) * law.ks) // as in tension_shear
+    };
     let (old, strength_old) = curve.at_damage(st.damage, &law.newton, guess);
     let step = Step {
         iterations: old.iterations,
