@@ -178,6 +178,8 @@ pub fn write_loglog_svg(
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
+        .x_labels(6)
+        .x_label_formatter(&|v| format!("{v}"))
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
         .map_err(|e| e.to_string())?;
