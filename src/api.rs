@@ -672,6 +672,17 @@ fn step_general(
     Ok(step)
 }
 
+/// Advance a bond by `du_n` and `du_s` (m) without building the response (the host reads the
+/// state's slots, or does not need them); what [`update_3d`] does to the state.
+pub fn advance(
+    params: &LawParams,
+    state: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    step_validated(&params.validate()?, state, du_n, du_s)
+}
+
 /// Update a 2D bond by the normal increment `du_n` and the scalar shear increment `du_s` (m).
 pub fn update_2d(
     params: &LawParams,

@@ -229,6 +229,10 @@ pub extern "C" fn dembond_bond_update_2d(
 ) -> Status {
     guard!({
         let (p, s) = (arg!(params), state_block!(state));
+        if out.is_null() {
+            // No response wanted: skip building it (the elastic energy and the copies).
+            return api::advance(p, s, du_n, [du_s, 0.0, 0.0]).map_or_else(fail, |_| Status::Ok);
+        }
         match api::update_2d(p, s, du_n, du_s) {
             Ok(r) => {
                 write_response(out, r);
@@ -255,6 +259,9 @@ pub extern "C" fn dembond_bond_update_3d(
             Some(d) => *d,
             None => return null("du_s"),
         };
+        if out.is_null() {
+            return api::advance(p, s, du_n, d).map_or_else(fail, |_| Status::Ok);
+        }
         match api::update_3d(p, s, du_n, d) {
             Ok(r) => {
                 write_response(out, r);
