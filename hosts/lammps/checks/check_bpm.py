@@ -12,35 +12,12 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 
 from pathlib import Path
 
-from common import PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo
+from common import PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo, two_particle_data
 
 R, KN, KS, SN = 5e-3, 33e9, 16.5e9, 35e3
 R0 = 2 * R
 DU = SN / KN / 1000.37
 STEPS = 1100
-
-
-def data():
-    return f"""two-particle pull
-
-2 atoms
-1 bonds
-1 atom types
-1 bond types
-
--0.05 0.05 xlo xhi
--0.05 0.05 ylo yhi
--0.5 0.5 zlo zhi
-
-Atoms # bpm/sphere
-
-1 1 1 {fmt(2 * R)} 2400 {fmt(-R)} 0 0
-2 1 1 {fmt(2 * R)} 2400 {fmt(R)} 0 0
-
-Bonds
-
-1 1 1 2
-"""
 
 
 def script(style):
@@ -77,7 +54,7 @@ def main():
     t = Tally()
     work = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/dembond-lammps-bpm")
     work.mkdir(parents=True, exist_ok=True)
-    (work / "pull.data").write_text(data())
+    (work / "pull.data").write_text(two_particle_data(R))
     bpm = thermo(run_lammps(script("bpm"), work, "bpm_spring")[0])
     ours = thermo(run_lammps(script("dembond"), work, "dembond_contact")[0])
     pb, ub, fb, sb = summary(bpm)

@@ -19,7 +19,7 @@ import subprocess
 from fractions import Fraction
 from pathlib import Path
 
-from common import DEMBOND, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo
+from common import DEMBOND, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo, two_particle_data
 
 TOL = 1e-9
 R = 5e-3
@@ -54,29 +54,6 @@ def increment(rows, key):
     if lo > hi:
         raise ValueError(f"inconsistent path for {key}")
     return float((lo + hi) / 2), float((hi - lo) / 2 / max(abs((lo + hi) / 2), Fraction(1, 10**300)))
-
-
-def data_file():
-    return f"""dembond two-particle pull
-
-2 atoms
-1 bonds
-1 atom types
-1 bond types
-
--0.05 0.05 xlo xhi
--0.05 0.05 ylo yhi
--0.5 0.5 zlo zhi
-
-Atoms # bpm/sphere
-
-1 1 1 {fmt(2 * R)} 2400 {fmt(-R)} 0 0
-2 1 1 {fmt(2 * R)} 2400 {fmt(R)} 0 0
-
-Bonds
-
-1 1 1 2
-"""
 
 
 OUTPUT = """compute bl all bond/local force b1 b2 b3 b4 b5
@@ -144,7 +121,7 @@ def main():
     t = Tally()
     work = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/dembond-lammps-pull")
     work.mkdir(parents=True, exist_ok=True)
-    (work / "pull.data").write_text(data_file())
+    (work / "pull.data").write_text(two_particle_data(R))
     for law in LAWS:
         for angle in (0, 30, 60):
             name = f"{law} {angle:>2} deg"

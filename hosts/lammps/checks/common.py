@@ -112,3 +112,28 @@ special_bonds lj 0 1 1 coul 1 1 1
 def fmt(x):
     """A float as LAMMPS reads it back to the same double."""
     return repr(float(x))
+
+
+def two_particle_data(radius):
+    """A LAMMPS data file (atom style bpm/sphere) of two touching disks of radius `radius` (m) on
+    the x axis, bonded by bond type 1: the two-particle pulls of check_pull.py and check_bpm.py."""
+    return f"""two-particle pull
+
+2 atoms
+1 bonds
+1 atom types
+1 bond types
+
+-0.05 0.05 xlo xhi
+-0.05 0.05 ylo yhi
+-0.5 0.5 zlo zhi
+
+Atoms # bpm/sphere
+
+1 1 1 {fmt(2 * radius)} 2400 {fmt(-radius)} 0 0
+2 1 1 {fmt(2 * radius)} 2400 {fmt(radius)} 0 0
+
+Bonds
+
+1 1 1 2
+"""
