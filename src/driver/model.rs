@@ -56,9 +56,10 @@ const CHUNK: usize = 2048;
 const PARTICLE_CHUNK: usize = 2048;
 
 /// Default of [`Model::parallel_min_bonds`]: below this many bonds the serial pass is as fast as two
-/// threads (measured on the tension
-/// specimen, 8,028 bonds: 20.8 M bond updates/s with one thread or two), so stay serial.
-const PARALLEL_MIN_BONDS: usize = 16 * CHUNK;
+/// threads (the tension specimen, 8,098 bonds: the same with one thread or two), above it two
+/// threads pay (the side-by-side layer, 29,601 bonds: 15.5 M particle-steps/s on one thread,
+/// 19.5 M on two, 2026-12-14).
+const PARALLEL_MIN_BONDS: usize = 8 * CHUNK;
 
 /// Run `chunk` serially over all bonds, CHUNK at a time (the same items as the parallel path).
 fn chunk_all<F>(
