@@ -356,6 +356,31 @@ fn with(text: &str, table: &str, key: &str, value: toml::Value) -> String {
     toml::to_string(&t).expect("serializes")
 }
 
+/// One run of a sweep: the value, the run's summary (or the driver's error) and its wall time (s).
+type SweepRun = (f64, Result<tension::Summary, String>, f64);
+
+/// The small tension specimen run once per value of `[table] key` (with `extra` keys set too),
+/// each in `out/runs/PREFIX<value>`.
+fn tension_sweep(
+    out: &Path,
+    prefix: &str,
+    (table, key): (&str, &str),
+    values: &[f64],
+    extra: &[(&str, &str, toml::Value)],
+) -> Result<Vec<SweepRun>, String> {
+    let mut runs = vec![];
+    for &v in values {
+        let mut text = with(SMALL_TENSION, table, key, toml::Value::Float(v));
+        for (t, k, value) in extra {
+            text = with(&text, t, k, value.clone());
+        }
+        let start = Instant::now();
+        let r = tension_run(out, &format!("{prefix}{v}"), &text)?;
+        runs.push((v, r, start.elapsed().as_secs_f64()));
+    }
+    Ok(runs)
+}
+
 /// The time-step study on the small tension specimen.
 pub fn timestep(out: &Path, quick: bool) -> Result<Study, String> {
     let fractions: &[f64] = if quick {
@@ -363,24 +388,17 @@ pub fn timestep(out: &Path, quick: bool) -> Result<Study, String> {
     } else {
         &[0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.1, 1.2, 1.5, 2.0]
     };
-    let mut runs = vec![];
-    for &f in fractions {
-        let text = with(
-            SMALL_TENSION,
-            "integration",
-            "timestep_safety",
-            toml::Value::Float(f),
-        );
-        let text = with(
-            &text,
+    let runs = tension_sweep(
+        out,
+        "f",
+        ("integration", "timestep_safety"),
+        fractions,
+        &[(
             "integration",
             "allow_above_critical",
             toml::Value::Boolean(true),
-        );
-        let start = Instant::now();
-        let r = tension_run(out, &format!("f{f}"), &text)?;
-        runs.push((f, r, start.elapsed().as_secs_f64()));
-    }
+        )],
+    )?;
     let reference = runs
         .iter()
         .find_map(|(_, r, _)| r.as_ref().ok().map(|s| s.peak_stress_pa))
@@ -447,17 +465,16 @@ pub fn rate(out: &Path, quick: bool) -> Result<Vec<Study>, String> {
     } else {
         &[0.0025, 0.005, 0.01, 0.02, 0.04, 0.08, 0.16]
     };
-    let mut runs = vec![];
-    for &v in velocities {
-        let text = with(
-            SMALL_TENSION,
-            "loading",
-            "velocity_m_per_s",
-            toml::Value::Float(v),
-        );
-        let s = tension_run(out, &format!("tension_v{v}"), &text)??;
-        runs.push((v, s));
-    }
+    let runs = tension_sweep(
+        out,
+        "tension_v",
+        ("loading", "velocity_m_per_s"),
+        velocities,
+        &[],
+    )?
+    .into_iter()
+    .map(|(v, r, _)| r.map(|s| (v, s)))
+    .collect::<Result<Vec<_>, String>>()?;
     let reference = runs[0].1.peak_stress_pa;
     let tension_points = runs
         .iter()
