@@ -525,12 +525,7 @@ pub fn rate(out: &Path, quick: bool) -> Result<Vec<Study>, String> {
             paper::Job::new(format!("beam_v{v}"), scene)
         })
         .collect();
-    let opts = StudyOptions {
-        out: out.to_path_buf(),
-        quiet: true,
-        ..StudyOptions::default()
-    };
-    let results = paper::run_jobs(jobs, &[], &opts)?;
+    let results = run_beams(out, jobs)?;
     let reference = results[0].peak_load_n;
     let beam_points = beam_velocities
         .iter()
@@ -555,6 +550,16 @@ pub fn rate(out: &Path, quick: bool) -> Result<Vec<Study>, String> {
         )],
     };
     Ok(vec![tension_study, beam_study])
+}
+
+/// Run beams over the cores (quietly, their files in `out/runs/`), in the order given.
+fn run_beams(out: &Path, jobs: Vec<paper::Job>) -> Result<Vec<BendingResult>, String> {
+    let opts = StudyOptions {
+        out: out.to_path_buf(),
+        quiet: true,
+        ..StudyOptions::default()
+    };
+    paper::run_jobs(jobs, &[], &opts)
 }
 
 fn beam_point(label: String, setting: f64, r: &BendingResult, reference: f64) -> Point {
@@ -590,12 +595,7 @@ pub fn radius(out: &Path, quick: bool) -> Result<Study, String> {
             paper::Job::new(format!("beam_r{}", r * 1e3), scene)
         })
         .collect();
-    let opts = StudyOptions {
-        out: out.to_path_buf(),
-        quiet: true,
-        ..StudyOptions::default()
-    };
-    let results = paper::run_jobs(jobs, &[], &opts)?;
+    let results = run_beams(out, jobs)?;
     let finest = results.last().expect("runs");
     let reference = finest.kic_mpa_sqrt_m;
     let points = radii
