@@ -82,6 +82,8 @@ enum StudyName {
     Rate,
     /// Mean particle radius of a D = 100 mm beam: K_IC error against cost.
     Radius,
+    /// Graded packing (fine only along the ligament) against uniform ones: peak error and cost.
+    Graded,
     /// All of them, with one index report.
     All,
 }
@@ -93,6 +95,7 @@ impl StudyName {
             StudyName::Timestep => "timestep",
             StudyName::Rate => "rate",
             StudyName::Radius => "radius",
+            StudyName::Graded => "graded",
             StudyName::All => "all",
         }
     }

@@ -209,3 +209,108 @@ fn quick_studies_show_the_papers_qualitative_claims() {
         assert!(m.ucs_mpa > m.ft_mpa, "{law}");
     }
 }
+
+/// The D = 50 mm beam with R̄ = 1 mm in a band 0.4 D wide and R̄ = 2 mm elsewhere.
+fn graded_scene() -> BendingScene {
+    let mut s = small_scene();
+    s.packing.radius_min_m = 2.0 * 1.0e-3 / 2.6;
+    s.packing.radius_max_m = 1.6 * s.packing.radius_min_m;
+    s.graded = Some(bending::Graded {
+        band_width_over_depth: 0.4,
+        coarse_radius_min_m: 2.0 * 2.0e-3 / 2.6,
+        coarse_radius_max_m: 1.6 * 2.0 * 2.0e-3 / 2.6,
+    });
+    s.specimen.supports = Some("hinge".into());
+    s.validate().unwrap();
+    s
+}
+
+#[test]
+fn graded_scene_errors_name_the_key() {
+    let text = toml::to_string(&graded_scene()).unwrap();
+    for (from, to, key) in [
+        (
+            "band_width_over_depth = 0.4",
+            "band_width_over_depth = 4.5",
+            "graded.band_width_over_depth",
+        ),
+        (
+            "coarse_radius_max_m = 0.0024615384615384616",
+            "coarse_radius_max_m = 0.0007",
+            "graded.coarse_radius_max_m",
+        ),
+        (
+            "coarse_radius_max_m = 0.0024615384615384616",
+            "coarse_radius_max_m = 0.1",
+            "graded.coarse_radius_max_m",
+        ),
+        (
+            "supports = \"hinge\"",
+            "supports = \"roller\"",
+            "specimen.supports",
+        ),
+    ] {
+        assert!(text.contains(from), "{from} in {text}");
+        let e = BendingScene::parse(&text.replace(from, to))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key), "{key}: {e}");
+    }
+}
+
+#[test]
+fn a_graded_packing_keeps_its_fine_band_and_jams_the_coarse_part() {
+    use dembond::driver::packing;
+    let scene = graded_scene();
+    let mut uniform = scene.clone();
+    uniform.graded = None;
+    let (fine, fine_report) = bending::generate_packing(&uniform, &mut |_: &str| {});
+    let band = scene.fine_band().unwrap();
+    let pk = &scene.packing;
+    let core = packing::band_of(&fine, band, 0.0, pk.density_kg_per_m3, 1.0);
+    let (p, report) = bending::graded_packing(&scene, &core, &mut |_: &str| {});
+    // The band's disks are all there, where they were: the crack runs through the same fine
+    // disks as in the uniform beam.
+    let in_band = |x: &[f64; 2]| x[0] >= band[0] && x[0] < band[1];
+    let graded_band: Vec<&[f64; 2]> = p.x.iter().filter(|x| in_band(x)).collect();
+    assert_eq!(graded_band.len(), core.len());
+    assert!(core.x.iter().all(|x| p.x.contains(x)));
+    let c = scene.graded.as_ref().unwrap();
+    let mut contacts = vec![0u32; p.len()];
+    let mut grid = packing::Grid::new([scene.length(), 0.05], 2.0 * c.coarse_radius_max_m);
+    for (a, b) in packing::contacts(&p, &mut grid, 0.0) {
+        contacts[a] += 1;
+        contacts[b] += 1;
+    }
+    for (side, outside) in [("left", 0), ("right", 1)] {
+        let q: Vec<usize> = (0..p.len())
+            .filter(|&q| {
+                let x = p.x[q][0];
+                if outside == 0 {
+                    x < band[0]
+                } else {
+                    x >= band[1]
+                }
+            })
+            .collect();
+        assert!(q.len() > 200, "{side}: {} coarse disks", q.len());
+        assert!(q.iter().all(|&k| {
+            (c.coarse_radius_min_m * 0.97..=c.coarse_radius_max_m).contains(&p.r[k])
+        }));
+        // Each compartment jammed on its own (one radius reduction for both left one side
+        // loose): nearly every disk is held by three contacts or more.
+        let held = q.iter().filter(|&&k| contacts[k] >= 3).count();
+        assert!(
+            held as f64 > 0.85 * q.len() as f64,
+            "{side}: {held} of {}",
+            q.len()
+        );
+    }
+    // The coarse part is about as dense as the uniform packing (both after floater removal).
+    assert!(
+        (report.porosity - fine_report.porosity).abs() < 0.04,
+        "{} against {}",
+        report.porosity,
+        fine_report.porosity
+    );
+}

@@ -45,6 +45,7 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
         "rate_tension",
         "rate_bending",
         "radius",
+        "graded",
     ] {
         for file in ["points.csv", "pareto.svg", "report.md"] {
             assert!(dir.join(key).join(file).exists(), "{key}/{file}");
@@ -113,4 +114,25 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
     let radius = rows(&dir, "radius", "K/U before the peak");
     assert!(radius.iter().all(|r| r.2.is_empty() && r.1.is_finite()));
     assert_eq!(radius.last().unwrap().1, 0.0);
+
+    // Graded: the beams that share the uniform fine beam's fine band agree with each other
+    // whatever the band's width (the process zone lies inside the narrowest), have far fewer
+    // particles, and stay near the uniform fine peak (measured: 8.5 % and 7.7 % below it, the
+    // difference being where the supports sit, see README).
+    let graded = rows(&dir, "graded", "particles");
+    let find = |label: &str| {
+        graded
+            .iter()
+            .find(|r| r.0 == label)
+            .unwrap_or_else(|| panic!("{label}"))
+    };
+    let peaks = rows(&dir, "graded", "peak load (N)");
+    let peak = |label: &str| peaks.iter().find(|r| r.0 == label).unwrap().3.unwrap();
+    let (narrow, wide) = (peak("graded_w0.4"), peak("graded_w3.9"));
+    assert!(
+        (narrow - wide).abs() < 0.03 * wide,
+        "band width: {narrow} N against {wide} N"
+    );
+    assert!(find("graded_w0.4").1 < 0.15, "graded vs uniform fine");
+    assert!(find("graded_w0.4").3.unwrap() < 0.4 * find("uniform_fine").3.unwrap());
 }

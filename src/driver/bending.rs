@@ -59,6 +59,24 @@ pub struct BendingScene {
     pub loading: BendingLoading,
     /// Time integration.
     pub integration: scene::Integration,
+    /// A graded packing: the `[packing]` radii in a band around mid-span, coarser elsewhere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub graded: Option<Graded>,
+}
+
+/// A graded packing (issue 6): fracture-energy regularization makes the bonds' energy per
+/// unit crack area independent of the radius, so only the band the crack runs in needs fine
+/// particles. The band spans the beam's depth, centred on mid-span; bonds between a fine and a
+/// coarse disk take R̄ of the pair, like every bond.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Graded {
+    /// Width of the fine band / D.
+    pub band_width_over_depth: f64,
+    /// Smallest radius outside the band (m).
+    pub coarse_radius_min_m: f64,
+    /// Largest radius outside the band (m).
+    pub coarse_radius_max_m: f64,
 }
 
 /// Beam geometry, in multiples of the depth D (Fig. 11(a)).
@@ -77,6 +95,13 @@ pub struct Beam {
     pub platen_width_over_depth: f64,
     /// Thickness the loads are reported for (m); the 2D model itself is per unit thickness.
     pub report_thickness_m: f64,
+    /// `punch` (default): each support glues the surface particles of its window, like the
+    /// platen; the glued window also resists the beam's rotation there, more so the wider it
+    /// is (a partial clamp). `hinge`: each support holds only the bottom surface particle
+    /// nearest its point, which rotates freely: a support whose restraint does not depend on
+    /// the particle size (the platen stays a punch: at mid-span the beam does not rotate).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supports: Option<String>,
 }
 
 /// Platen loading and stop criteria.
@@ -138,8 +163,27 @@ impl BendingScene {
             "must be within 0 and 0.5",
             b.platen_width_over_depth,
         )?;
+        scene::check(
+            matches!(b.supports.as_deref(), None | Some("punch") | Some("hinge")),
+            "specimen.supports",
+            "must be punch or hinge",
+            b.supports.as_deref().unwrap_or(""),
+        )?;
         scene::validate_packing(&self.packing, b.depth_m)?;
         scene::validate_bond(&self.bond, &self.packing)?;
+        if let Some(g) = &self.graded {
+            scene::check(
+                g.band_width_over_depth > 0.0 && g.band_width_over_depth < b.span_over_depth,
+                "graded.band_width_over_depth",
+                "must be positive and less than specimen.span_over_depth",
+                g.band_width_over_depth,
+            )?;
+            // The coarse region is checked like a packing of its own (size, snap-back).
+            let coarse = self.coarse_packing().expect("graded");
+            scene::validate_packing(&coarse, b.depth_m)
+                .and_then(|_| scene::validate_bond(&self.bond, &coarse))
+                .map_err(|e| SceneError(e.0.replace("packing.radius_", "graded.coarse_radius_")))?;
+        }
         let l = &self.loading;
         scene::positive("loading.velocity_m_per_s", l.velocity_m_per_s)?;
         scene::check(
@@ -161,6 +205,41 @@ impl BendingScene {
     pub fn notch(&self) -> f64 {
         self.specimen.notch_over_depth * self.specimen.depth_m
     }
+
+    /// The `[packing]` table with the coarse radii, for a graded scene.
+    pub fn coarse_packing(&self) -> Option<scene::Packing> {
+        self.graded.as_ref().map(|g| scene::Packing {
+            radius_min_m: g.coarse_radius_min_m,
+            radius_max_m: g.coarse_radius_max_m,
+            ..self.packing.clone()
+        })
+    }
+
+    /// The fine band x ∈ [x0, x1] (m) of a graded scene.
+    pub fn fine_band(&self) -> Option<[f64; 2]> {
+        self.graded.as_ref().map(|g| {
+            let (mid, half) = (
+                0.5 * self.length(),
+                0.5 * g.band_width_over_depth * self.specimen.depth_m,
+            );
+            [mid - half, mid + half]
+        })
+    }
+
+    /// Radius range (m) of the packing at x (m).
+    pub fn radii_at(&self, x: f64) -> (f64, f64) {
+        match (self.fine_band(), self.coarse_packing()) {
+            (Some([x0, x1]), Some(c)) if !(x0..x1).contains(&x) => (c.radius_min_m, c.radius_max_m),
+            _ => (self.packing.radius_min_m, self.packing.radius_max_m),
+        }
+    }
+
+    /// The largest radius anywhere (m).
+    pub fn radius_max(&self) -> f64 {
+        self.coarse_packing()
+            .map_or(0.0, |c| c.radius_max_m)
+            .max(self.packing.radius_max_m)
+    }
 }
 
 /// The beam, ready for loading.
@@ -181,16 +260,51 @@ pub struct Beam2d {
     pub notch_bonds_removed: usize,
 }
 
-/// The packing of a scene's beam (Potyondy–Cundall generation in the 4.5D × D vessel).
+/// The packing of a scene's beam (Potyondy–Cundall generation in the 4.5D × D vessel). A
+/// graded scene's fine band is cut from a fine packing of a vessel a margin of four coarse
+/// radii wider than the band on each side (clear of that vessel's side walls), then the coarse
+/// particles fill the rest of the beam around it ([`graded_packing`]).
 pub fn generate_packing(
     scene: &BendingScene,
     progress: &mut dyn FnMut(&str),
 ) -> (Particles, PackingReport) {
-    packing::generate(&packing_spec(scene), progress)
+    let (Some([x0, x1]), Some(coarse)) = (scene.fine_band(), scene.coarse_packing()) else {
+        return packing::generate(&packing_spec(scene, &scene.packing), progress);
+    };
+    let margin = 4.0 * coarse.radius_max_m;
+    let (v0, v1) = ((x0 - margin).max(0.0), (x1 + margin).min(scene.length()));
+    let mut fine_spec = packing_spec(scene, &scene.packing);
+    fine_spec.size[0] = v1 - v0;
+    let (fine, fine_report) = packing::generate(&fine_spec, &mut *progress);
+    let pk = &scene.packing;
+    let core = packing::band_of(
+        &fine,
+        [x0, x1],
+        v0,
+        pk.density_kg_per_m3,
+        scene.bond.thickness_m,
+    );
+    let (p, mut report) = graded_packing(scene, &core, progress);
+    report.placed += fine_report.placed;
+    report.cycles += fine_report.cycles;
+    report.floaters_removed += fine_report.floaters_removed;
+    (p, report)
 }
 
-fn packing_spec(scene: &BendingScene) -> PackingSpec {
-    let pk = &scene.packing;
+/// A graded scene's packing around the fine band `core` (particles with centres in
+/// [`BendingScene::fine_band`], at their places in the beam): coarse particles generated
+/// around it with the core fixed, then all relaxed together ([`packing::generate_around`]).
+pub fn graded_packing(
+    scene: &BendingScene,
+    core: &Particles,
+    progress: &mut dyn FnMut(&str),
+) -> (Particles, PackingReport) {
+    let coarse = scene.coarse_packing().expect("a graded scene");
+    let spec = packing_spec(scene, &coarse);
+    packing::generate_around(&spec, core, scene.fine_band(), progress)
+}
+
+fn packing_spec(scene: &BendingScene, pk: &scene::Packing) -> PackingSpec {
     PackingSpec {
         size: [scene.length(), scene.specimen.depth_m],
         radius_min: pk.radius_min_m,
@@ -237,10 +351,10 @@ pub fn assemble(
     let (d, l) = (scene.specimen.depth_m, scene.length());
     let pk = &scene.packing;
     let b = &scene.bond;
-    let spec = packing_spec(scene);
+    let spec = packing_spec(scene, pk);
     let params = scene.law_params().map_err(|e| e.to_string())?;
     let mut bonds = Bonds::new(params);
-    let mut grid = packing::Grid::new(spec.size, 2.0 * spec.radius_max);
+    let mut grid = packing::Grid::new(spec.size, 2.0 * scene.radius_max());
     let (mid, a) = (0.5 * l, scene.notch());
     let mut removed = 0;
     for (p, q) in packing::contacts(
@@ -280,21 +394,38 @@ pub fn assemble(
         bond_count[j as usize] += 1;
     }
     let p = &mut model.particles;
-    let half_w = (0.5 * scene.specimen.platen_width_over_depth * d).max(2.0 * pk.radius_max_m);
     // The surface particles of each window (the surface of a disk packing is rough; the punch is
     // glued to all of them).
     let glued = |centre: f64, upper: bool| {
         let dir = if upper { 1.0 } else { -1.0 };
-        packing::surface(p, 1, dir, centre - half_w, centre + half_w, pk.radius_min_m)
+        let (r_min, r_max) = scene.radii_at(centre);
+        let half_w = (0.5 * scene.specimen.platen_width_over_depth * d).max(2.0 * r_max);
+        packing::surface(p, 1, dir, centre - half_w, centre + half_w, r_min)
     };
     let bottom = (0..p.len())
         .map(|q| p.x[q][1] - p.r[q])
         .fold(f64::INFINITY, f64::min);
     let span = scene.specimen.span_over_depth * d;
     let platen = glued(mid, true);
-    let mut supports = glued(mid - 0.5 * span, false);
-    supports.extend(glued(mid + 0.5 * span, false));
-    if platen.len() < 2 || supports.len() < 4 {
+    let support = |centre: f64| {
+        let window = glued(centre, false);
+        match scene.specimen.supports.as_deref() {
+            Some("hinge") => window
+                .into_iter()
+                .min_by(|&u, &v| {
+                    (p.x[u][0] - centre)
+                        .abs()
+                        .total_cmp(&(p.x[v][0] - centre).abs())
+                })
+                .into_iter()
+                .collect(),
+            _ => window,
+        }
+    };
+    let mut supports = support(mid - 0.5 * span);
+    supports.extend(support(mid + 0.5 * span));
+    let hinged = scene.specimen.supports.as_deref() == Some("hinge");
+    if platen.len() < 2 || supports.len() < if hinged { 2 } else { 4 } {
         return Err(format!(
             "platen or supports too narrow for the particles: {} platen and {} support \
              particles (raise specimen.platen_width_over_depth)",
@@ -306,13 +437,18 @@ pub fn assemble(
         p.fixity[q] = Fixity::DrivenY;
     }
     // Notch mouth: the bottom-layer particles nearest the mid-span plane on each side, among
-    // those held by three bonds or more (the notch leaves some face particles hanging by one).
-    let bottom_layer =
-        |q: usize| p.x[q][1] - p.r[q] < bottom + 2.0 * pk.radius_max_m && bond_count[q] >= 3;
+    // those held by three bonds or more (the notch leaves some face particles hanging by one);
+    // by two where a side has none with three (the bottom row of a graded packing's coarse
+    // part, against the vessel's flat wall, is often held by two).
+    let bottom_layer = |q: usize, bonds: u32| {
+        p.x[q][1] - p.r[q] < bottom + 2.0 * pk.radius_max_m && bond_count[q] >= bonds
+    };
     let nearest = |left: bool| {
-        (0..p.len())
-            .filter(|&q| bottom_layer(q) && (p.x[q][0] < mid) == left)
-            .min_by(|&u, &v| (p.x[u][0] - mid).abs().total_cmp(&(p.x[v][0] - mid).abs()))
+        [3, 2].into_iter().find_map(|bonds| {
+            (0..p.len())
+                .filter(|&q| bottom_layer(q, bonds) && (p.x[q][0] < mid) == left)
+                .min_by(|&u, &v| (p.x[u][0] - mid).abs().total_cmp(&(p.x[v][0] - mid).abs()))
+        })
     };
     let mouth = match (nearest(true), nearest(false)) {
         (Some(u), Some(v)) => [u, v],

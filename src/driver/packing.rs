@@ -177,6 +177,11 @@ struct Vessel<'a> {
     x_ref: Vec<[f64; 2]>,
     r_ref: Vec<f64>,
     skin: f64,
+    /// The first `fixed` particles are a fixed core (see [`generate_around`]): they neither move
+    /// nor change size, and pairs between two of them are left out.
+    fixed: usize,
+    /// Area of the region the free particles fill (m²), for the isotropic stress.
+    area: f64,
 }
 
 impl Vessel<'_> {
@@ -192,8 +197,10 @@ impl Vessel<'_> {
         if fresh {
             return;
         }
+        let fixed = self.fixed;
         self.pairs = contacts(p, &mut self.grid, self.skin)
             .into_iter()
+            .filter(|&(_, b)| b >= fixed)
             .map(|(a, b)| [a as u32, b as u32])
             .collect();
         self.x_ref = p.x.clone();
@@ -222,7 +229,7 @@ impl Vessel<'_> {
             }
         }
         let [w, h] = self.spec.size;
-        for q in 0..p.len() {
+        for q in self.fixed..p.len() {
             let (x, r) = (p.x[q], p.r[q]);
             p.force[q][0] += k * ((r - x[0]).max(0.0) - (x[0] + r - w).max(0.0));
             p.force[q][1] += k * ((r - x[1]).max(0.0) - (x[1] + r - h).max(0.0));
@@ -235,7 +242,7 @@ impl Vessel<'_> {
         for _ in 0..n {
             self.forces();
             let p = &mut self.p;
-            for q in 0..p.len() {
+            for q in self.fixed..p.len() {
                 for d in 0..2 {
                     let (f, v) = (p.force[q][d], p.v[q][d]);
                     let fd = -0.7 * f.abs() * v.signum() * (v != 0.0) as u8 as f64;
@@ -244,37 +251,47 @@ impl Vessel<'_> {
                 }
             }
         }
+        let contacts = self.free_contacts();
         let p = &self.p;
-        let unbalanced: f64 = p.force.iter().map(|f| f[0].hypot(f[1])).sum();
+        let unbalanced: f64 = p.force[self.fixed..].iter().map(|f| f[0].hypot(f[1])).sum();
         let (mut contact_sum, mut count) = (0.0, 0usize);
-        for (a, b) in contacts(p, &mut self.grid, 0.0) {
+        for (a, b) in contacts {
             let d = (p.x[b][0] - p.x[a][0]).hypot(p.x[b][1] - p.x[a][1]);
             contact_sum += self.spec.stiffness * (p.r[a] + p.r[b] - d);
             count += 1;
         }
         if count > 0 && contact_sum > 0.0 {
-            ratio = (unbalanced / p.len() as f64) / (contact_sum / count as f64);
+            ratio = (unbalanced / (p.len() - self.fixed) as f64) / (contact_sum / count as f64);
         }
         ratio
     }
 
-    /// Mean isotropic stress (Pa, compression positive): (1/2A) Σ F_n d over contacts and walls.
+    /// The contacts that involve a free particle.
+    fn free_contacts(&mut self) -> Vec<(usize, usize)> {
+        let fixed = self.fixed;
+        let mut c = contacts(&self.p, &mut self.grid, 0.0);
+        c.retain(|&(_, b)| b >= fixed);
+        c
+    }
+
+    /// Mean isotropic stress (Pa, compression positive) of the free particles' region:
+    /// (1/2A) Σ F_n d over their contacts.
     fn isotropic_stress(&mut self) -> f64 {
-        let p = &self.p;
         let k = self.spec.stiffness;
         let mut sum = 0.0;
-        for (a, b) in contacts(p, &mut self.grid, 0.0) {
+        for (a, b) in self.free_contacts() {
+            let p = &self.p;
             let d = (p.x[b][0] - p.x[a][0]).hypot(p.x[b][1] - p.x[a][1]);
             sum += k * (p.r[a] + p.r[b] - d) * d;
         }
-        let area = self.spec.size[0] * self.spec.size[1] * self.spec.thickness;
-        sum / (2.0 * area)
+        sum / (2.0 * self.area * self.spec.thickness)
     }
 
-    /// Sum of centre distances over contacts (m), for the radius reduction.
+    /// Sum of centre distances over the free particles' contacts (m), for the radius reduction.
     fn contact_length(&mut self) -> f64 {
+        let contacts = self.free_contacts();
         let p = &self.p;
-        contacts(p, &mut self.grid, 0.0)
+        contacts
             .iter()
             .map(|&(a, b)| (p.x[b][0] - p.x[a][0]).hypot(p.x[b][1] - p.x[a][1]))
             .sum()
@@ -282,7 +299,7 @@ impl Vessel<'_> {
 
     fn set_radius_scale(&mut self, final_r: &[f64], scale: f64) {
         let (rho, t) = (self.spec.density, self.spec.thickness);
-        for (q, r0) in final_r.iter().enumerate() {
+        for (q, r0) in (self.fixed..).zip(final_r) {
             let r = r0 * scale;
             self.p.r[q] = r;
             self.p.mass[q] = rho * std::f64::consts::PI * r * r * t;
@@ -307,11 +324,121 @@ pub struct PackingReport {
 }
 
 /// Generate a dense packing in the vessel; returns the particles at rest and a report.
-pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particles, PackingReport) {
+pub fn generate(spec: &PackingSpec, progress: impl FnMut(&str)) -> (Particles, PackingReport) {
+    generate_around(spec, &Particles::default(), None, progress)
+}
+
+/// Area (m²) of the part of a disk of radius `r` beyond a line at distance `d` ≥ 0 from its
+/// centre (a circular segment).
+fn segment_area(r: f64, d: f64) -> f64 {
+    if d >= r {
+        return 0.0;
+    }
+    r * r * (d / r).acos() - d * (r * r - d * d).sqrt()
+}
+
+/// The particles of `p` whose centres lie within x ∈ `band`, shifted by `dx` along x.
+pub fn band_of(p: &Particles, band: [f64; 2], dx: f64, density: f64, thickness: f64) -> Particles {
+    let mut out = Particles::default();
+    for (x, r) in p.x.iter().zip(&p.r) {
+        if (band[0]..band[1]).contains(&(x[0] + dx)) {
+            out.push([x[0] + dx, x[1]], *r, density, thickness);
+        }
+    }
+    out
+}
+
+/// Generate a dense packing of `spec`'s radii in the vessel around a fixed `core` of particles
+/// whose centres lie in the band x ∈ `band` (the core is empty and `band` `None` for a plain
+/// packing). The band splits the vessel into two compartments, filled one after the other:
+/// the new particles are placed in the compartment, expanded and brought to the locked-in
+/// stress with everything else held fixed (the core acts as a rough wall). Each compartment gets
+/// its own solid content and radius reduction: with a few hundred particles a side, the random
+/// solid content differs by several per cent between the sides, and one reduction for both left
+/// one side unjammed. Then floaters are removed and the particles are numbered row by row.
+///
+/// This makes a graded packing: the fine core where the crack runs, coarse particles around it
+/// (a radius field that is piecewise constant, made in passes: a single generation with both
+/// sizes left the coarse region unjammed, the fine particles taking more than their share of the
+/// solid during the expansion).
+pub fn generate_around(
+    spec: &PackingSpec,
+    core: &Particles,
+    band: Option<[f64; 2]>,
+    mut progress: impl FnMut(&str),
+) -> (Particles, PackingReport) {
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let [w, h] = spec.size;
+    // The compartments and the area each leaves free: less the core's disks where they reach
+    // out of the band.
+    let regions: Vec<([f64; 2], f64)> = match band {
+        None => vec![([0.0, w], w * h)],
+        Some([x0, x1]) => {
+            let beyond = |line: f64, sign: f64| -> f64 {
+                core.x
+                    .iter()
+                    .zip(&core.r)
+                    .map(|(x, r)| segment_area(*r, sign * (x[0] - line)))
+                    .sum()
+            };
+            vec![
+                ([0.0, x0], x0 * h - beyond(x0, 1.0)),
+                ([x1, w], (w - x1) * h - beyond(x1, -1.0)),
+            ]
+        }
+    };
+    let mut report = PackingReport::default();
+    let mut p = core.clone();
+    let mut vessel = None;
+    for (range, area) in regions {
+        let v = fill(spec, p, range, area, &mut rng, &mut report, &mut progress);
+        p = v.p.clone();
+        vessel = Some(v);
+    }
+    // No joint relaxation: the packing is only just jammed (overlaps of about 1e-5 R at the
+    // locked-in stress), and relaxing the unbalanced forces where core and fill meet let the
+    // whole packing rearrange and unjam (the isotropic stress fell from 1e5 to 10 Pa in 2,000
+    // cycles). The bonds hold the interface; the beam's own relaxation settles it.
+    let mut vessel = vessel.expect("one region at least");
+    // Remove floaters (fewer than three contacts), once: repeating would eat into the packing,
+    // since each removal takes a contact from its neighbours.
+    let mut p = vessel.p;
+    let mut count = vec![0u32; p.len()];
+    for (a, b) in contacts(&p, &mut vessel.grid, 0.0) {
+        count[a] += 1;
+        count[b] += 1;
+    }
+    // The core stays whole: it comes from a packing with its own floaters removed.
+    let keep: Vec<bool> = (0..p.len())
+        .map(|q| q < core.len() || count[q] >= 3)
+        .collect();
+    report.floaters_removed = keep.iter().filter(|k| !**k).count();
+    p.retain(&keep);
+    p.v.iter_mut().for_each(|v| *v = [0.0; 2]);
+    if !core.is_empty() {
+        let cell = 2.0 * core.r.iter().copied().fold(0.0, f64::max);
+        p = numbered_by_rows(&p, cell, spec.density, spec.thickness);
+    }
+    let solid: f64 = p.r.iter().map(|r| std::f64::consts::PI * r * r).sum();
+    report.porosity = 1.0 - solid / (w * h);
+    (p, report)
+}
+
+/// Fill the compartment x ∈ `range` (free area `free_area`, m²) of the vessel around the fixed
+/// particles `fixed`: draw radii, place at half size, expand, reduce the locked-in stress.
+/// Returns the vessel, the fixed particles first.
+fn fill<'a>(
+    spec: &'a PackingSpec,
+    fixed: Particles,
+    range: [f64; 2],
+    free_area: f64,
+    rng: &mut ChaCha8Rng,
+    report: &mut PackingReport,
+    progress: &mut impl FnMut(&str),
+) -> Vessel<'a> {
+    let [w, h] = spec.size;
     // Final radii: uniform in [min, max] until the solid area reaches (1 − n)·A.
-    let target = (1.0 - spec.porosity) * w * h;
+    let target = (1.0 - spec.porosity) * free_area;
     let mut radii = Vec::new();
     let mut solid = 0.0;
     while solid < target {
@@ -321,14 +448,20 @@ pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particle
     }
     // Largest first makes random placement at half size easy.
     radii.sort_by(|a, b| b.total_cmp(a));
-    let mut p = Particles::default();
+    let fixed_r_max = fixed.r.iter().copied().fold(0.0, f64::max);
+    let r_min = fixed.r.iter().copied().fold(spec.radius_min, f64::min);
+    let mut fixed_grid = Grid::new(spec.size, 0.5 * spec.radius_max + fixed_r_max.max(1e-300));
+    fixed_grid.fill(&fixed.x);
     let mut grid = Grid::new(spec.size, 2.0 * spec.radius_max);
     let mut placed_x: Vec<[f64; 2]> = Vec::new();
     let mut placed_r: Vec<f64> = Vec::new();
     for &r in &radii {
         let rh = 0.5 * r;
+        // Clear of the vessel's walls; up to the band's edge, where the fixed disks keep clear.
+        let lo = if range[0] <= 0.0 { rh } else { range[0] };
+        let hi = if range[1] >= w { w - rh } else { range[1] };
         for _attempt in 0..10_000 {
-            let x = [rng.random_range(rh..w - rh), rng.random_range(rh..h - rh)];
+            let x = [rng.random_range(lo..hi), rng.random_range(rh..h - rh)];
             let mut free = true;
             grid.near(x, |b| {
                 let [dx, dy] = [placed_x[b][0] - x[0], placed_x[b][1] - x[1]];
@@ -337,6 +470,15 @@ pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particle
                     free = false;
                 }
             });
+            if !fixed.is_empty() {
+                fixed_grid.near(x, |b| {
+                    let [dx, dy] = [fixed.x[b][0] - x[0], fixed.x[b][1] - x[1]];
+                    let reach = fixed.r[b] + rh;
+                    if dx * dx + dy * dy < reach * reach {
+                        free = false;
+                    }
+                });
+            }
             if free {
                 placed_x.push(x);
                 placed_r.push(rh);
@@ -359,61 +501,39 @@ pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particle
     });
     let placed_x: Vec<[f64; 2]> = order.iter().map(|&q| placed_x[q]).collect();
     let placed_r: Vec<f64> = order.iter().map(|&q| placed_r[q]).collect();
+    let n_fixed = fixed.len();
+    let mut p = fixed;
     for (x, r) in placed_x.iter().zip(&placed_r) {
         p.push(*x, *r, spec.density, spec.thickness);
     }
     let final_r: Vec<f64> = placed_r.iter().map(|r| 2.0 * r).collect();
     let dt = 0.8
-        * (spec.density * std::f64::consts::PI * spec.radius_min.powi(2) * spec.thickness
+        * (spec.density * std::f64::consts::PI * r_min.powi(2) * spec.thickness
             / (4.0 * spec.stiffness))
             .sqrt();
     let mut vessel = Vessel {
         spec,
         p,
-        grid: Grid::new(spec.size, 2.0 * spec.radius_max + 0.5 * spec.radius_min),
+        grid: Grid::new(
+            spec.size,
+            2.0 * spec.radius_max.max(fixed_r_max) + 0.5 * r_min,
+        ),
         dt,
         pairs: vec![],
         x_ref: vec![],
         r_ref: vec![],
-        skin: 0.5 * spec.radius_min,
+        skin: 0.5 * r_min,
+        fixed: n_fixed,
+        area: free_area,
     };
-    let mut report = PackingReport {
-        placed: final_r.len(),
-        ..Default::default()
-    };
+    report.placed += final_r.len();
     // Expand in stages, then cycle to equilibrium.
     for stage in 1..=20 {
         vessel.set_radius_scale(&final_r, 0.5 + 0.025 * stage as f64);
         vessel.cycle(250);
         report.cycles += 250;
     }
-    for it in 0..40 {
-        let ratio = vessel.cycle(250);
-        report.cycles += 250;
-        if std::env::var_os("DEMBOND_DEBUG").is_some() {
-            let sig = vessel.isotropic_stress();
-            let solid: f64 = vessel
-                .p
-                .r
-                .iter()
-                .map(|r| std::f64::consts::PI * r * r)
-                .sum();
-            let ke: f64 = vessel
-                .p
-                .v
-                .iter()
-                .zip(&vessel.p.mass)
-                .map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1]))
-                .sum();
-            progress(&format!(
-                "relax {it}: ratio {ratio:.3e}, sigma {sig:.3e}, porosity {:.4}, ke {ke:.3e}",
-                1.0 - solid / (w * h)
-            ));
-        }
-        if ratio < EQUILIBRIUM_RATIO {
-            break;
-        }
-    }
+    relax(&mut vessel, report, "relax", progress);
     let sigma_expanded = vessel.isotropic_stress();
     progress(&format!(
         "expanded to the target porosity: isotropic stress {sigma_expanded:.4e} Pa"
@@ -421,7 +541,7 @@ pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particle
     // Reduce the locked-in isotropic stress by shrinking all radii uniformly, in steps that aim
     // at a quarter of the current stress at most: each step's shrink follows from the contact
     // stiffness (all overlaps shrink by 2δ), which holds well above jamming.
-    let area = w * h * spec.thickness;
+    let area = free_area * spec.thickness;
     let r_mean = final_r.iter().sum::<f64>() / final_r.len() as f64;
     let mut scale = 1.0;
     let mut sigma = sigma_expanded;
@@ -448,19 +568,57 @@ pub fn generate(spec: &PackingSpec, mut progress: impl FnMut(&str)) -> (Particle
     }
     report.isotropic_stress_pa = vessel.isotropic_stress();
     progress("reduced the locked-in stress");
-    // Remove floaters (fewer than three contacts), once: repeating would eat into the packing,
-    // since each removal takes a contact from its neighbours.
-    let mut p = vessel.p;
-    let mut count = vec![0u32; p.len()];
-    for (a, b) in contacts(&p, &mut vessel.grid, 0.0) {
-        count[a] += 1;
-        count[b] += 1;
+    vessel
+}
+
+/// Cycle to equilibrium (at most 40 × 250 cycles).
+fn relax(
+    vessel: &mut Vessel,
+    report: &mut PackingReport,
+    what: &str,
+    progress: &mut impl FnMut(&str),
+) {
+    let [w, h] = vessel.spec.size;
+    for it in 0..40 {
+        let ratio = vessel.cycle(250);
+        report.cycles += 250;
+        if std::env::var_os("DEMBOND_DEBUG").is_some() {
+            let sig = vessel.isotropic_stress();
+            let solid: f64 = vessel
+                .p
+                .r
+                .iter()
+                .map(|r| std::f64::consts::PI * r * r)
+                .sum();
+            let ke: f64 = vessel
+                .p
+                .v
+                .iter()
+                .zip(&vessel.p.mass)
+                .map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1]))
+                .sum();
+            progress(&format!(
+                "{what} {it}: ratio {ratio:.3e}, sigma {sig:.3e}, porosity {:.4}, ke {ke:.3e}",
+                1.0 - solid / (w * h)
+            ));
+        }
+        if ratio < EQUILIBRIUM_RATIO {
+            break;
+        }
     }
-    let keep: Vec<bool> = count.iter().map(|&c| c >= 3).collect();
-    report.floaters_removed = keep.iter().filter(|k| !**k).count();
-    p.retain(&keep);
-    p.v.iter_mut().for_each(|v| *v = [0.0; 2]);
-    let solid: f64 = p.r.iter().map(|r| std::f64::consts::PI * r * r).sum();
-    report.porosity = 1.0 - solid / (w * h);
-    (p, report)
+}
+
+/// The particles at rest, numbered row by row of cells of height `cell` (m).
+fn numbered_by_rows(p: &Particles, cell: f64, density: f64, thickness: f64) -> Particles {
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    let key = |q: usize| ((p.x[q][1] / cell).floor() as i64, p.x[q][0]);
+    order.sort_by(|&a, &b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+    });
+    let mut out = Particles::default();
+    for q in order {
+        out.push(p.x[q], p.r[q], density, thickness);
+    }
+    out
 }

@@ -153,10 +153,37 @@ impl Job {
         }
     }
 
-    /// Relative cost, for scheduling the largest runs first: particles × steps ∝ (D/R̄)³.
+    /// Write the crack picture at the peak too.
+    pub(crate) fn with_picture(mut self) -> Self {
+        self.picture = true;
+        self
+    }
+
+    /// The run's name (its folder under `runs/`).
+    pub(crate) fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The run on the shared packing `index` of [`run_jobs`]' list (at its own scale).
+    pub(crate) fn on_packing(mut self, index: usize) -> Self {
+        self.packing = Some((index, 1.0));
+        self
+    }
+
+    /// Relative cost, for scheduling the largest runs first: particles × steps ∝ (D/R̄)³, the
+    /// particles of a graded beam's coarse part fewer by (R̄/R̄_coarse)².
     fn cost(&self) -> f64 {
-        let r = 0.5 * (self.scene.packing.radius_min_m + self.scene.packing.radius_max_m);
-        (self.scene.specimen.depth_m / r).powi(3)
+        let s = &self.scene;
+        let r = 0.5 * (s.packing.radius_min_m + s.packing.radius_max_m);
+        let particles = match &s.graded {
+            Some(g) => {
+                let band = g.band_width_over_depth / s.specimen.length_over_depth;
+                let coarse = 0.5 * (g.coarse_radius_min_m + g.coarse_radius_max_m);
+                band + (1.0 - band) * (r / coarse).powi(2)
+            }
+            None => 1.0,
+        };
+        particles * (s.specimen.depth_m / r).powi(3)
     }
 }
 

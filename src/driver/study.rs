@@ -14,6 +14,9 @@
 //!   quasi-static, against wall time.
 //! - `radius`: the mean particle radius of a D = 100 mm beam (exponential law, the size-dependency
 //!   parameters): the K_IC error against the finest radius, against wall time.
+//! - `graded`: fine particles only in a band around the ligament, coarse ones elsewhere: the
+//!   peak-load error against the uniform fine beam whose band the graded beams share, against
+//!   wall time; band widths, the graded packing generated on its own, and uniform coarse beams.
 
 use super::bending::BendingResult;
 use super::output;
@@ -626,10 +629,129 @@ pub fn radius(out: &Path, quick: bool) -> Result<Study, String> {
     })
 }
 
+/// The graded-packing study: a D = 100 mm beam (50 mm when quick), exponential law with the
+/// size-dependency parameters. The reference is the uniform fine beam; the graded beams keep the
+/// fine particles of its packing within bands of several widths around mid-span and fill the
+/// rest with coarse particles, so the crack runs through the same fine disks and the comparison
+/// is free of packing scatter. Also run: a graded packing generated on its own (its own fine
+/// band, as a user would make it), and uniform beams of the coarse radius.
+pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
+    use super::bending::{self, Graded};
+    use super::packing;
+    let (d, r_fine, r_coarse, widths): (f64, f64, f64, &[f64]) = if quick {
+        (0.05, 1.0e-3, 2.0e-3, &[0.4, 3.9])
+    } else {
+        (0.1, 0.75e-3, 2.0e-3, &[0.1, 0.2, 0.3, 0.5, 1.0])
+    };
+    let law = LawKind::ExponentialSoftening;
+    let mut fine = paper::size_dependency_scene(law, d, r_fine);
+    let mut coarse = paper::size_dependency_scene(law, d, r_coarse);
+    // Hinged supports for all: a glued punch's window is at least 4 R_max wide, so coarse
+    // supports would clamp the beam more than fine ones (see `Beam::supports`).
+    for s in [&mut fine, &mut coarse] {
+        s.specimen.supports = Some("hinge".into());
+    }
+    let graded_scene = |width: f64| {
+        let mut s = fine.clone();
+        s.graded = Some(Graded {
+            band_width_over_depth: width,
+            coarse_radius_min_m: coarse.packing.radius_min_m,
+            coarse_radius_max_m: coarse.packing.radius_max_m,
+        });
+        s.validate().map(|_| s).map_err(|e| e.to_string())
+    };
+    let quiet = &mut |_: &str| {};
+    // Packings: 0 the uniform fine one, then one graded per width cut from it.
+    let start = Instant::now();
+    let (fine_p, fine_report) = bending::generate_packing(&fine, quiet);
+    let mut gen_s = vec![start.elapsed().as_secs_f64()];
+    let mut packings = vec![(fine_p.clone(), fine_report)];
+    let mut jobs = vec![paper::Job::new("uniform_fine".into(), fine.clone()).on_packing(0)];
+    for &w in widths {
+        let scene = graded_scene(w)?;
+        let band = scene.fine_band().expect("graded");
+        let pk = &scene.packing;
+        let core = packing::band_of(
+            &fine_p,
+            band,
+            0.0,
+            pk.density_kg_per_m3,
+            scene.bond.thickness_m,
+        );
+        let start = Instant::now();
+        packings.push(bending::graded_packing(&scene, &core, quiet));
+        gen_s.push(start.elapsed().as_secs_f64());
+        jobs.push(paper::Job::new(format!("graded_w{w}"), scene).on_packing(packings.len() - 1));
+    }
+    // The graded packing as a user makes it, and the uniform coarse beam, with their own
+    // packings (generated inside the run: their wall time includes the generation).
+    let own_width = if quick { 0.4 } else { 0.3 };
+    jobs.push(paper::Job::new(
+        format!("graded_own_w{own_width}"),
+        graded_scene(own_width)?,
+    ));
+    jobs.push(paper::Job::new("uniform_coarse".into(), coarse.clone()));
+    let jobs: Vec<paper::Job> = jobs.into_iter().map(paper::Job::with_picture).collect();
+    let labels: Vec<String> = jobs.iter().map(|j| j.name().to_string()).collect();
+    let opts = StudyOptions {
+        out: out.to_path_buf(),
+        quiet: true,
+        ..StudyOptions::default()
+    };
+    let results = paper::run_jobs(jobs, &packings, &opts)?;
+    let reference = &results[0];
+    let points = results
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let setting = match k {
+                0 => 0.0,
+                k if k <= widths.len() => widths[k - 1],
+                k if k == widths.len() + 1 => own_width,
+                _ => 0.0,
+            };
+            let mut p = beam_point(labels[k].clone(), setting, r, reference.peak_load_n);
+            p.extra.push((
+                "packing generation (s)".into(),
+                gen_s.get(k).copied().unwrap_or(f64::NAN),
+            ));
+            p.extra.push((
+                "wall time / uniform fine".into(),
+                r.wall_s / reference.wall_s,
+            ));
+            p
+        })
+        .collect();
+    Ok(Study {
+        key: "graded",
+        title: "Graded packing, three-point bending: peak-load error against cost".into(),
+        error_label: "peak-load error vs the uniform fine beam".into(),
+        cost_label: "wall time (s)".into(),
+        points,
+        notes: vec![format!(
+            "A D = {} mm beam, exponential law with the size-dependency parameters, loaded at {} \
+             m/s, fine R = {} mm, coarse R = {} mm (R_max/R_min = 1.6). Reference: the uniform \
+             fine beam (its own error is zero, so it is not charted). `graded_wW`: the \
+             reference packing's disks with centres in a band W·D wide centred on mid-span, \
+             the rest of the beam refilled with coarse disks (the same fine disks \
+             carry the crack, so the error is the coarse far field's alone). `graded_own_wW`: \
+             a graded packing generated on its own, with its own fine band (its error includes \
+             the packing scatter, which one specimen per setting does not average out). \
+             `uniform_coarse`: coarse disks everywhere. Wall times are the runs' (bonds, \
+             relaxation, loading); the generation of the shared packings is listed apart, the \
+             own packings' is inside their wall time.",
+            d * 1e3,
+            paper::STUDY_VELOCITY_M_PER_S,
+            r_fine * 1e3,
+            r_coarse * 1e3
+        )],
+    })
+}
+
 /// `dembond study NAME`: run and write one study, or `all` of them with one index report.
 pub fn run(name: &str, out: &Path, quick: bool) -> Result<(), String> {
     let names: Vec<&str> = match name {
-        "all" => vec!["newton", "timestep", "rate", "radius"],
+        "all" => vec!["newton", "timestep", "rate", "radius", "graded"],
         n => vec![n],
     };
     for n in names {
@@ -639,9 +761,10 @@ pub fn run(name: &str, out: &Path, quick: bool) -> Result<(), String> {
             "timestep" => vec![timestep(&out.join("timestep"), quick)?],
             "rate" => rate(&out.join("rate"), quick)?,
             "radius" => vec![radius(&out.join("radius"), quick)?],
+            "graded" => vec![graded(&out.join("graded"), quick)?],
             other => {
                 return Err(format!(
-                    "unknown study {other:?}: newton, timestep, rate, radius or all"
+                    "unknown study {other:?}: newton, timestep, rate, radius, graded or all"
                 ))
             }
         };
@@ -673,6 +796,7 @@ fn write_index(out: &Path, quick: bool) -> Result<(), String> {
         "rate_tension",
         "rate_bending",
         "radius",
+        "graded",
     ] {
         if let Ok(md) = std::fs::read_to_string(out.join(key).join("report.md")) {
             let _ = writeln!(
