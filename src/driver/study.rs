@@ -698,8 +698,14 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
         quiet: true,
         ..StudyOptions::default()
     };
-    let results = paper::run_jobs(jobs, &packings, &opts)?;
-    let reference = &results[0];
+    // One failed run (a packing that could not be built) is listed, not fatal.
+    use rayon::prelude::*;
+    let results: Vec<Result<BendingResult, String>> = jobs
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|j| paper::run_jobs(vec![j], &packings, &opts).map(|mut v| v.remove(0)))
+        .collect();
+    let reference = results[0].clone()?;
     let points = results
         .iter()
         .enumerate()
@@ -709,6 +715,19 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
                 k if k <= widths.len() => widths[k - 1],
                 k if k == widths.len() + 1 => own_width,
                 _ => 0.0,
+            };
+            let r = match r {
+                Ok(r) => r,
+                Err(e) => {
+                    return Point {
+                        label: labels[k].clone(),
+                        setting,
+                        error: f64::NAN,
+                        cost: f64::NAN,
+                        extra: vec![],
+                        failed: Some(e.clone()),
+                    }
+                }
             };
             let mut p = beam_point(labels[k].clone(), setting, r, reference.peak_load_n);
             p.extra.push((
