@@ -127,6 +127,10 @@ enum Command {
         /// Studies: stop each beam once its load has fallen to this fraction of the peak.
         #[arg(long, value_name = "F", default_value_t = dembond::driver::paper::STUDY_STOP_FRACTION)]
         stop_fraction: f64,
+        /// Studies: the beams' supports, punch (the embedded scene's: glued windows, which also
+        /// resist rotation) or hinge (one freely rotating particle per support).
+        #[arg(long, value_parser = ["punch", "hinge"])]
+        supports: Option<String>,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -234,9 +238,9 @@ fn tension_text(quick: bool) -> String {
 fn study_options(
     flags: RunFlags,
     quick: bool,
-    knobs: (Option<usize>, f64, f64),
+    knobs: (Option<usize>, f64, f64, Option<String>),
 ) -> Result<dembond::driver::paper::StudyOptions, String> {
-    let (seeds, coarsen, stop_fraction) = knobs;
+    let (seeds, coarsen, stop_fraction, supports) = knobs;
     if !(coarsen.is_finite() && coarsen > 0.0) {
         return Err(format!("--coarsen must be positive, got {coarsen}"));
     }
@@ -259,6 +263,7 @@ fn study_options(
         seeds,
         coarsen,
         stop_fraction,
+        supports,
     })
 }
 
@@ -312,10 +317,11 @@ fn run(cli: Cli) -> Result<(), String> {
             seeds,
             coarsen,
             stop_fraction,
+            supports,
             flags,
         } => {
             use dembond::driver::paper;
-            let opts = study_options(flags, quick, (seeds, coarsen, stop_fraction))?;
+            let opts = study_options(flags, quick, (seeds, coarsen, stop_fraction, supports))?;
             match case {
                 PaperCase::SizeDependency => {
                     let s = paper::size_dependency(&opts)?;

@@ -549,7 +549,10 @@ fn fill<'a>(
         if sigma <= 1.1 * spec.locked_in_stress {
             break;
         }
-        let target = spec.locked_in_stress.max(0.25 * sigma);
+        // A compartment beside a fixed core comes loose more easily near jamming: smaller
+        // steps there (a plain packing's generation stays as it was).
+        let step = if n_fixed > 0 { 0.5 } else { 0.25 };
+        let target = spec.locked_in_stress.max(step * sigma);
         let length = vessel.contact_length().max(f64::MIN_POSITIVE);
         let delta = (sigma - target) * area / (spec.stiffness * length);
         scale -= delta / r_mean;

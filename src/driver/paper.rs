@@ -52,6 +52,9 @@ pub struct StudyOptions {
     pub coarsen: f64,
     /// Stop each beam once its load has fallen to this fraction of the peak.
     pub stop_fraction: f64,
+    /// The beams' supports (`punch` or `hinge`, see `bending::Beam::supports`); `None`: the
+    /// embedded scene's (punch).
+    pub supports: Option<String>,
 }
 
 impl Default for StudyOptions {
@@ -63,6 +66,7 @@ impl Default for StudyOptions {
             seeds: None,
             coarsen: 1.0,
             stop_fraction: STUDY_STOP_FRACTION,
+            supports: None,
         }
     }
 }
@@ -97,7 +101,7 @@ struct Micro {
 
 /// The size-dependency beam (section 3.3: σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m) of depth `d`
 /// and mean radius `r_mean`, seed 1, at the studies' velocity and stop fraction.
-pub(crate) fn size_dependency_scene(law: LawKind, d: f64, r_mean: f64) -> BendingScene {
+pub fn size_dependency_scene(law: LawKind, d: f64, r_mean: f64) -> BendingScene {
     let micro = size_dependency_micro(&paper()["size_dependency"]);
     beam_scene(law, d, r_mean, 1, micro, STUDY_STOP_FRACTION)
 }
@@ -193,6 +197,12 @@ pub(crate) fn run_jobs(
     packings: &[(Particles, PackingReport)],
     opts: &StudyOptions,
 ) -> Result<Vec<BendingResult>, String> {
+    let mut jobs = jobs;
+    if let Some(kind) = &opts.supports {
+        for j in &mut jobs {
+            j.scene.specimen.supports = Some(kind.clone());
+        }
+    }
     let bar = if opts.quiet {
         ProgressBar::hidden()
     } else {
