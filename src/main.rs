@@ -131,6 +131,10 @@ enum Command {
         /// resist rotation) or hinge (one freely rotating particle per support).
         #[arg(long, value_parser = ["punch", "hinge"])]
         supports: Option<String>,
+        /// Size effect: graded packings, fine in a band W·D wide around mid-span and 3 times
+        /// coarser elsewhere (where the coarse radius is at most D/50).
+        #[arg(long, value_name = "W")]
+        graded: Option<f64>,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -238,9 +242,14 @@ fn tension_text(quick: bool) -> String {
 fn study_options(
     flags: RunFlags,
     quick: bool,
-    knobs: (Option<usize>, f64, f64, Option<String>),
+    knobs: (Option<usize>, f64, f64, Option<String>, Option<f64>),
 ) -> Result<dembond::driver::paper::StudyOptions, String> {
-    let (seeds, coarsen, stop_fraction, supports) = knobs;
+    let (seeds, coarsen, stop_fraction, supports, graded) = knobs;
+    if graded.is_some_and(|w| !(w > 0.0 && w < 4.0)) {
+        return Err(format!(
+            "--graded must be within 0 and 4 (D), got {graded:?}"
+        ));
+    }
     if !(coarsen.is_finite() && coarsen > 0.0) {
         return Err(format!("--coarsen must be positive, got {coarsen}"));
     }
@@ -264,6 +273,7 @@ fn study_options(
         coarsen,
         stop_fraction,
         supports,
+        graded,
     })
 }
 
@@ -318,10 +328,15 @@ fn run(cli: Cli) -> Result<(), String> {
             coarsen,
             stop_fraction,
             supports,
+            graded,
             flags,
         } => {
             use dembond::driver::paper;
-            let opts = study_options(flags, quick, (seeds, coarsen, stop_fraction, supports))?;
+            let opts = study_options(
+                flags,
+                quick,
+                (seeds, coarsen, stop_fraction, supports, graded),
+            )?;
             match case {
                 PaperCase::SizeDependency => {
                     let s = paper::size_dependency(&opts)?;

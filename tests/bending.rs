@@ -314,3 +314,29 @@ fn a_graded_packing_keeps_its_fine_band_and_jams_the_coarse_part() {
         fine_report.porosity
     );
 }
+
+#[test]
+fn glued_punch_supports_clamp_the_beam_and_hinges_do_not() {
+    // The same packing with the default glued punches and with hinged supports: a punch's
+    // window resists the beam's rotation, so it carries more load (a partial clamp; measured
+    // here: 284.5 N with punches 6.2 mm wide, 206.7 N with hinges).
+    let punch = small_scene();
+    let mut hinge = small_scene();
+    hinge.specimen.supports = Some("hinge".into());
+    let (p, report) = bending::generate_packing(&punch, &mut |_: &str| {});
+    let peak = |scene: &BendingScene| {
+        let beam = bending::assemble(scene, p.clone(), report.clone(), &mut |_: &str| {}).unwrap();
+        let start = std::time::Instant::now();
+        bending::load(scene, beam, start, &mut |_: &str| {})
+            .unwrap()
+            .result
+    };
+    let (fp, fh) = (peak(&punch), peak(&hinge));
+    assert_eq!(fh.n_particles, fp.n_particles);
+    assert!(
+        fh.peak_load_n < 0.95 * fp.peak_load_n,
+        "hinge {} N, punch {} N",
+        fh.peak_load_n,
+        fp.peak_load_n
+    );
+}

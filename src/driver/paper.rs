@@ -55,6 +55,32 @@ pub struct StudyOptions {
     /// The beams' supports (`punch` or `hinge`, see `bending::Beam::supports`); `None`: the
     /// embedded scene's (punch).
     pub supports: Option<String>,
+    /// Size effect: graded packings, fine in a band this many D wide around mid-span and
+    /// [`GRADED_COARSENING`] times coarser elsewhere (where that coarse radius is at most D/50).
+    pub graded: Option<f64>,
+}
+
+/// How much coarser than the fine band the coarse part of a graded study beam is.
+pub const GRADED_COARSENING: f64 = 3.0;
+
+/// Make `s` graded per `opts.graded`, where its coarse radius would be at most D/50 and the
+/// scene stays valid (no snap-back); otherwise leave it uniform.
+fn graded_per(opts: &StudyOptions, s: &mut BendingScene) {
+    let Some(width) = opts.graded else { return };
+    let (d, pk) = (s.specimen.depth_m, &s.packing);
+    let coarse_mean = GRADED_COARSENING * 0.5 * (pk.radius_min_m + pk.radius_max_m);
+    if coarse_mean > d / 50.0 * (1.0 + 1e-9) {
+        return;
+    }
+    let coarse_min = 2.0 * coarse_mean / (1.0 + RADIUS_RATIO);
+    s.graded = Some(super::bending::Graded {
+        band_width_over_depth: width,
+        coarse_radius_min_m: coarse_min,
+        coarse_radius_max_m: RADIUS_RATIO * coarse_min,
+    });
+    if s.validate().is_err() {
+        s.graded = None;
+    }
 }
 
 impl Default for StudyOptions {
@@ -67,6 +93,7 @@ impl Default for StudyOptions {
             coarsen: 1.0,
             stop_fraction: STUDY_STOP_FRACTION,
             supports: None,
+            graded: None,
         }
     }
 }
@@ -607,6 +634,10 @@ fn size_dependency_report(s: &SizeDependency) -> String {
 pub struct SizeEffect {
     /// Heights D (m).
     pub heights_m: Vec<f64>,
+    /// The beams' supports (`punch` or `hinge`).
+    pub supports: String,
+    /// Graded packings: the fine band's width / D (`None`: uniform packings).
+    pub graded_band_over_depth: Option<f64>,
     /// Seeds (specimens) per height.
     pub seeds: Vec<u64>,
     /// Peak loads (N, t = 13 mm) per law: heights × seeds.
@@ -668,14 +699,16 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     let base: Vec<BendingScene> = seeds
         .iter()
         .map(|&seed| {
-            beam_scene(
+            let mut s = beam_scene(
                 LawKind::ExponentialSoftening,
                 d_max,
                 r_over_d * d_max,
                 seed,
                 micro(LawKind::ExponentialSoftening),
                 opts.stop_fraction,
-            )
+            );
+            graded_per(opts, &mut s);
+            s
         })
         .collect();
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
@@ -686,9 +719,11 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
             for (si, &seed) in seeds.iter().enumerate() {
                 let soft = law.softens();
                 let r = if soft { r_over_d * d } else { r_contact };
+                let mut scene = beam_scene(law, d, r, seed, micro(law), opts.stop_fraction);
+                graded_per(opts, &mut scene);
                 jobs.push(Job {
                     name: format!("{}_D{:.1}mm_s{}", law.key(), d * 1e3, seed),
-                    scene: beam_scene(law, d, r, seed, micro(law), opts.stop_fraction),
+                    scene,
                     packing: soft.then_some((si, d / d_max)),
                     picture: si == 0,
                 });
@@ -700,6 +735,8 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     let experiment = table2d(&se["experiment"]);
     let mut s = SizeEffect {
         heights_m: heights.clone(),
+        supports: opts.supports.clone().unwrap_or_else(|| "punch".into()),
+        graded_band_over_depth: opts.graded,
         seeds: seeds.clone(),
         peak_loads_n: BTreeMap::new(),
         average_error_n: BTreeMap::new(),
@@ -889,7 +926,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
          Three-point bending with the Table 3 parameters; R̄ = D/{:.0} for the softening laws (one \
          packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
          for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
-         **wall time {:.0} s ({:.1} min)** for {} runs.\n\n",
+         **wall time {:.0} s ({:.1} min)** for {} runs. Supports: {}. Packings: {}.\n\n",
         format!(
             "D/{:.0}",
             1.0 / (s.mean_radius_m["exponential_softening"][0] / s.heights_m[0])
@@ -900,7 +937,15 @@ fn size_effect_report(s: &SizeEffect) -> String {
         p.machine,
         p.wall_s,
         p.wall_s / 60.0,
-        s.runs.len()
+        s.runs.len(),
+        s.supports,
+        match s.graded_band_over_depth {
+            Some(w) => format!(
+                "graded, fine in a band {w} D wide around mid-span, {GRADED_COARSENING} times \
+                 coarser elsewhere where that is at most D/50 (uniform otherwise)"
+            ),
+            None => "uniform".into(),
+        }
     );
     out.push_str(
         "## Table 4: peak loads (N), paper / dembond\n\n\

@@ -594,7 +594,10 @@ pub fn radius(out: &Path, quick: bool) -> Result<Study, String> {
     let jobs: Vec<paper::Job> = radii
         .iter()
         .map(|&r| {
-            let scene = paper::size_dependency_scene(LawKind::ExponentialSoftening, d, r);
+            let mut scene = paper::size_dependency_scene(LawKind::ExponentialSoftening, d, r);
+            // Hinged supports: a glued punch's window grows with R_max (at least 4 R_max) and
+            // clamps the beam more at the coarser radii, which would read as a size dependence.
+            scene.specimen.supports = Some("hinge".into());
             paper::Job::new(format!("beam_r{}", r * 1e3), scene)
         })
         .collect();
@@ -618,8 +621,9 @@ pub fn radius(out: &Path, quick: bool) -> Result<Study, String> {
         cost_label: "wall time (s)".into(),
         points,
         notes: vec![format!(
-            "A D = {} mm beam, exponential law with the size-dependency parameters, at each mean \
-             radius (R_max/R_min = 1.6), one packing each, loaded at {} m/s; reference: the \
+            "A D = {} mm beam, exponential law with the size-dependency parameters, hinged \
+             supports, at each mean radius (R_max/R_min = 1.6), one packing each, loaded at {} \
+             m/s; reference: the \
              finest, R = {} mm (its own error is zero by definition, so it is not charted). \
              The fracture-energy regularization is what lets the coarse packings come close.",
             d * 1e3,
