@@ -923,14 +923,11 @@ fn size_effect_report(s: &SizeEffect) -> String {
     let p = &s.provenance;
     let mut out = format!(
         "# Size effect of mode I fracture (paper sections 4.2–4.4, Table 4, Figs. 14–16)\n\n\
-         Three-point bending with the Table 3 parameters; R̄ = {} for the softening laws (one \
+         Three-point bending with the Table 3 parameters; R̄ = D/{:.0} for the softening laws (one \
          packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
          for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
          **wall time {:.0} s ({:.1} min)** for {} runs. Supports: {}. Packings: {}.\n\n",
-        format!(
-            "D/{:.0}",
-            1.0 / (s.mean_radius_m["exponential_softening"][0] / s.heights_m[0])
-        ),
+        s.heights_m[0] / s.mean_radius_m["exponential_softening"][0],
         p.command,
         p.date,
         p.threads,
