@@ -135,6 +135,10 @@ enum Command {
         /// coarser elsewhere (where the coarse radius is at most D/50).
         #[arg(long, value_name = "W")]
         graded: Option<f64>,
+        /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t
+        /// matches Table 2 (the paper calibrated Table 3 on its own packing).
+        #[arg(long)]
+        calibrate_strengths: bool,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -242,9 +246,9 @@ fn tension_text(quick: bool) -> String {
 fn study_options(
     flags: RunFlags,
     quick: bool,
-    knobs: (Option<usize>, f64, f64, Option<String>, Option<f64>),
+    knobs: (Option<usize>, f64, f64, Option<String>, Option<f64>, bool),
 ) -> Result<dembond::driver::paper::StudyOptions, String> {
-    let (seeds, coarsen, stop_fraction, supports, graded) = knobs;
+    let (seeds, coarsen, stop_fraction, supports, graded, calibrate_strengths) = knobs;
     if graded.is_some_and(|w| !(w > 0.0 && w < 4.0)) {
         return Err(format!(
             "--graded must be within 0 and 4 (D), got {graded:?}"
@@ -274,6 +278,7 @@ fn study_options(
         stop_fraction,
         supports,
         graded,
+        calibrate_strengths,
     })
 }
 
@@ -329,13 +334,21 @@ fn run(cli: Cli) -> Result<(), String> {
             stop_fraction,
             supports,
             graded,
+            calibrate_strengths,
             flags,
         } => {
             use dembond::driver::paper;
             let opts = study_options(
                 flags,
                 quick,
-                (seeds, coarsen, stop_fraction, supports, graded),
+                (
+                    seeds,
+                    coarsen,
+                    stop_fraction,
+                    supports,
+                    graded,
+                    calibrate_strengths,
+                ),
             )?;
             match case {
                 PaperCase::SizeDependency => {

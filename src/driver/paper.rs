@@ -58,6 +58,9 @@ pub struct StudyOptions {
     /// Size effect: graded packings, fine in a band this many D wide around mid-span and
     /// [`GRADED_COARSENING`] times coarser elsewhere (where that coarse radius is at most D/50).
     pub graded: Option<f64>,
+    /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t matches
+    /// Table 2 (see `calibrate_strengths`).
+    pub calibrate_strengths: bool,
 }
 
 /// How much coarser than the fine band the coarse part of a graded study beam is.
@@ -94,6 +97,7 @@ impl Default for StudyOptions {
             stop_fraction: STUDY_STOP_FRACTION,
             supports: None,
             graded: None,
+            calibrate_strengths: false,
         }
     }
 }
@@ -638,6 +642,8 @@ pub struct SizeEffect {
     pub supports: String,
     /// Graded packings: the fine band's width / D (`None`: uniform packings).
     pub graded_band_over_depth: Option<f64>,
+    /// The strengths calibrated to Table 2's f_t, per law (`None`: Table 3's).
+    pub strength_calibration: Option<BTreeMap<String, StrengthCalibration>>,
     /// Seeds (specimens) per height.
     pub seeds: Vec<u64>,
     /// Peak loads (N, t = 13 mm) per law: heights × seeds.
@@ -666,6 +672,74 @@ pub struct SizeEffect {
     pub runs: Vec<BendingResult>,
 }
 
+/// The strengths of one law calibrated to Table 2's tensile strength on our packing.
+#[derive(Clone, Debug, Serialize)]
+pub struct StrengthCalibration {
+    /// Factor on Table 3's σ_t and σ_s (their ratio kept; K_n, K_s, g_f unchanged).
+    pub factor: f64,
+    /// Brazilian f_t with Table 3's strengths (MPa).
+    pub ft_table3_mpa: f64,
+    /// Brazilian f_t with the calibrated strengths (MPa).
+    pub ft_calibrated_mpa: f64,
+    /// Table 2's f_t (MPa), the target.
+    pub ft_paper_mpa: f64,
+}
+
+/// Scale each law's σ_t and σ_s so that the Brazilian f_t of our packing matches Table 2: one
+/// secant step from Table 3 (f_t ∝ strength for the brittle contact bond, nearly so for the
+/// softening laws), then the calibrated f_t measured. The paper calibrated Table 3 on its own
+/// packing, which splits 30–44 % stronger than ours with the same micro parameters.
+fn calibrate_strengths(
+    opts: &StudyOptions,
+    table3: &dyn Fn(LawKind) -> Micro,
+    table2: &toml::Value,
+) -> Result<BTreeMap<String, StrengthCalibration>, String> {
+    use super::calibration as cal;
+    let size = if opts.quick { 0.025 } else { 0.05 };
+    let brazilian = |law: LawKind, factor: f64| {
+        let m = table3(law);
+        let micro = [factor * m.tensile, factor * m.shear, m.fracture_energy];
+        cal::table2_specs(law, micro, size, 0.5e-3).remove(1)
+    };
+    let run = |specs: Vec<cal::Spec>| -> Result<Vec<f64>, String> {
+        specs
+            .par_iter()
+            .with_max_len(1)
+            .map(|s| cal::run(s).map(|o| o.strength_pa * 1e-6))
+            .collect()
+    };
+    let laws = LawKind::all();
+    if !opts.quiet {
+        eprintln!("dembond: calibrating the strengths to Table 2's f_t (Brazilian disks)");
+    }
+    let before = run(laws.iter().map(|&l| brazilian(l, 1.0)).collect())?;
+    let target: Vec<f64> = laws
+        .iter()
+        .map(|l| table2[l.key()]["ft_mpa"].as_float().unwrap_or(3.45))
+        .collect();
+    let factors: Vec<f64> = before.iter().zip(&target).map(|(b, t)| t / b).collect();
+    let after = run(laws
+        .iter()
+        .zip(&factors)
+        .map(|(&l, &f)| brazilian(l, f))
+        .collect())?;
+    Ok(laws
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            (
+                l.key().to_string(),
+                StrengthCalibration {
+                    factor: factors[k],
+                    ft_table3_mpa: before[k],
+                    ft_calibrated_mpa: after[k],
+                    ft_paper_mpa: target[k],
+                },
+            )
+        })
+        .collect())
+}
+
 /// Sections 4.2–4.4: the three laws with the Table 3 parameters on four heights.
 pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     let start = Instant::now();
@@ -685,12 +759,33 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         .as_float()
         .unwrap_or(0.5e-3);
     let laws = LawKind::all();
-    let micro = |law: LawKind| {
+    let table3 = |law: LawKind| {
         let t = &t3[law.key()];
         Micro {
             tensile: t["sigma_t_pa"].as_float().unwrap_or(0.0),
             shear: t["sigma_s_pa"].as_float().unwrap_or(0.0),
             fracture_energy: t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
+        }
+    };
+    let calibration = if opts.calibrate_strengths {
+        Some(calibrate_strengths(
+            opts,
+            &table3,
+            &data["limestone"]["table2"],
+        )?)
+    } else {
+        None
+    };
+    let micro = |law: LawKind| {
+        let m = table3(law);
+        let c = calibration
+            .as_ref()
+            .and_then(|c| c.get(law.key()))
+            .map_or(1.0, |c| c.factor);
+        Micro {
+            tensile: c * m.tensile,
+            shear: c * m.shear,
+            ..m
         }
     };
     // Softening laws: R̄ = D/150 at every height, so one packing per seed at the largest height,
@@ -737,6 +832,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         heights_m: heights.clone(),
         supports: opts.supports.clone().unwrap_or_else(|| "punch".into()),
         graded_band_over_depth: opts.graded,
+        strength_calibration: calibration.clone(),
         seeds: seeds.clone(),
         peak_loads_n: BTreeMap::new(),
         average_error_n: BTreeMap::new(),
@@ -944,6 +1040,21 @@ fn size_effect_report(s: &SizeEffect) -> String {
             None => "uniform".into(),
         }
     );
+    if let Some(c) = &s.strength_calibration {
+        out.push_str(
+            "Strengths calibrated to Table 2's tensile strength on our packing (Brazilian disk, \
+             50 mm, R̄ = 0.5 mm; σ_t and σ_s of Table 3 scaled by one factor per law):\n\n\
+             | law | factor | f_t with Table 3 (MPa) | f_t calibrated (MPa) | Table 2 (MPa) |\n\
+             | --- | ---: | ---: | ---: | ---: |\n",
+        );
+        for (law, k) in c {
+            out.push_str(&format!(
+                "| {law} | {:.3} | {:.2} | {:.2} | {:.2} |\n",
+                k.factor, k.ft_table3_mpa, k.ft_calibrated_mpa, k.ft_paper_mpa
+            ));
+        }
+        out.push('\n');
+    }
     out.push_str(
         "## Table 4: peak loads (N), paper / dembond\n\n\
          | D (mm) | specimen | experiment | contact bond | linear softening | exponential softening |\n\
