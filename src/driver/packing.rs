@@ -489,16 +489,7 @@ fn fill<'a>(
     }
     // Number the disks row by row of grid cells, so that neighbours in space are near in memory
     // (the generation's and the model's loops then hit the cache).
-    let cell = 2.0 * spec.radius_max;
-    let mut order: Vec<usize> = (0..placed_x.len()).collect();
-    let key = |q: usize| {
-        let x = placed_x[q];
-        ((x[1] / cell).floor() as i64, x[0])
-    };
-    order.sort_by(|&a, &b| {
-        let (ka, kb) = (key(a), key(b));
-        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
-    });
+    let order = row_order(&placed_x, 2.0 * spec.radius_max);
     let placed_x: Vec<[f64; 2]> = order.iter().map(|&q| placed_x[q]).collect();
     let placed_r: Vec<f64> = order.iter().map(|&q| placed_r[q]).collect();
     let n_fixed = fixed.len();
@@ -611,16 +602,21 @@ fn relax(
     }
 }
 
-/// The particles at rest, numbered row by row of cells of height `cell` (m).
-fn numbered_by_rows(p: &Particles, cell: f64, density: f64, thickness: f64) -> Particles {
-    let mut order: Vec<usize> = (0..p.len()).collect();
-    let key = |q: usize| ((p.x[q][1] / cell).floor() as i64, p.x[q][0]);
+/// The order of the points `x` row by row of cells of height `cell` (m), along x in a row.
+fn row_order(x: &[[f64; 2]], cell: f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    let key = |q: usize| ((x[q][1] / cell).floor() as i64, x[q][0]);
     order.sort_by(|&a, &b| {
         let (ka, kb) = (key(a), key(b));
         ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
     });
+    order
+}
+
+/// The particles at rest, numbered row by row of cells of height `cell` (m).
+fn numbered_by_rows(p: &Particles, cell: f64, density: f64, thickness: f64) -> Particles {
     let mut out = Particles::default();
-    for q in order {
+    for q in row_order(&p.x, cell) {
         out.push(p.x[q], p.r[q], density, thickness);
     }
     out
