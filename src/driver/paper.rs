@@ -677,6 +677,8 @@ pub struct SizeEffect {
 pub struct StrengthCalibration {
     /// Factor on Table 3's σ_t and σ_s (their ratio kept; K_n, K_s, g_f unchanged).
     pub factor: f64,
+    /// Secant rounds (Brazilian runs after the one with Table 3's strengths).
+    pub rounds: usize,
     /// Brazilian f_t with Table 3's strengths (MPa).
     pub ft_table3_mpa: f64,
     /// Brazilian f_t with the calibrated strengths (MPa).
@@ -685,9 +687,15 @@ pub struct StrengthCalibration {
     pub ft_paper_mpa: f64,
 }
 
-/// Scale each law's σ_t and σ_s so that the Brazilian f_t of our packing matches Table 2: one
-/// secant step from Table 3 (f_t ∝ strength for the brittle contact bond, nearly so for the
-/// softening laws), then the calibrated f_t measured. The paper calibrated Table 3 on its own
+/// Relative tolerance on f_t of the strength calibration.
+pub const CALIBRATION_TOLERANCE: f64 = 0.02;
+
+/// Most secant rounds of the strength calibration.
+pub const CALIBRATION_ROUNDS: usize = 4;
+
+/// Scale each law's σ_t and σ_s so that the Brazilian f_t of our packing matches Table 2
+/// within [`CALIBRATION_TOLERANCE`] (secant iterations from Table 3; the calibrated f_t is the
+/// last one measured). The paper calibrated Table 3 on its own
 /// packing, which splits 30–44 % stronger than ours with the same micro parameters.
 fn calibrate_strengths(
     opts: &StudyOptions,
@@ -717,12 +725,39 @@ fn calibrate_strengths(
         .iter()
         .map(|l| table2[l.key()]["ft_mpa"].as_float().unwrap_or(3.45))
         .collect();
-    let factors: Vec<f64> = before.iter().zip(&target).map(|(b, t)| t / b).collect();
-    let after = run(laws
-        .iter()
-        .zip(&factors)
-        .map(|(&l, &f)| brazilian(l, f))
-        .collect())?;
+    // Secant iterations on f_t(factor), from (0, 0) and (1, f_t of Table 3), until within
+    // CALIBRATION_TOLERANCE (the softening laws' f_t grows less than in proportion: with g_f
+    // fixed, a stronger bond is less ductile).
+    let mut points: Vec<[(f64, f64); 2]> = before.iter().map(|&b| [(0.0, 0.0), (1.0, b)]).collect();
+    let mut rounds = 0;
+    let mut rounds_of = vec![0usize; laws.len()];
+    loop {
+        let open: Vec<usize> = (0..laws.len())
+            .filter(|&k| (points[k][1].1 - target[k]).abs() > CALIBRATION_TOLERANCE * target[k])
+            .collect();
+        if open.is_empty() || rounds == CALIBRATION_ROUNDS {
+            break;
+        }
+        let next: Vec<f64> = open
+            .iter()
+            .map(|&k| {
+                let [(f0, t0), (f1, t1)] = points[k];
+                f1 + (target[k] - t1) * (f1 - f0) / (t1 - t0)
+            })
+            .collect();
+        let got = run(open
+            .iter()
+            .zip(&next)
+            .map(|(&k, &f)| brazilian(laws[k], f))
+            .collect())?;
+        for ((&k, &f), &t) in open.iter().zip(&next).zip(&got) {
+            points[k] = [points[k][1], (f, t)];
+            rounds_of[k] += 1;
+        }
+        rounds += 1;
+    }
+    let factors: Vec<f64> = points.iter().map(|p| p[1].0).collect();
+    let after: Vec<f64> = points.iter().map(|p| p[1].1).collect();
     Ok(laws
         .iter()
         .enumerate()
@@ -731,6 +766,7 @@ fn calibrate_strengths(
                 l.key().to_string(),
                 StrengthCalibration {
                     factor: factors[k],
+                    rounds: rounds_of[k],
                     ft_table3_mpa: before[k],
                     ft_calibrated_mpa: after[k],
                     ft_paper_mpa: target[k],
@@ -1043,14 +1079,15 @@ fn size_effect_report(s: &SizeEffect) -> String {
     if let Some(c) = &s.strength_calibration {
         out.push_str(
             "Strengths calibrated to Table 2's tensile strength on our packing (Brazilian disk, \
-             50 mm, R̄ = 0.5 mm; σ_t and σ_s of Table 3 scaled by one factor per law):\n\n\
-             | law | factor | f_t with Table 3 (MPa) | f_t calibrated (MPa) | Table 2 (MPa) |\n\
-             | --- | ---: | ---: | ---: | ---: |\n",
+             50 mm, R̄ = 0.5 mm; σ_t and σ_s of Table 3 scaled by one factor per law, secant \
+             rounds until f_t is within 2 %):\n\n\
+             | law | factor | rounds | f_t with Table 3 (MPa) | f_t calibrated (MPa) | Table 2 (MPa) |\n\
+             | --- | ---: | ---: | ---: | ---: | ---: |\n",
         );
         for (law, k) in c {
             out.push_str(&format!(
-                "| {law} | {:.3} | {:.2} | {:.2} | {:.2} |\n",
-                k.factor, k.ft_table3_mpa, k.ft_calibrated_mpa, k.ft_paper_mpa
+                "| {law} | {:.3} | {} | {:.2} | {:.2} | {:.2} |\n",
+                k.factor, k.rounds, k.ft_table3_mpa, k.ft_calibrated_mpa, k.ft_paper_mpa
             ));
         }
         out.push('\n');
