@@ -139,6 +139,9 @@ enum Command {
         /// matches Table 2 (the paper calibrated Table 3 on its own packing).
         #[arg(long)]
         calibrate_strengths: bool,
+        /// Most secant rounds of --calibrate-strengths (1: one proportional step).
+        #[arg(long, value_name = "N", default_value_t = dembond::driver::paper::CALIBRATION_ROUNDS)]
+        calibration_rounds: usize,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -243,20 +246,19 @@ fn tension_text(quick: bool) -> String {
     }
 }
 
+/// Check the study knobs of `opts` and the run flags that the studies take.
 fn study_options(
-    flags: RunFlags,
-    quick: bool,
-    knobs: (Option<usize>, f64, f64, Option<String>, Option<f64>, bool),
+    flags: &RunFlags,
+    opts: dembond::driver::paper::StudyOptions,
 ) -> Result<dembond::driver::paper::StudyOptions, String> {
-    let (seeds, coarsen, stop_fraction, supports, graded, calibrate_strengths) = knobs;
-    if graded.is_some_and(|w| !(w > 0.0 && w < 4.0)) {
-        return Err(format!(
-            "--graded must be within 0 and 4 (D), got {graded:?}"
-        ));
+    if let Some(w) = opts.graded.filter(|w| !(*w > 0.0 && *w < 4.0)) {
+        return Err(format!("--graded must be within 0 and 4 (D), got {w}"));
     }
+    let coarsen = opts.coarsen;
     if !(coarsen.is_finite() && coarsen > 0.0) {
         return Err(format!("--coarsen must be positive, got {coarsen}"));
     }
+    let stop_fraction = opts.stop_fraction;
     if !(stop_fraction > 0.0 && stop_fraction < 1.0) {
         return Err(format!(
             "--stop-fraction must be within 0 and 1, got {stop_fraction}"
@@ -269,17 +271,7 @@ fn study_options(
     {
         return Err("the studies take only --out, --quick and --quiet".into());
     }
-    Ok(dembond::driver::paper::StudyOptions {
-        out: flags.out,
-        quick,
-        quiet: flags.quiet,
-        seeds,
-        coarsen,
-        stop_fraction,
-        supports,
-        graded,
-        calibrate_strengths,
-    })
+    Ok(opts)
 }
 
 fn run_bending(text: &str, flags: RunFlags) -> Result<(), String> {
@@ -335,20 +327,24 @@ fn run(cli: Cli) -> Result<(), String> {
             supports,
             graded,
             calibrate_strengths,
+            calibration_rounds,
             flags,
         } => {
             use dembond::driver::paper;
             let opts = study_options(
-                flags,
-                quick,
-                (
+                &flags,
+                paper::StudyOptions {
+                    out: flags.out.clone(),
+                    quick,
+                    quiet: flags.quiet,
                     seeds,
                     coarsen,
                     stop_fraction,
                     supports,
                     graded,
                     calibrate_strengths,
-                ),
+                    calibration_rounds,
+                },
             )?;
             match case {
                 PaperCase::SizeDependency => {

@@ -61,6 +61,8 @@ pub struct StudyOptions {
     /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t matches
     /// Table 2 (see `calibrate_strengths`).
     pub calibrate_strengths: bool,
+    /// Most secant rounds of that calibration (1: one proportional step).
+    pub calibration_rounds: usize,
 }
 
 /// How much coarser than the fine band the coarse part of a graded study beam is.
@@ -81,7 +83,13 @@ fn graded_per(opts: &StudyOptions, s: &mut BendingScene) {
         coarse_radius_min_m: coarse_min,
         coarse_radius_max_m: RADIUS_RATIO * coarse_min,
     });
-    if s.validate().is_err() {
+    if let Err(e) = s.validate() {
+        if !opts.quiet {
+            eprintln!(
+                "dembond: D = {d} m, {}: no graded packing ({e}); uniform instead",
+                s.bond.law
+            );
+        }
         s.graded = None;
     }
 }
@@ -98,6 +106,7 @@ impl Default for StudyOptions {
             supports: None,
             graded: None,
             calibrate_strengths: false,
+            calibration_rounds: CALIBRATION_ROUNDS,
         }
     }
 }
@@ -690,7 +699,7 @@ pub struct StrengthCalibration {
 /// Relative tolerance on f_t of the strength calibration.
 pub const CALIBRATION_TOLERANCE: f64 = 0.02;
 
-/// Most secant rounds of the strength calibration.
+/// Most secant rounds of the strength calibration by default.
 pub const CALIBRATION_ROUNDS: usize = 4;
 
 /// Scale each law's σ_t and σ_s so that the Brazilian f_t of our packing matches Table 2
@@ -735,7 +744,7 @@ fn calibrate_strengths(
         let open: Vec<usize> = (0..laws.len())
             .filter(|&k| (points[k][1].1 - target[k]).abs() > CALIBRATION_TOLERANCE * target[k])
             .collect();
-        if open.is_empty() || rounds == CALIBRATION_ROUNDS {
+        if open.is_empty() || rounds == opts.calibration_rounds {
             break;
         }
         let next: Vec<f64> = open
