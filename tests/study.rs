@@ -117,7 +117,7 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
 
     // Graded: the beams that share the uniform fine beam's fine band agree with each other
     // whatever the band's width (the process zone lies inside the narrowest), have far fewer
-    // particles, and stay near the uniform fine peak (measured: 2.8 % at w = 0.4, 0.2 % at 3.9).
+    // particles, and stay near the uniform fine peak (measured: 1.7 % at w = 0.4, 0.5 % at 3.9).
     let graded = rows(&dir, "graded", "particles");
     let find = |label: &str| {
         graded
