@@ -118,7 +118,8 @@ enum Command {
         /// The quick variant for CI (see README).
         #[arg(long)]
         quick: bool,
-        /// Size effect: specimens (seeds) per height (default 3, quick 1).
+        /// Specimens (seeds): per height for the size effect (default 3, quick 1), per radius for
+        /// the size dependency (default 1).
         #[arg(long, value_name = "N")]
         seeds: Option<usize>,
         /// Studies: multiply the softening laws' mean radii by F (size dependency: all radii).

@@ -44,8 +44,8 @@ pub struct StudyOptions {
     pub quick: bool,
     /// No progress output.
     pub quiet: bool,
-    /// Specimens (seeds) per height of the size-effect study; `None`: the study's own (3, or 1
-    /// when quick).
+    /// Specimens (seeds) per height of the size-effect study, per radius of the size dependency;
+    /// `None`: the study's own (size effect 3, or 1 when quick; size dependency 1).
     pub seeds: Option<usize>,
     /// Factor on the softening laws' mean radii (1: the paper's; the contact bond's 0.5 mm of
     /// the size effect is part of its calibration and stays).
@@ -431,12 +431,20 @@ pub struct SizeDependency {
     pub depth_m: f64,
     /// Mean radii R̄ (m).
     pub mean_radius_m: Vec<f64>,
-    /// K_IC (MPa·√m) per law, one per mean radius.
+    /// Specimens (packing seeds) per radius.
+    pub seeds: Vec<u64>,
+    /// K_IC (MPa·√m) per law, one per mean radius: the mean over the seeds.
     pub kic_mpa_sqrt_m: BTreeMap<String, Vec<f64>>,
-    /// Peak loads (N, t = 13 mm) per law, one per mean radius.
+    /// Peak loads (N, t = 13 mm) per law, one per mean radius: the mean over the seeds.
     pub peak_loads_n: BTreeMap<String, Vec<f64>>,
-    /// (max − min)/mean of the exponential law's K_IC over the radii.
+    /// K_IC (MPa·√m) per law: radii × seeds.
+    pub kic_by_seed_mpa_sqrt_m: BTreeMap<String, Vec<Vec<f64>>>,
+    /// (max − min)/mean of the exponential law's mean K_IC over the radii.
     pub exponential_kic_spread_rel: f64,
+    /// The scatter between specimens of one radius: the exponential K_IC's sample standard
+    /// deviation over its mean, pooled over the radii (`None` with one seed). The spread of the
+    /// means over R̄ is to be read against it (the standard error of a mean is this / √seeds).
+    pub exponential_kic_scatter_rel: Option<f64>,
     /// Mean exponential K_IC over the paper's 0.777 MPa·√m, minus one.
     pub exponential_kic_vs_paper_rel: f64,
     /// The contact bond's α of Eq. (18), fitted through the origin (paper: 2.12).
@@ -466,35 +474,61 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
         )
     };
     let radii: Vec<f64> = radii.iter().map(|r| r * opts.coarsen).collect();
+    let seeds: Vec<u64> = (1..=opts.seeds.unwrap_or(1).max(1) as u64).collect();
     let laws = [LawKind::ContactBond, LawKind::ExponentialSoftening];
     let mut jobs = vec![];
     for law in laws {
         for &r in &radii {
-            jobs.push(Job {
-                name: format!("{}_R{:.3}mm", law.key(), r * 1e3),
-                scene: beam_scene(law, depth, r, 1, micro, opts.stop_fraction),
-                packing: None,
-                picture: true,
-            });
+            for &seed in &seeds {
+                // Seed 1 keeps the one-specimen study's run name.
+                let tag = if seed == 1 {
+                    String::new()
+                } else {
+                    format!("_seed{seed}")
+                };
+                jobs.push(Job {
+                    name: format!("{}_R{:.3}mm{tag}", law.key(), r * 1e3),
+                    scene: beam_scene(law, depth, r, seed, micro, opts.stop_fraction),
+                    packing: None,
+                    picture: seed == 1,
+                });
+            }
         }
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     let runs = run_jobs(jobs, &[], opts)?;
-    let n = radii.len();
-    let mut kic = BTreeMap::new();
+    let (n, ns) = (radii.len(), seeds.len());
+    let mut kic: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     let mut peaks = BTreeMap::new();
+    let mut kic_by_seed = BTreeMap::new();
     for (i, law) in laws.iter().enumerate() {
-        let rs = &runs[i * n..(i + 1) * n];
-        kic.insert(
-            law.key().to_string(),
-            rs.iter().map(|r| r.kic_mpa_sqrt_m).collect::<Vec<_>>(),
-        );
-        peaks.insert(
-            law.key().to_string(),
-            rs.iter().map(|r| r.peak_load_n).collect::<Vec<_>>(),
-        );
+        let by_radius = |f: fn(&BendingResult) -> f64| -> Vec<Vec<f64>> {
+            (0..n)
+                .map(|k| {
+                    let at = (i * n + k) * ns;
+                    runs[at..at + ns].iter().map(f).collect()
+                })
+                .collect()
+        };
+        let k = by_radius(|r| r.kic_mpa_sqrt_m);
+        let f = by_radius(|r| r.peak_load_n);
+        kic.insert(law.key().to_string(), k.iter().map(|v| mean(v)).collect());
+        peaks.insert(law.key().to_string(), f.iter().map(|v| mean(v)).collect());
+        kic_by_seed.insert(law.key().to_string(), k);
     }
     let ke = kic["exponential_softening"].clone();
+    // Pooled sample variance over the radii, relative to each radius's mean.
+    let scatter = (ns > 1).then(|| {
+        let pooled: f64 = kic_by_seed["exponential_softening"]
+            .iter()
+            .map(|v| {
+                let m = mean(v);
+                v.iter().map(|x| (x / m - 1.0).powi(2)).sum::<f64>() / (ns - 1) as f64
+            })
+            .sum::<f64>()
+            / n as f64;
+        pooled.sqrt()
+    });
     let (lo, hi) = ke
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
@@ -510,9 +544,12 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
     let summary = SizeDependency {
         depth_m: depth,
         mean_radius_m: radii.clone(),
+        seeds,
         kic_mpa_sqrt_m: kic,
         peak_loads_n: peaks,
+        kic_by_seed_mpa_sqrt_m: kic_by_seed,
         exponential_kic_spread_rel: (hi - lo) / mean(&ke),
+        exponential_kic_scatter_rel: scatter,
         exponential_kic_vs_paper_rel: mean(&ke) / paper_kic - 1.0,
         contact_bond_alpha: alpha,
         paper_kic_exponential_mpa_sqrt_m: paper_kic,
@@ -534,8 +571,9 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
             title: format!("Fig. 12({}): {}", ["a", "b"][i], law_label(law)),
             x_label: "CMOD (mm)".into(),
             y_label: "load F (N, t = 13 mm)".into(),
-            series: s.runs[i * n..(i + 1) * n]
-                .iter()
+            // Seed 1 of each radius (every seed's curve is in its run folder).
+            series: (0..n)
+                .map(|k| &s.runs[(i * n + k) * s.seeds.len()])
                 .map(|r| cmod_series(r, format!("R̄ = {:.2} mm", r.mean_radius_m * 1e3)))
                 .collect(),
         })
@@ -560,6 +598,13 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
             .map(|(&r, &k)| (sqrt_r(r), k))
             .collect()
     };
+    let each = |law: &str| -> Vec<(f64, f64)> {
+        s.mean_radius_m
+            .iter()
+            .zip(&s.kic_by_seed_mpa_sqrt_m[law])
+            .flat_map(|(&r, v)| v.iter().map(move |&k| (sqrt_r(r), k)))
+            .collect()
+    };
     let flat = vec![
         (0.0, s.paper_kic_exponential_mpa_sqrt_m),
         (sqrt_r(r_hi * 1.1), s.paper_kic_exponential_mpa_sqrt_m),
@@ -570,25 +615,52 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
             title: "Fig. 13: K_IC against √R̄".into(),
             x_label: "√R̄ (√mm)".into(),
             y_label: "K_IC (MPa·√m)".into(),
-            series: vec![
-                Series::markers("contact bond (dembond)", pts("contact_bond")),
-                Series::markers(
-                    "exponential softening (dembond)",
-                    pts("exponential_softening"),
-                ),
-                Series::line(
-                    format!("Eq. (18), fitted α = {:.2}", s.contact_bond_alpha),
-                    fit,
-                ),
-                Series::line("paper: exponential 0.777 MPa·√m", flat),
-            ],
+            series: {
+                let mean_of = if s.seeds.len() > 1 {
+                    format!(", mean of {}", s.seeds.len())
+                } else {
+                    String::new()
+                };
+                let mut v = vec![
+                    Series::markers(
+                        format!("contact bond (dembond{mean_of})"),
+                        pts("contact_bond"),
+                    ),
+                    Series::markers(
+                        format!("exponential softening (dembond{mean_of})"),
+                        pts("exponential_softening"),
+                    ),
+                    Series::line(
+                        format!("Eq. (18), fitted α = {:.2}", s.contact_bond_alpha),
+                        fit,
+                    ),
+                    Series::line("paper: exponential 0.777 MPa·√m", flat),
+                ];
+                if s.seeds.len() > 1 {
+                    v.push(Series::markers(
+                        "contact bond, each specimen",
+                        each("contact_bond"),
+                    ));
+                    v.push(Series::markers(
+                        "exponential softening, each specimen",
+                        each("exponential_softening"),
+                    ));
+                }
+                v
+            },
         }],
     )?;
-    let mut csv = String::from("law,mean_radius_m,peak_load_n,kic_mpa_sqrt_m,steps,wall_s\n");
-    for r in &s.runs {
+    let mut csv = String::from("law,mean_radius_m,seed,peak_load_n,kic_mpa_sqrt_m,steps,wall_s\n");
+    for (q, r) in s.runs.iter().enumerate() {
         csv.push_str(&format!(
-            "{},{:e},{:.4},{:.5},{},{:.1}\n",
-            r.law, r.mean_radius_m, r.peak_load_n, r.kic_mpa_sqrt_m, r.steps, r.wall_s
+            "{},{:e},{},{:.4},{:.5},{},{:.1}\n",
+            r.law,
+            r.mean_radius_m,
+            s.seeds[q % s.seeds.len()],
+            r.peak_load_n,
+            r.kic_mpa_sqrt_m,
+            r.steps,
+            r.wall_s
         ));
     }
     write_text(&dir.join("kic.csv"), &csv)?;
@@ -600,11 +672,22 @@ fn size_dependency_report(s: &SizeDependency) -> String {
     let p = &s.provenance;
     let mut out = format!(
         "# Particle-size dependency (paper section 3.3, Figs. 12–13)\n\n\
-         Three-point bending, D = {:.0} mm, σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m, one specimen \
-         (seed 1) per radius. `{}` on {}, {} threads, {}; wall time {:.0} s.\n\n\
+         Three-point bending, D = {:.0} mm, σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m, {} per \
+         radius{}. `{}` on {}, {} threads, {}; wall time {:.0} s.\n\n\
          | R̄ (mm) | particles | contact bond F_max (N) | contact bond K_IC (MPa√m) | \
-         exponential F_max (N) | exponential K_IC (MPa√m) |\n| ---: | ---: | ---: | ---: | ---: | ---: |\n",
+         exponential F_max (N) | exponential K_IC (MPa√m) | exponential K_IC of each specimen |\n\
+         | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n",
         s.depth_m * 1e3,
+        if s.seeds.len() == 1 {
+            "one specimen (seed 1)".to_string()
+        } else {
+            format!("{} specimens (seeds 1–{})", s.seeds.len(), s.seeds.len())
+        },
+        if s.seeds.len() == 1 {
+            ""
+        } else {
+            "; loads and K_IC are means over the specimens"
+        },
         p.command,
         p.date,
         p.threads,
@@ -613,26 +696,39 @@ fn size_dependency_report(s: &SizeDependency) -> String {
     );
     let n = s.mean_radius_m.len();
     for (i, r) in s.mean_radius_m.iter().enumerate() {
+        let each: Vec<String> = s.kic_by_seed_mpa_sqrt_m["exponential_softening"][i]
+            .iter()
+            .map(|k| format!("{k:.3}"))
+            .collect();
         out.push_str(&format!(
-            "| {:.2} | {} | {:.1} | {:.3} | {:.1} | {:.3} |\n",
+            "| {:.2} | {} | {:.1} | {:.3} | {:.1} | {:.3} | {} |\n",
             r * 1e3,
-            s.runs[n + i].n_particles,
+            s.runs[(n + i) * s.seeds.len()].n_particles,
             s.peak_loads_n["contact_bond"][i],
             s.kic_mpa_sqrt_m["contact_bond"][i],
             s.peak_loads_n["exponential_softening"][i],
             s.kic_mpa_sqrt_m["exponential_softening"][i],
+            each.join(" / "),
         ));
     }
     out.push_str(&format!(
         "\n| figure | paper | dembond |\n| --- | ---: | ---: |\n\
          | exponential K_IC (MPa√m) | 0.777, constant | mean {:.3} ({:+.1} %) |\n\
          | spread of the exponential K_IC over R̄, (max−min)/mean | ≈ 0 | {:.1} % |\n\
+         {}\
          | contact bond α of Eq. (18) | {:.2} | {:.2} |\n\n\
          ![CMOD–load](fig12_cmod_load.svg)\n\n![K_IC against √R̄](fig13_kic_sqrt_radius.svg)\n\n\
          Each run's curve, summary and crack picture at the peak are in `runs/`.\n",
         mean(&s.kic_mpa_sqrt_m["exponential_softening"]),
         100.0 * s.exponential_kic_vs_paper_rel,
         100.0 * s.exponential_kic_spread_rel,
+        s.exponential_kic_scatter_rel
+            .map_or(String::new(), |c| format!(
+                "| scatter between specimens of one radius (pooled std/mean; a mean's standard \
+             error is this/√{}) | – | {:.1} % |\n",
+                s.seeds.len(),
+                100.0 * c
+            )),
         s.paper_contact_bond_alpha,
         s.contact_bond_alpha,
     ));
