@@ -132,10 +132,13 @@ enum Command {
         /// resist rotation) or hinge (one freely rotating particle per support).
         #[arg(long, value_parser = ["punch", "hinge"])]
         supports: Option<String>,
-        /// Size effect: graded packings, fine in a band W·D wide around mid-span and 3 times
-        /// coarser elsewhere (where the coarse radius is at most D/50).
+        /// Size effect: graded packings, fine in a band W·D wide around mid-span and
+        /// --graded-coarsening times coarser elsewhere (where the coarse radius is at most D/50).
         #[arg(long, value_name = "W")]
         graded: Option<f64>,
+        /// Size effect: how much coarser the coarse part of a graded beam is.
+        #[arg(long, value_name = "F", default_value_t = dembond::driver::paper::GRADED_COARSENING)]
+        graded_coarsening: f64,
         /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t
         /// matches Table 2 (the paper calibrated Table 3 on its own packing).
         #[arg(long)]
@@ -255,6 +258,10 @@ fn study_options(
     if let Some(w) = opts.graded.filter(|w| !(*w > 0.0 && *w < 4.0)) {
         return Err(format!("--graded must be within 0 and 4 (D), got {w}"));
     }
+    let g = opts.graded_coarsening;
+    if !(g.is_finite() && g >= 1.0) {
+        return Err(format!("--graded-coarsening must be at least 1, got {g}"));
+    }
     let coarsen = opts.coarsen;
     if !(coarsen.is_finite() && coarsen > 0.0) {
         return Err(format!("--coarsen must be positive, got {coarsen}"));
@@ -327,6 +334,7 @@ fn run(cli: Cli) -> Result<(), String> {
             stop_fraction,
             supports,
             graded,
+            graded_coarsening,
             calibrate_strengths,
             calibration_rounds,
             flags,
@@ -343,6 +351,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     stop_fraction,
                     supports,
                     graded,
+                    graded_coarsening,
                     calibrate_strengths,
                     calibration_rounds,
                 },

@@ -56,8 +56,10 @@ pub struct StudyOptions {
     /// embedded scene's (punch).
     pub supports: Option<String>,
     /// Size effect: graded packings, fine in a band this many D wide around mid-span and
-    /// [`GRADED_COARSENING`] times coarser elsewhere (where that coarse radius is at most D/50).
+    /// `graded_coarsening` times coarser elsewhere (where that coarse radius is at most D/50).
     pub graded: Option<f64>,
+    /// How much coarser the coarse part of a graded beam is (default [`GRADED_COARSENING`]).
+    pub graded_coarsening: f64,
     /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t matches
     /// Table 2 (see `calibrate_strengths`).
     pub calibrate_strengths: bool,
@@ -65,7 +67,7 @@ pub struct StudyOptions {
     pub calibration_rounds: usize,
 }
 
-/// How much coarser than the fine band the coarse part of a graded study beam is.
+/// How much coarser than the fine band the coarse part of a graded study beam is, by default.
 pub const GRADED_COARSENING: f64 = 3.0;
 
 /// Make `s` graded per `opts.graded`, where its coarse radius would be at most D/50 and the
@@ -73,7 +75,7 @@ pub const GRADED_COARSENING: f64 = 3.0;
 fn graded_per(opts: &StudyOptions, s: &mut BendingScene) {
     let Some(width) = opts.graded else { return };
     let (d, pk) = (s.specimen.depth_m, &s.packing);
-    let coarse_mean = GRADED_COARSENING * 0.5 * (pk.radius_min_m + pk.radius_max_m);
+    let coarse_mean = opts.graded_coarsening * 0.5 * (pk.radius_min_m + pk.radius_max_m);
     if coarse_mean > d / 50.0 * (1.0 + 1e-9) {
         return;
     }
@@ -105,6 +107,7 @@ impl Default for StudyOptions {
             stop_fraction: STUDY_STOP_FRACTION,
             supports: None,
             graded: None,
+            graded_coarsening: GRADED_COARSENING,
             calibrate_strengths: false,
             calibration_rounds: CALIBRATION_ROUNDS,
         }
@@ -747,6 +750,8 @@ pub struct SizeEffect {
     pub supports: String,
     /// Graded packings: the fine band's width / D (`None`: uniform packings).
     pub graded_band_over_depth: Option<f64>,
+    /// How much coarser the coarse part of a graded beam is.
+    pub graded_coarsening: f64,
     /// The strengths calibrated to Table 2's f_t, per law (`None`: Table 3's).
     pub strength_calibration: Option<BTreeMap<String, StrengthCalibration>>,
     /// Seeds (specimens) per height.
@@ -973,6 +978,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         heights_m: heights.clone(),
         supports: opts.supports.clone().unwrap_or_else(|| "punch".into()),
         graded_band_over_depth: opts.graded,
+        graded_coarsening: opts.graded_coarsening,
         strength_calibration: calibration.clone(),
         seeds: seeds.clone(),
         peak_loads_n: BTreeMap::new(),
@@ -1175,8 +1181,9 @@ fn size_effect_report(s: &SizeEffect) -> String {
         s.supports,
         match s.graded_band_over_depth {
             Some(w) => format!(
-                "graded, fine in a band {w} D wide around mid-span, {GRADED_COARSENING} times \
-                 coarser elsewhere where that is at most D/50 (uniform otherwise)"
+                "graded, fine in a band {w} D wide around mid-span, {} times \
+                 coarser elsewhere where that is at most D/50 (uniform otherwise)",
+                s.graded_coarsening
             ),
             None => "uniform".into(),
         }
