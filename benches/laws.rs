@@ -303,15 +303,6 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
                 {
                     continue; // the inversion only runs on the softening branches
                 }
-                let Some(batch) = prepare(law, kind, n) else {
-                    println!(
-                        "{:<48} {:<18} {:>9} n/a (the law does not soften)",
-                        variant.name(),
-                        kind.name(),
-                        n
-                    );
-                    continue;
-                };
                 let entries: &[Entry] = if n == sizes[0] {
                     &[
                         Entry::RustBatch,
@@ -322,11 +313,25 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
                 } else {
                     &[Entry::RustBatch, Entry::CBatch]
                 };
-                for &e in entries {
-                    let label = format!("{} {} {}", variant.name(), kind.name(), e.name());
-                    if !filter.as_ref().is_none_or(|f| label.contains(f.as_str())) {
-                        continue;
-                    }
+                let label = |e: Entry| format!("{} {} {}", variant.name(), kind.name(), e.name());
+                let wanted = |e: &&Entry| {
+                    filter
+                        .as_ref()
+                        .is_none_or(|f| label(**e).contains(f.as_str()))
+                };
+                if !entries.iter().any(|e| wanted(&e)) {
+                    continue; // preparing the bonds costs more than a filtered-out row
+                }
+                let Some(batch) = prepare(law, kind, n) else {
+                    println!(
+                        "{:<48} {:<18} {:>9} n/a (the law does not soften)",
+                        variant.name(),
+                        kind.name(),
+                        n
+                    );
+                    continue;
+                };
+                for &e in entries.iter().filter(wanted) {
                     let ns = time(variant, &batch, e, reps_for(n));
                     println!(
                         "{:<48} {:<18} {:>9} {:<30} {:>9.2} {:>9.2}",
