@@ -323,6 +323,8 @@ impl LawParams {
             ks: self.ks,
             friction: self.friction,
             newton,
+            compliance_normal: 1.0 / self.kn,
+            compliance_shear: 1.0 / self.ks,
         })
     }
 }

@@ -83,10 +83,11 @@ pub trait SofteningCurve {
         self.kappa_from_damage(damage, newton)
     }
 
-    /// Advance from (κ_old, S_sof(κ_old)) to κ_new > κ_old: the new softened strength and the
-    /// energy dissipated between them, G(κ_new) − G(κ_old). The default evaluates the curve;
-    /// a law overrides it where an incremental form is cheaper.
-    fn advance(&self, kappa_old: f64, _strength_old: f64, kappa_new: f64) -> (f64, f64) {
+    /// Advance from (κ_old, S_sof(κ_old)) by `increment` = κ_new − κ_old > 0: the new softened
+    /// strength and the energy dissipated between them, G(κ_new) − G(κ_old). The default
+    /// evaluates the curve; a law overrides it where an incremental form is cheaper.
+    fn advance(&self, kappa_old: f64, _strength_old: f64, increment: f64) -> (f64, f64) {
+        let kappa_new = kappa_old + increment;
         (
             self.softened_strength(kappa_new),
             self.dissipated(kappa_new) - self.dissipated(kappa_old),

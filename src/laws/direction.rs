@@ -55,3 +55,50 @@ impl Direction {
         k * self.cos * self.cos / kn
     }
 }
+
+/// A loading direction given by the squares of the force components, F_n² and |F_s|². Eq. (6) and
+/// (8) depend on α only through cos²α = F_n²/F_α² and sin²α = |F_s|²/F_α², so the update needs
+/// neither the angle nor normalized components: no square root of |F_s|² and no division by F_α
+/// before the stiffness and strength are known.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForceSquares {
+    /// F_n² (N²).
+    pub normal: f64,
+    /// |F_s|² (N²).
+    pub shear: f64,
+}
+
+impl ForceSquares {
+    /// F_α² of Eq. (1) (N²).
+    pub fn resultant2(&self) -> f64 {
+        self.normal + self.shear
+    }
+
+    /// F_n²/K_n + |F_s|²/K_s = F_α²/K_α by Eq. (6) (m·N), from the compliances 1/K_n and 1/K_s.
+    fn compliance_weight(&self, compliance_n: f64, compliance_s: f64) -> f64 {
+        self.normal * compliance_n + self.shear * compliance_s
+    }
+
+    /// Equivalent stiffness K_α of Eq. (6) (N/m): F_α² / (F_n²/K_n + |F_s|²/K_s).
+    pub fn stiffness(&self, compliance_n: f64, compliance_s: f64) -> f64 {
+        self.resultant2() / self.compliance_weight(compliance_n, compliance_s)
+    }
+
+    /// Equivalent compliance 1/K_α of Eq. (6) (m/N): (F_n²/K_n + |F_s|²/K_s) / F_α².
+    pub fn compliance(&self, compliance_n: f64, compliance_s: f64) -> f64 {
+        self.compliance_weight(compliance_n, compliance_s) / self.resultant2()
+    }
+
+    /// Strength S_α of Eq. (8) (N) for a force of magnitude `resultant` = F_α:
+    /// F_α / √(F_n²/S_n² + |F_s|²/S_s²). The reciprocals 1/S² depend on the bond only, so their
+    /// divisions do not wait for the force.
+    pub fn strength(&self, resultant: f64, sn: f64, ss: f64) -> f64 {
+        let (inv_sn2, inv_ss2) = (1.0 / (sn * sn), 1.0 / (ss * ss));
+        resultant / (self.normal * inv_sn2 + self.shear * inv_ss2).sqrt()
+    }
+
+    /// [`Direction::normal_energy_share`], K_α cos²α/K_n = (F_n²/K_n)/(F_n²/K_n + |F_s|²/K_s).
+    pub fn normal_energy_share(&self, compliance_n: f64, compliance_s: f64) -> f64 {
+        self.normal * compliance_n / self.compliance_weight(compliance_n, compliance_s)
+    }
+}

@@ -28,6 +28,8 @@ pub struct ExponentialCurve {
     pub u_e: f64,
     /// u_f − u_e (m), the decay length of Eq. (9).
     pub delta: f64,
+    /// 1/(u_f − u_e) (1/m).
+    pub inv_delta: f64,
 }
 
 impl ExponentialCurve {
@@ -36,11 +38,14 @@ impl ExponentialCurve {
     pub fn new(s: f64, k: f64, work: f64) -> Self {
         let u_e = s / k;
         let u_f = s / (2.0 * k) + work / s; // Eq. (14)
+                                            // 1/(u_f − u_e) = 2KS/(2K·A g_f − S²) by Eq. (14): one division after S, not two.
+        let two_k = 2.0 * k;
         ExponentialCurve {
             s,
             k,
             u_e,
             delta: u_f - u_e,
+            inv_delta: two_k * s / (two_k * work - s * s),
         }
     }
 
@@ -56,14 +61,17 @@ impl ExponentialCurve {
     }
 
     /// The paper's Newton–Raphson on Eq. (9) from the start `u`.
+    ///
+    /// With a = 1 − D_f(u) = (u_e/u)e^(−x), x = (u − u_e)/δ (Eq. (9)), and dD_f/dκ = a(1/u + 1/δ),
+    /// the Newton step (D_f(u) − D_f)/(dD_f/dκ) is ((1 − D_f)/a − 1)·uδ/(u + δ), evaluated so: 1/a
+    /// = (u/u_e)e^x needs no division, and uδ/(u + δ) depends on u alone, so no division waits
+    /// for the exponential. (It also keeps the digits that 1 − a − D_f loses as D_f → 1.)
     pub fn newton_paper_from(&self, mut u: f64, damage: f64, newton: &Newton) -> (f64, u32, bool) {
-        let (u_e, inv_delta) = (self.u_e, 1.0 / self.delta);
+        let (u_e, delta, inv_delta) = (self.u_e, self.delta, self.inv_delta);
+        let remaining_per_u_e = (1.0 - damage) / u_e; // (1 − D_f)/u_e
         for it in 1..=newton.max_iterations {
-            let inv_u = 1.0 / u;
-            let a = u_e * inv_u * (-(u - u_e) * inv_delta).exp(); // 1 − D_f(u), Eq. (9)
-            let d = 1.0 - a;
-            let slope = a * (inv_u + inv_delta); // dD_f/dκ
-            let step = (d - damage) / slope;
+            let growth = ((u - u_e) * inv_delta).exp(); // e^x = (u_e/u)/a
+            let step = (remaining_per_u_e * u * growth - 1.0) * (u * delta / (u + delta));
             if !step.is_finite() {
                 return (u, it, false);
             }
@@ -155,8 +163,9 @@ impl SofteningCurve for ExponentialCurve {
     /// S_sof(κ_new) = S_sof(κ_old)·e^(−Δx) with Δx = (κ_new − κ_old)/δ, and from G(κ) of
     /// [`SofteningCurve::dissipated`] in e = S_sof/S: G_new − G_old = (e_old − e_new)·S·(u_e(e_old +
     /// e_new)/2 + δ). One `exp_m1`, exact to round-off for small steps.
-    fn advance(&self, kappa_old: f64, strength_old: f64, kappa_new: f64) -> (f64, f64) {
-        let m = (-(kappa_new - kappa_old) / self.delta).exp_m1(); // e_new/e_old − 1 ∈ (−1, 0]
+    #[inline]
+    fn advance(&self, _kappa_old: f64, strength_old: f64, increment: f64) -> (f64, f64) {
+        let m = (-increment * self.inv_delta).exp_m1(); // e_new/e_old − 1 ∈ (−1, 0]
         let strength_new = strength_old * (1.0 + m);
         let e_old = strength_old / self.s;
         let g = -m * strength_old * (0.5 * self.u_e * e_old * (2.0 + m) + self.delta);

@@ -151,6 +151,11 @@ pub struct Law {
     pub friction: f64,
     /// Inversion options (exponential law only).
     pub newton: Newton,
+    /// Normal compliance 1/K_n (m/N), filled by validation: a multiplication where Eq. (6) and
+    /// the plastic approach would divide.
+    pub compliance_normal: f64,
+    /// Shear compliance 1/K_s (m/N), filled by validation.
+    pub compliance_shear: f64,
 }
 
 /// The per-bond constants fixed at creation from the geometry (section 2.3).

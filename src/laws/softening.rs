@@ -15,7 +15,7 @@
 //! K_α cos²α/K_n : K_α sin²α/K_s, which is g_n : g_s of Table 1 on the paper's path.
 
 use super::curve::SofteningCurve;
-use super::direction::Direction;
+use super::direction::ForceSquares;
 use super::{frictional_contact, norm3, scale3, Law, Step};
 use crate::state::BondState;
 
@@ -132,17 +132,21 @@ fn tension_resultant(st: &BondState) -> f64 {
 }
 
 fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
-    let shear = norm3(f_s);
+    let squares = ForceSquares {
+        normal: f_n * f_n,
+        shear: f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2],
+    };
     // Eq. (1); a plain square root (hypot's overflow guard is the caller's: a non-finite result is
     // refused and the state restored).
-    let resultant = (f_n * f_n + shear * shear).sqrt();
+    let resultant = squares.resultant2().sqrt();
     if resultant == 0.0 {
         accept(st, f_n, f_s);
         return Step::default();
     }
-    let dir = Direction::of_force(-f_n, shear, resultant);
-    let k = dir.stiffness(law.kn, law.ks); // Eq. (6)
-    let s = dir.strength(st.strength_normal, st.strength_shear); // Eq. (8)
+    let (cn, cs) = (law.compliance_normal, law.compliance_shear);
+    let k = squares.stiffness(cn, cs); // Eq. (6)
+    let compliance = squares.compliance(cn, cs); // 1/K_α, a parallel division (not 1/k after k)
+    let s = squares.strength(resultant, st.strength_normal, st.strength_shear); // Eq. (8)
     let curve = C::from_bond(s, k, st.fracture_work);
     // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
     // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
@@ -156,18 +160,22 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
         accept(st, f_n, f_s); // inside the current yield surface: elastic
         return step;
     }
-    let kappa = st.damage * old.kappa + resultant / k; // Eq. (16), u_p = D_f κ (Eq. (11))
+    // Eq. (16), κ = u_p + F_α/K_α with u_p = D_f κ_old (Eq. (11)); as an increment over κ_old,
+    // with S_old = (1 − D_f)K_α κ_old (Eq. (10)): κ − κ_old = (F_α − S_old)/K_α.
+    let increment = (resultant - strength_old) * compliance;
+    let kappa = old.kappa + increment;
     if kappa <= old.kappa {
         accept(st, f_n, f_s); // on the surface to round-off
         return step;
     }
-    let (strength, g) = curve.advance(old.kappa, strength_old, kappa);
-    let share_n = dir.normal_energy_share_with(k, law.kn);
+    let inv_resultant = 1.0 / resultant; // computed while the curve advances
+    let (strength, g) = curve.advance(old.kappa, strength_old, increment);
+    let share_n = squares.normal_energy_share(cn, cs);
     st.dissipated_normal += g * share_n;
     st.dissipated_shear += g * (1.0 - share_n);
-    let scale = strength / resultant; // Eq. (17)
+    let scale = strength * inv_resultant; // Eq. (17)
     accept(st, f_n * scale, scale3(f_s, scale));
-    st.approach_plastic = st.approach - st.force_normal / law.kn; // where F_n unloads to zero
+    st.approach_plastic = st.approach - st.force_normal * cn; // where F_n unloads to zero
     st.damage = (1.0 - strength / (k * kappa)).max(st.damage); // Eq. (9)
     if curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
@@ -194,12 +202,13 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
         return step;
     }
     let slip_old = st.damage * old.kappa; // u_p = D_f κ, Eq. (11)
-    let kappa = slip_old + excess / law.ks; // Eq. (16) with u_s
+    let increment = (excess - strength_old) * law.compliance_shear; // Eq. (16) with u_s, as above
+    let kappa = old.kappa + increment;
     if kappa <= old.kappa {
         accept(st, f_n, f_s);
         return step;
     }
-    let (strength, g) = curve.advance(old.kappa, strength_old, kappa);
+    let (strength, g) = curve.advance(old.kappa, strength_old, increment);
     st.dissipated_shear += g;
     st.friction_work += friction * (kappa - strength / law.ks - slip_old);
     let magnitude = strength + friction;
