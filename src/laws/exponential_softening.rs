@@ -38,13 +38,13 @@ impl ExponentialCurve {
     pub fn new(s: f64, k: f64, work: f64) -> Self {
         let u_e = s / k;
         let u_f = s / (2.0 * k) + work / s; // Eq. (14)
-                                            // 1/(u_f − u_e) = 2KS/(2K·A g_f − S²) by Eq. (14): one division after S, not two.
         let two_k = 2.0 * k;
         ExponentialCurve {
             s,
             k,
             u_e,
             delta: u_f - u_e,
+            // 1/(u_f − u_e) = 2KS/(2K·A g_f − S²) by Eq. (14): one division after S, not two.
             inv_delta: two_k * s / (two_k * work - s * s),
         }
     }
