@@ -2,9 +2,7 @@
 //! central-difference cycle of PFC with local non-viscous damping.
 //!
 //! The driver knows the bond laws only through [`crate::api`] (the Rust face of the C ABI): it
-//! creates each bond with `api::create`, advances each bond with `api::update_in_place` (the
-//! single-bond entry with the law validated once per pass, in the loop that also computes the
-//! increments and the forces on the particles, so the state block is read once), and reads the
+//! creates each bond with `api::create`, advances all bonds with `api::update_batch`, and reads the
 //! forces and energies from the caller-owned state blocks, exactly as a host code does.
 
 use crate::api::{self, Geometry, LawParams};
