@@ -600,18 +600,6 @@ pub fn update_validated(
     Ok(response(law, BondState::from_slice(block), step))
 }
 
-/// One update with a validated law, without building the response (a host loop that reads the
-/// forces it needs from the state). The state is untouched on error.
-#[inline]
-pub fn update_in_place(
-    law: &laws::Law,
-    block: &mut [f64; STATE_LEN],
-    du_n: f64,
-    du_s: [f64; 3],
-) -> Result<Step> {
-    step_validated(law, block, du_n, du_s)
-}
-
 /// One update with a validated law, without building the response. The state is untouched on
 /// error.
 #[inline(always)]

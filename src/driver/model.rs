@@ -64,18 +64,28 @@ const PARALLEL_MIN_BONDS: usize = 8 * CHUNK;
 /// Run `chunk` serially over all bonds, CHUNK at a time (the same items as the parallel path).
 fn chunk_all<F>(
     states: &mut [[f64; STATE_LEN]],
+    du_n: &mut [f64],
+    du_s: &mut [f64],
     contrib: &mut [[f64; 3]],
     chunk: &F,
 ) -> api::Result<()>
 where
-    F: Fn(usize, &mut [[f64; STATE_LEN]], &mut [[f64; 3]]) -> api::Result<()>,
+    F: Fn(
+        usize,
+        &mut [[f64; STATE_LEN]],
+        &mut [f64],
+        &mut [f64],
+        &mut [[f64; 3]],
+    ) -> api::Result<()>,
 {
-    for (c, (st, f)) in states
+    for (c, (((st, dn), ds), f)) in states
         .chunks_mut(CHUNK)
+        .zip(du_n.chunks_mut(CHUNK))
+        .zip(du_s.chunks_mut(CHUNK))
         .zip(contrib.chunks_mut(CHUNK))
         .enumerate()
     {
-        chunk(c, st, f)?;
+        chunk(c, st, dn, ds, f)?;
     }
     Ok(())
 }
@@ -206,6 +216,8 @@ pub struct Bonds {
     pub j: Vec<u32>,
     /// One state block per bond.
     pub states: Vec<[f64; STATE_LEN]>,
+    du_n: Vec<f64>,
+    du_s: Vec<f64>,
     /// Force on particle j (x, y) and the shear force, per bond, for the scatter.
     contrib: Vec<[f64; 3]>,
 }
@@ -218,6 +230,8 @@ impl Bonds {
             i: vec![],
             j: vec![],
             states: vec![],
+            du_n: vec![],
+            du_s: vec![],
             contrib: vec![],
         }
     }
@@ -247,6 +261,8 @@ impl Bonds {
         self.i.push(a);
         self.j.push(b);
         self.states.push(state);
+        self.du_n.push(0.0);
+        self.du_s.push(0.0);
         self.contrib.push([0.0; 3]);
     }
 
@@ -396,10 +412,11 @@ impl Model {
         }));
         let kin = &self.kinematics;
         let b = &mut self.bonds;
-        let (bi, bj) = (&b.i, &b.j);
-        let law = b.params.validate()?;
+        let (bi, bj, params) = (&b.i, &b.j, &b.params);
         let chunk = |c: usize,
                      states: &mut [[f64; STATE_LEN]],
+                     du_n: &mut [f64],
+                     du_s: &mut [f64],
                      contrib: &mut [[f64; 3]]|
          -> api::Result<()> {
             let base = c * CHUNK;
@@ -407,8 +424,6 @@ impl Model {
                 &bi[base..base + states.len()],
                 &bj[base..base + states.len()],
             );
-            // One pass per bond: increments, the law (the single-bond entry with the law
-            // validated once per pass), the force on the particles; the state is read once.
             for k in 0..states.len() {
                 let (ka, kq) = (kin[bi[k] as usize], kin[bj[k] as usize]);
                 let [dx, dy] = [kq[0] - ka[0], kq[1] - ka[1]];
@@ -417,13 +432,17 @@ impl Model {
                 let spin = ka[4] + kq[4];
                 let vx = kq[2] - ka[2] + spin * ny; // v_rel − spin·t, t = (−n_y, n_x)
                 let vy = kq[3] - ka[3] - spin * nx;
-                let dn = -(vx * nx + vy * ny) * dt;
-                let ds = (-vx * ny + vy * nx) * dt;
-                if advance {
-                    api::update_in_place(&law, &mut states[k], dn, [ds, 0.0, 0.0])?;
-                }
+                du_n[k] = -(vx * nx + vy * ny) * dt;
+                du_s[k] = (-vx * ny + vy * nx) * dt;
+                contrib[k] = [nx, ny, 0.0];
+            }
+            if advance {
+                api::update_batch::<1>(params, states, du_n, du_s, None).map_err(|(_, e)| e)?;
+            }
+            for k in 0..states.len() {
                 let st = BondState::from_slice(&states[k]);
                 let (f_n, f_s) = (st.force_normal, st.force_shear[0]);
+                let [nx, ny, _] = contrib[k];
                 // Force on j: F_n n − F_s t, t = (−n_y, n_x); compression positive pushes apart.
                 contrib[k] = [f_n * nx + f_s * ny, f_n * ny - f_s * nx, f_s];
             }
@@ -432,11 +451,19 @@ impl Model {
         if parallel {
             b.states
                 .par_chunks_mut(CHUNK)
+                .zip(b.du_n.par_chunks_mut(CHUNK))
+                .zip(b.du_s.par_chunks_mut(CHUNK))
                 .zip(b.contrib.par_chunks_mut(CHUNK))
                 .enumerate()
-                .try_for_each(|(c, (st, f))| chunk(c, st, f))?;
+                .try_for_each(|(c, (((st, dn), ds), f))| chunk(c, st, dn, ds, f))?;
         } else {
-            chunk_all(&mut b.states, &mut b.contrib, &chunk)?;
+            chunk_all(
+                &mut b.states,
+                &mut b.du_n,
+                &mut b.du_s,
+                &mut b.contrib,
+                &chunk,
+            )?;
         }
         self.gather_forces(parallel);
         Ok(())
