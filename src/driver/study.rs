@@ -324,8 +324,9 @@ pub fn newton(quick: bool) -> Study {
                  thread, best of 3."
             ),
             "The paper's tolerance is 1e-6 um = 1e-12 m. Past the cap the paper's iteration \
-             falls back to the log-form Newton (counted in 'fallbacks'); its error near D_f -> 1 is \
-             the loss of digits of its form, 1 - (u_e/kappa)exp(...), not of convergence."
+             falls back to the log-form Newton (counted in 'fallbacks'). Its Newton step is \
+             evaluated as ((1 - D_f)/a - 1) u delta/(u + delta) with 1/a = (u/u_e)exp(x), which \
+             keeps the digits of 1 - D_f as D_f -> 1, so its error is that of its tolerance."
                 .into(),
         ],
     }

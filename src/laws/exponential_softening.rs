@@ -274,8 +274,9 @@ mod tests {
     }
 
     /// Every method inverts Eq. (9) to the conditioning of D_f itself (a rounding of D_f moves κ
-    /// by ε/(dD_f/dκ)). Near D_f → 1 the paper's form evaluates 1 − (u_e/κ)e^(…) and loses more
-    /// digits (about 2e-7 of κ at κ = u_e + 20δ); the log forms do not.
+    /// by ε/(dD_f/dκ)). The paper's iteration stops at its 1e-12 m tolerance, hence its wider
+    /// allowance (its step form keeps the digits of 1 − D_f; the 1 − (u_e/κ)e^(…) form of the
+    /// first sessions lost about 2e-7 of κ at κ = u_e + 20δ).
     #[test]
     fn every_inversion_method_is_an_exact_inverse() {
         let c = table1_curve();
