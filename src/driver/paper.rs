@@ -624,7 +624,19 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
                 } else {
                     String::new()
                 };
-                let mut v = vec![
+                // Each specimen first, so that the means are drawn on top of them.
+                let mut v = vec![];
+                if s.seeds.len() > 1 {
+                    v.push(Series::markers(
+                        "contact bond, each specimen",
+                        each("contact_bond"),
+                    ));
+                    v.push(Series::markers(
+                        "exponential softening, each specimen",
+                        each("exponential_softening"),
+                    ));
+                }
+                v.extend([
                     Series::markers(
                         format!("contact bond (dembond{mean_of})"),
                         pts("contact_bond"),
@@ -638,17 +650,7 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
                         fit,
                     ),
                     Series::line("paper: exponential 0.777 MPa·√m", flat),
-                ];
-                if s.seeds.len() > 1 {
-                    v.push(Series::markers(
-                        "contact bond, each specimen",
-                        each("contact_bond"),
-                    ));
-                    v.push(Series::markers(
-                        "exponential softening, each specimen",
-                        each("exponential_softening"),
-                    ));
-                }
+                ]);
                 v
             },
         }],
