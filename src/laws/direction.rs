@@ -42,18 +42,6 @@ impl Direction {
     pub fn strength(&self, sn: f64, ss: f64) -> f64 {
         sn * ss / (sn * sn * self.sin * self.sin + ss * ss * self.cos * self.cos).sqrt()
     }
-
-    /// Share of the resultant's elastic energy held by the normal spring,
-    /// K_α cos²α / K_n (the shear spring holds the rest). On the paper's single-contact path this
-    /// is also g_n / g_α of Table 1, because the plastic displacement follows the elastic one.
-    pub fn normal_energy_share(&self, kn: f64, ks: f64) -> f64 {
-        self.normal_energy_share_with(self.stiffness(kn, ks), kn)
-    }
-
-    /// [`Direction::normal_energy_share`] when K_α = `k` is already known.
-    pub fn normal_energy_share_with(&self, k: f64, kn: f64) -> f64 {
-        k * self.cos * self.cos / kn
-    }
 }
 
 /// A loading direction given by the squares of the force components, F_n² and |F_s|². Eq. (6) and
@@ -97,7 +85,10 @@ impl ForceSquares {
         resultant / (self.normal * inv_sn2 + self.shear * inv_ss2).sqrt()
     }
 
-    /// [`Direction::normal_energy_share`], K_α cos²α/K_n = (F_n²/K_n)/(F_n²/K_n + |F_s|²/K_s).
+    /// Share of the resultant's elastic energy held by the normal spring, K_α cos²α/K_n =
+    /// (F_n²/K_n)/(F_n²/K_n + |F_s|²/K_s) (the shear spring holds the rest). On the paper's
+    /// single-contact path this is also g_n/g_α of Table 1, because the plastic displacement
+    /// follows the elastic one.
     pub fn normal_energy_share(&self, compliance_n: f64, compliance_s: f64) -> f64 {
         self.normal * compliance_n / self.compliance_weight(compliance_n, compliance_s)
     }
