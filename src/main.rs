@@ -132,8 +132,9 @@ enum Command {
         /// resist rotation) or hinge (one freely rotating particle per support).
         #[arg(long, value_parser = ["punch", "hinge"])]
         supports: Option<String>,
-        /// Size effect: graded packings, fine in a band W·D wide around mid-span and
-        /// --graded-coarsening times coarser elsewhere (where the coarse radius is at most D/50).
+        /// Graded packings, fine in a band W·D wide around mid-span, coarse elsewhere. Size
+        /// effect: --graded-coarsening times coarser (where the coarse radius is at most D/50);
+        /// size dependency: mean radius D/50 for every R̄ (the beams differ only in the band).
         #[arg(long, value_name = "W")]
         graded: Option<f64>,
         /// Size effect: how much coarser the coarse part of a graded beam is.
@@ -146,6 +147,10 @@ enum Command {
         /// Most secant rounds of --calibrate-strengths (1: one proportional step).
         #[arg(long, value_name = "N", default_value_t = dembond::driver::paper::CALIBRATION_ROUNDS)]
         calibration_rounds: usize,
+        /// Studies: reuse the finished runs in OUT/runs/ whose scene.toml is the run's scene (to
+        /// resume an interrupted study, or to add specimens with a larger --seeds).
+        #[arg(long)]
+        reuse_runs: bool,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -337,6 +342,7 @@ fn run(cli: Cli) -> Result<(), String> {
             graded_coarsening,
             calibrate_strengths,
             calibration_rounds,
+            reuse_runs,
             flags,
         } => {
             use dembond::driver::paper;
@@ -354,6 +360,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     graded_coarsening,
                     calibrate_strengths,
                     calibration_rounds,
+                    reuse_runs,
                 },
             )?;
             match case {

@@ -161,6 +161,18 @@ fn quick_studies_show_the_papers_qualitative_claims() {
     ] {
         assert!(base().join("quick_size_dependency").join(f).exists(), "{f}");
     }
+    // --reuse-runs: the same study again takes every run from its folder, curves included.
+    let again = paper::size_dependency(&StudyOptions {
+        out: base().join("quick_size_dependency"),
+        reuse_runs: true,
+        ..opts("quick_size_dependency_unused")
+    })
+    .unwrap();
+    assert_eq!(again.kic_by_seed_mpa_sqrt_m, sd.kic_by_seed_mpa_sqrt_m);
+    for (a, b) in again.runs.iter().zip(&sd.runs) {
+        assert_eq!((a.steps, a.rows.len()), (b.steps, b.rows.len()));
+        assert!(a.wall_s == b.wall_s, "{} was run again", a.law);
+    }
 
     // Sections 4.2-4.4 on three heights, one specimen, R̄ = D/50.
     let se = paper::size_effect(&opts("quick_size_effect")).unwrap();
@@ -339,4 +351,102 @@ fn glued_punch_supports_clamp_the_beam_and_hinges_do_not() {
         fh.peak_load_n,
         fp.peak_load_n
     );
+}
+
+/// `paper size-dependency --graded W`: every R̄ finer than D/50 gets the same coarse far field
+/// (mean radius D/50) around a band W·D wide of its own radius; the others stay uniform.
+#[test]
+fn graded_size_dependency_beams_share_one_coarse_far_field() {
+    use dembond::laws::LawKind;
+    let graded = StudyOptions {
+        graded: Some(0.5),
+        quiet: true,
+        ..StudyOptions::default()
+    };
+    for r in [1.0e-3, 0.75e-3, 0.5e-3] {
+        let s = paper::size_dependency_beam(&graded, LawKind::ExponentialSoftening, 0.1, r, 2);
+        s.validate().unwrap();
+        let g = s.graded.as_ref().expect("graded");
+        assert_eq!(g.band_width_over_depth, 0.5);
+        let coarse = 0.5 * (g.coarse_radius_min_m + g.coarse_radius_max_m);
+        assert!((coarse - 2.0e-3).abs() < 1e-12, "coarse mean {coarse}");
+        assert!((g.coarse_radius_max_m / g.coarse_radius_min_m - 1.6).abs() < 1e-12);
+        let fine = 0.5 * (s.packing.radius_min_m + s.packing.radius_max_m);
+        assert!((fine - r).abs() < 1e-12 && s.packing.seed == 2);
+    }
+    let not_finer = paper::size_dependency_beam(&graded, LawKind::ContactBond, 0.1, 2.0e-3, 1);
+    assert!(not_finer.graded.is_none());
+    let uniform = paper::size_dependency_beam(
+        &StudyOptions::default(),
+        LawKind::ExponentialSoftening,
+        0.1,
+        0.5e-3,
+        1,
+    );
+    assert!(uniform.graded.is_none());
+}
+
+/// A graded packing whose coarse part came loose (its disks lost as floaters) is rejected with
+/// the solid fractions in the message; a full one passes and reports them.
+#[test]
+fn a_graded_packing_with_an_empty_side_is_rejected() {
+    use dembond::driver::model::Particles;
+    let s = graded_scene();
+    let ([x0, x1], (l, d)) = (s.fine_band().unwrap(), (s.length(), s.specimen.depth_m));
+    // Square lattices of touching disks, 1 mm in the band and 2 mm beside it.
+    let fill = |p: &mut Particles, a: f64, b: f64, r: f64| {
+        let mut x = a + r;
+        while x < b {
+            let mut y = r;
+            while y < d {
+                p.push([x, y], r, 2200.0, 1.0);
+                y += 2.0 * r;
+            }
+            x += 2.0 * r;
+        }
+    };
+    let mut full = Particles::default();
+    fill(&mut full, 0.0, x0, 2e-3);
+    fill(&mut full, x0, x1, 1e-3);
+    fill(&mut full, x1, l, 2e-3);
+    let f = bending::check_graded(&s, &full).unwrap().unwrap();
+    assert!(f.iter().all(|&v| v > 0.7 && v < 0.8), "{f:?}");
+    let mut loose = Particles::default();
+    fill(&mut loose, 0.0, x0, 2e-3);
+    fill(&mut loose, x0, x1, 1e-3);
+    let e = bending::check_graded(&s, &loose).unwrap_err();
+    assert!(
+        e.starts_with(bending::REJECTED) && e.contains("right"),
+        "{e}"
+    );
+    assert!(bending::check_graded(&small_scene(), &loose)
+        .unwrap()
+        .is_none());
+}
+
+/// A hinged support rests on a disk held by two bonds or more. This graded beam's surface disk
+/// nearest its right support hangs by one bond: chosen, it let the beam swing about it and the
+/// beam carried no load (K_IC 0.13 MPa√m, kinetic energy 0.8 of the elastic before the "peak").
+#[test]
+fn a_hinged_support_is_never_a_disk_held_by_one_bond() {
+    use dembond::laws::LawKind;
+    let opts = StudyOptions {
+        graded: Some(0.5),
+        quiet: true,
+        ..StudyOptions::default()
+    };
+    let mut s = paper::size_dependency_beam(&opts, LawKind::ExponentialSoftening, 0.1, 0.75e-3, 20);
+    s.specimen.supports = Some("hinge".into());
+    let beam = bending::build(&s, &mut |_: &str| {}).unwrap();
+    let bonds = &beam.model.bonds;
+    assert_eq!(beam.supports.len(), 2);
+    for &q in &beam.supports {
+        let held = bonds
+            .i
+            .iter()
+            .zip(&bonds.j)
+            .filter(|(&i, &j)| i as usize == q || j as usize == q)
+            .count();
+        assert!(held >= 2, "support particle {q} held by {held} bond(s)");
+    }
 }

@@ -337,8 +337,60 @@ pub fn scale_packing(p: &Particles, factor: f64, density: f64, thickness: f64) -
 /// Generate the beam: packing, bonds, notch, platen and supports, relaxation.
 pub fn build(scene: &BendingScene, progress: &mut dyn FnMut(&str)) -> Result<Beam2d, String> {
     let (particles, report) = generate_packing(scene, &mut *progress);
+    if let Some(f) = check_graded(scene, &particles)? {
+        progress(&format!(
+            "graded packing: solid fractions {:.3} / {:.3} / {:.3} (left, band, right)",
+            f[0], f[1], f[2]
+        ));
+    }
     assemble(scene, particles, report, progress)
 }
+
+/// A graded packing's coarse parts must be as dense as its fine band: a compartment that came
+/// loose while its locked-in stress was reduced loses its disks as floaters (seen: one side of
+/// a beam left with a third of its disks). Such a specimen is rejected, with the solid
+/// fractions in the message; a uniform packing passes (`None`); a graded one gives its solid fractions
+/// (left, band, right).
+pub fn check_graded(scene: &BendingScene, p: &Particles) -> Result<Option<[f64; 3]>, String> {
+    let Some([x0, x1]) = scene.fine_band() else {
+        return Ok(None);
+    };
+    let (l, d) = (scene.length(), scene.specimen.depth_m);
+    let mut solid = [0.0f64; 3]; // left, band, right: by the disks' centres
+    for (x, r) in p.x.iter().zip(&p.r) {
+        let k = if x[0] < x0 {
+            0
+        } else if x[0] < x1 {
+            1
+        } else {
+            2
+        };
+        solid[k] += std::f64::consts::PI * r * r;
+    }
+    let fraction = [
+        solid[0] / (x0 * d),
+        solid[1] / ((x1 - x0) * d),
+        solid[2] / ((l - x1) * d),
+    ];
+    for (side, k) in [("left", 0), ("right", 2)] {
+        if fraction[k] < GRADED_MIN_SOLID_RATIO * fraction[1] {
+            return Err(format!(
+                "{REJECTED}: the {side} coarse part of the graded packing came loose \
+                 (solid fraction {:.3} against the fine band's {:.3}); another seed gives \
+                 another packing",
+                fraction[k], fraction[1]
+            ));
+        }
+    }
+    Ok(Some(fraction))
+}
+
+/// How a build error that rejects a specimen (a defective packing) begins; a study leaves such a
+/// specimen out and names it.
+pub const REJECTED: &str = "rejected specimen";
+
+/// Least solid fraction of a graded packing's coarse part relative to its fine band.
+pub const GRADED_MIN_SOLID_RATIO: f64 = 0.9;
 
 /// Make the beam from a packing of the scene's vessel: bonds, notch, platen and supports,
 /// relaxation.
@@ -410,8 +462,13 @@ pub fn assemble(
     let support = |centre: f64| {
         let window = glued(centre, false);
         match scene.specimen.supports.as_deref() {
+            // The window's surface particle nearest the support's centre among those held by
+            // two bonds or more. A disk held by one bond is a mechanism: free to slide and
+            // rotate, it lets the beam swing about it (seen on a graded beam that carried no
+            // load: its support disk hung by one bond).
             Some("hinge") => window
                 .into_iter()
+                .filter(|&q| bond_count[q] >= 2)
                 .min_by(|&u, &v| {
                     (p.x[u][0] - centre)
                         .abs()

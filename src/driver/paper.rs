@@ -55,8 +55,9 @@ pub struct StudyOptions {
     /// The beams' supports (`punch` or `hinge`, see `bending::Beam::supports`); `None`: the
     /// embedded scene's (punch).
     pub supports: Option<String>,
-    /// Size effect: graded packings, fine in a band this many D wide around mid-span and
-    /// `graded_coarsening` times coarser elsewhere (where that coarse radius is at most D/50).
+    /// Graded packings, fine in a band this many D wide around mid-span. Size effect:
+    /// `graded_coarsening` times coarser elsewhere (where that coarse radius is at most D/50);
+    /// size dependency: mean radius D/50 elsewhere for every R̄.
     pub graded: Option<f64>,
     /// How much coarser the coarse part of a graded beam is (default [`GRADED_COARSENING`]).
     pub graded_coarsening: f64,
@@ -65,6 +66,9 @@ pub struct StudyOptions {
     pub calibrate_strengths: bool,
     /// Most secant rounds of that calibration (1: one proportional step).
     pub calibration_rounds: usize,
+    /// Reuse the finished runs in `out/runs/` whose `scene.toml` is the job's scene (to resume an
+    /// interrupted study, or to add specimens to one).
+    pub reuse_runs: bool,
 }
 
 /// How much coarser than the fine band the coarse part of a graded study beam is, by default.
@@ -79,6 +83,13 @@ fn graded_per(opts: &StudyOptions, s: &mut BendingScene) {
     if coarse_mean > d / 50.0 * (1.0 + 1e-9) {
         return;
     }
+    make_graded(width, coarse_mean, opts.quiet, s);
+}
+
+/// Make `s` graded: its `[packing]` radii in a band `width`·D wide around mid-span, coarse disks
+/// of mean radius `coarse_mean` (m) elsewhere; left uniform if that scene would be invalid.
+fn make_graded(width: f64, coarse_mean: f64, quiet: bool, s: &mut BendingScene) {
+    let d = s.specimen.depth_m;
     let coarse_min = 2.0 * coarse_mean / (1.0 + RADIUS_RATIO);
     s.graded = Some(super::bending::Graded {
         band_width_over_depth: width,
@@ -86,7 +97,7 @@ fn graded_per(opts: &StudyOptions, s: &mut BendingScene) {
         coarse_radius_max_m: RADIUS_RATIO * coarse_min,
     });
     if let Err(e) = s.validate() {
-        if !opts.quiet {
+        if !quiet {
             eprintln!(
                 "dembond: D = {d} m, {}: no graded packing ({e}); uniform instead",
                 s.bond.law
@@ -110,6 +121,7 @@ impl Default for StudyOptions {
             graded_coarsening: GRADED_COARSENING,
             calibrate_strengths: false,
             calibration_rounds: CALIBRATION_ROUNDS,
+            reuse_runs: false,
         }
     }
 }
@@ -240,6 +252,23 @@ pub(crate) fn run_jobs(
     packings: &[(Particles, PackingReport)],
     opts: &StudyOptions,
 ) -> Result<Vec<BendingResult>, String> {
+    let (runs, rejected) = run_jobs_rejecting(jobs, packings, opts)?;
+    if let Some(why) = rejected.first() {
+        return Err(why.clone());
+    }
+    Ok(runs
+        .into_iter()
+        .map(|r| r.expect("every job ran"))
+        .collect())
+}
+
+/// [`run_jobs`], where a specimen rejected at build time (a defective packing) is left out
+/// (`None`) and named in the second list ("NAME: why") instead of stopping the study.
+pub(crate) fn run_jobs_rejecting(
+    jobs: Vec<Job>,
+    packings: &[(Particles, PackingReport)],
+    opts: &StudyOptions,
+) -> Result<(Vec<Option<BendingResult>>, Vec<String>), String> {
     let mut jobs = jobs;
     if let Some(kind) = &opts.supports {
         for j in &mut jobs {
@@ -259,6 +288,7 @@ pub(crate) fn run_jobs(
     let mut order: Vec<usize> = (0..jobs.len()).collect();
     order.sort_by(|&a, &b| jobs[b].cost().total_cmp(&jobs[a].cost()));
     let results: Mutex<Vec<Option<BendingResult>>> = Mutex::new(vec![None; jobs.len()]);
+    let rejected: Mutex<Vec<String>> = Mutex::new(vec![]);
     // Largest first, each worker taking the next job when it is free (rayon's splitting of a
     // slice would start the second worker half-way down the list).
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -266,6 +296,18 @@ pub(crate) fn run_jobs(
     let workers = rayon::current_num_threads().min(jobs.len()).max(1);
     let run_one = |k: usize| -> Result<(), String> {
         let job = &jobs[k];
+        let dir = opts.out.join("runs").join(&job.name);
+        let scene_text = toml::to_string(&job.scene).map_err(|e| e.to_string())?;
+        if opts.reuse_runs {
+            if let Some(r) = finished_run(&dir, &scene_text) {
+                bar.inc(1);
+                if bar.is_hidden() && !opts.quiet {
+                    eprintln!("dembond: {}: reused (same scene)", job.name);
+                }
+                results.lock().expect("lock")[k] = Some(r);
+                return Ok(());
+            }
+        }
         let start = Instant::now();
         let mut quiet = |_: &str| {};
         let beam = match job.packing {
@@ -281,19 +323,32 @@ pub(crate) fn run_jobs(
                 bending::assemble(&job.scene, scaled, report.clone(), &mut quiet)
             }
             None => bending::build(&job.scene, &mut quiet),
-        }
-        .map_err(|e| format!("{}: {e}", job.name))?;
+        };
+        let beam = match beam {
+            Err(e) if e.starts_with(bending::REJECTED) => {
+                let why = format!("{}: {e}", job.name);
+                if !opts.quiet {
+                    eprintln!("dembond: {why}");
+                }
+                rejected.lock().expect("lock").push(why);
+                bar.inc(1);
+                return Ok(());
+            }
+            other => other.map_err(|e| format!("{}: {e}", job.name))?,
+        };
         let mut beam = beam;
         // Runs share the cores; each stays serial.
         beam.model.parallel_min_bonds = usize::MAX;
         let finished = bending::load(&job.scene, beam, start, &mut quiet)
             .map_err(|e| format!("{}: {e}", job.name))?;
-        let dir = opts.out.join("runs").join(&job.name);
         if job.picture {
             bending::write_run(&dir, &finished)?;
         } else {
             write_run_data(&dir, &finished.result)?;
         }
+        // Last, so that a run folder with this scene file is a finished run.
+        output::write_atomic(&dir.join("scene.toml"), scene_text.as_bytes())
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
         let r = &finished.result;
         let line = format!(
             "{}: peak {:.1} N, {} particles, {} steps, {:.0} s",
@@ -321,12 +376,29 @@ pub(crate) fn run_jobs(
     if let Some(e) = failure.into_inner().expect("lock") {
         return Err(e);
     }
-    Ok(results
-        .into_inner()
-        .expect("lock")
-        .into_iter()
-        .map(|r| r.expect("every job ran"))
-        .collect())
+    let mut rejected = rejected.into_inner().expect("lock");
+    rejected.sort();
+    Ok((results.into_inner().expect("lock"), rejected))
+}
+
+/// The result of a finished run in `dir` (for `--reuse-runs`): its summary and curve, if the
+/// folder's `scene.toml` is `scene_text` (the same beam, packing seed and loading) and both read.
+fn finished_run(dir: &Path, scene_text: &str) -> Option<BendingResult> {
+    if std::fs::read_to_string(dir.join("scene.toml")).ok()? != scene_text {
+        return None;
+    }
+    let mut r: BendingResult =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
+    let curve = std::fs::read_to_string(dir.join("curve.csv")).ok()?;
+    for line in curve.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.trim().parse())
+            .collect::<Result<_, _>>()
+            .ok()?;
+        r.rows.push(v.try_into().ok()?);
+    }
+    Some(r)
 }
 
 /// A run's summary and curve, without the pictures.
@@ -434,6 +506,11 @@ pub struct SizeDependency {
     pub depth_m: f64,
     /// Mean radii R̄ (m).
     pub mean_radius_m: Vec<f64>,
+    /// Graded packings: the fine band's width / D (`None`: uniform packings).
+    pub graded_band_over_depth: Option<f64>,
+    /// Graded packings: the coarse part's mean radius (m), the same for every R̄ (where it is
+    /// coarser than R̄; a beam whose R̄ is not finer stays uniform).
+    pub graded_coarse_radius_m: Option<f64>,
     /// Specimens (packing seeds) per radius.
     pub seeds: Vec<u64>,
     /// K_IC (MPa·√m) per law, one per mean radius: the mean over the seeds.
@@ -448,6 +525,13 @@ pub struct SizeDependency {
     /// deviation over its mean, pooled over the radii (`None` with one seed). The spread of the
     /// means over R̄ is to be read against it (the standard error of a mean is this / √seeds).
     pub exponential_kic_scatter_rel: Option<f64>,
+    /// Standard error of each radius's mean exponential K_IC (MPa·√m): sample standard
+    /// deviation / √seeds (`None` with one seed).
+    pub exponential_kic_standard_error_mpa_sqrt_m: Option<Vec<f64>>,
+    /// Least-squares line K_IC = a + b·√(R̄/mm) through every exponential specimen: the slope b
+    /// (MPa·√m per √mm) and its standard error (`None` with one seed). A flat K_IC has b within
+    /// about two standard errors of zero.
+    pub exponential_kic_slope_per_sqrt_mm: Option<(f64, f64)>,
     /// Mean exponential K_IC over the paper's 0.777 MPa·√m, minus one.
     pub exponential_kic_vs_paper_rel: f64,
     /// The contact bond's α of Eq. (18), fitted through the origin (paper: 2.12).
@@ -456,10 +540,43 @@ pub struct SizeDependency {
     pub paper_kic_exponential_mpa_sqrt_m: f64,
     /// Paper figures.
     pub paper_contact_bond_alpha: f64,
+    /// Specimens rejected at build time for a defective packing ("RUN: why"); their seed is left
+    /// out at that radius for both laws.
+    pub rejected_specimens: Vec<String>,
     /// Where and when.
     pub provenance: Provenance,
-    /// Every run.
+    /// Every run kept, by law, radius and seed.
     pub runs: Vec<BendingResult>,
+}
+
+impl SizeDependency {
+    /// The first kept run of `law` at the radius `k`.
+    fn first_run(&self, law: &str, k: usize) -> Option<&BendingResult> {
+        let r = self.mean_radius_m[k];
+        self.runs
+            .iter()
+            .find(|b| b.law == law && (b.mean_radius_m - r).abs() <= 1e-9 * r)
+    }
+}
+
+/// One beam of the size dependency: depth `d`, mean radius `r_mean` (m), packing `seed`, with
+/// the options' stop fraction and, for `--graded W`, a graded packing: R̄ in a band W·D wide
+/// around mid-span, mean radius D/50 elsewhere whatever R̄ (so that the beams of one seed differ
+/// only where the crack runs); uniform where R̄ is not finer than D/50.
+pub fn size_dependency_beam(
+    opts: &StudyOptions,
+    law: LawKind,
+    d: f64,
+    r_mean: f64,
+    seed: u64,
+) -> BendingScene {
+    let micro = size_dependency_micro(&paper()["size_dependency"]);
+    let mut scene = beam_scene(law, d, r_mean, seed, micro, opts.stop_fraction);
+    let coarse = d / 50.0;
+    if let Some(w) = opts.graded.filter(|_| coarse > r_mean * (1.0 + 1e-9)) {
+        make_graded(w, coarse, opts.quiet, &mut scene);
+    }
+    scene
 }
 
 /// Section 3.3: contact bond and exponential softening bond at D = 100 mm for three mean radii.
@@ -479,6 +596,7 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
     let radii: Vec<f64> = radii.iter().map(|r| r * opts.coarsen).collect();
     let seeds: Vec<u64> = (1..=opts.seeds.unwrap_or(1).max(1) as u64).collect();
     let laws = [LawKind::ContactBond, LawKind::ExponentialSoftening];
+    let coarse_mean = opts.graded.map(|_| depth / 50.0);
     let mut jobs = vec![];
     for law in laws {
         for &r in &radii {
@@ -491,7 +609,7 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
                 };
                 jobs.push(Job {
                     name: format!("{}_R{:.3}mm{tag}", law.key(), r * 1e3),
-                    scene: beam_scene(law, depth, r, seed, micro, opts.stop_fraction),
+                    scene: size_dependency_beam(opts, law, depth, r, seed),
                     packing: None,
                     picture: seed == 1,
                 });
@@ -499,8 +617,18 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
         }
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-    let runs = run_jobs(jobs, &[], opts)?;
+    let (all, rejected) = run_jobs_rejecting(jobs, &[], opts)?;
     let (n, ns) = (radii.len(), seeds.len());
+    // A packing rejected for one law is rejected for both (they share it): so are its runs.
+    let kept: Vec<bool> = (0..n * ns)
+        .map(|q| (0..laws.len()).all(|i| all[i * n * ns + q].is_some()))
+        .collect();
+    if kept.iter().all(|k| !k) {
+        return Err(format!(
+            "every specimen was rejected: {}",
+            rejected.join("; ")
+        ));
+    }
     let mut kic: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     let mut peaks = BTreeMap::new();
     let mut kic_by_seed = BTreeMap::new();
@@ -508,8 +636,10 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
         let by_radius = |f: fn(&BendingResult) -> f64| -> Vec<Vec<f64>> {
             (0..n)
                 .map(|k| {
-                    let at = (i * n + k) * ns;
-                    runs[at..at + ns].iter().map(f).collect()
+                    (k * ns..(k + 1) * ns)
+                        .filter(|&q| kept[q])
+                        .filter_map(|q| all[i * n * ns + q].as_ref().map(f))
+                        .collect()
                 })
                 .collect()
         };
@@ -526,11 +656,31 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
             .iter()
             .map(|v| {
                 let m = mean(v);
-                v.iter().map(|x| (x / m - 1.0).powi(2)).sum::<f64>() / (ns - 1) as f64
+                v.iter().map(|x| (x / m - 1.0).powi(2)).sum::<f64>() / (v.len().max(2) - 1) as f64
             })
             .sum::<f64>()
             / n as f64;
         pooled.sqrt()
+    });
+    let each_e = &kic_by_seed["exponential_softening"];
+    let standard_error = (ns > 1).then(|| {
+        each_e
+            .iter()
+            .map(|v| {
+                let m = mean(v);
+                let var =
+                    v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len().max(2) - 1) as f64;
+                (var / v.len() as f64).sqrt()
+            })
+            .collect::<Vec<_>>()
+    });
+    let slope = (ns > 1).then(|| {
+        let pts: Vec<(f64, f64)> = radii
+            .iter()
+            .zip(each_e)
+            .flat_map(|(&r, v)| v.iter().map(move |&k| ((r * 1e3).sqrt(), k)))
+            .collect();
+        least_squares_slope(&pts)
     });
     let (lo, hi) = ke
         .iter()
@@ -547,21 +697,47 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
     let summary = SizeDependency {
         depth_m: depth,
         mean_radius_m: radii.clone(),
+        graded_band_over_depth: opts.graded,
+        graded_coarse_radius_m: coarse_mean,
         seeds,
         kic_mpa_sqrt_m: kic,
         peak_loads_n: peaks,
         kic_by_seed_mpa_sqrt_m: kic_by_seed,
         exponential_kic_spread_rel: (hi - lo) / mean(&ke),
         exponential_kic_scatter_rel: scatter,
+        exponential_kic_standard_error_mpa_sqrt_m: standard_error,
+        exponential_kic_slope_per_sqrt_mm: slope,
         exponential_kic_vs_paper_rel: mean(&ke) / paper_kic - 1.0,
         contact_bond_alpha: alpha,
         paper_kic_exponential_mpa_sqrt_m: paper_kic,
         paper_contact_bond_alpha: sd["kic_contact_bond_alpha"].as_float().unwrap_or(2.12),
+        rejected_specimens: rejected,
         provenance: provenance(start),
-        runs,
+        // Job order (law, radius, seed), the rejected specimens' runs left out.
+        runs: all
+            .into_iter()
+            .enumerate()
+            .filter(|(q, _)| kept[q % (n * ns)])
+            .filter_map(|(_, r)| r)
+            .collect(),
     };
     write_size_dependency(&opts.out, &summary, micro.tensile)?;
     Ok(summary)
+}
+
+/// Slope b of the least-squares line y = a + b·x through `pts`, and its standard error.
+fn least_squares_slope(pts: &[(f64, f64)]) -> (f64, f64) {
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let b = sxy / sxx;
+    let a = my - b * mx;
+    let sse: f64 = pts.iter().map(|p| (p.1 - a - b * p.0).powi(2)).sum();
+    (b, (sse / (n - 2.0).max(1.0) / sxx).sqrt())
 }
 
 fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result<(), String> {
@@ -576,8 +752,13 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
             y_label: "load F (N, t = 13 mm)".into(),
             // Seed 1 of each radius (every seed's curve is in its run folder).
             series: (0..n)
-                .map(|k| &s.runs[(i * n + k) * s.seeds.len()])
-                .map(|r| cmod_series(r, format!("R̄ = {:.2} mm", r.mean_radius_m * 1e3)))
+                .filter_map(|k| s.first_run(law, k))
+                .map(|r| {
+                    cmod_series(
+                        r,
+                        format!("R̄ = {:.2} mm, seed {}", r.mean_radius_m * 1e3, r.seed),
+                    )
+                })
                 .collect(),
         })
         .collect();
@@ -656,16 +837,10 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
         }],
     )?;
     let mut csv = String::from("law,mean_radius_m,seed,peak_load_n,kic_mpa_sqrt_m,steps,wall_s\n");
-    for (q, r) in s.runs.iter().enumerate() {
+    for r in &s.runs {
         csv.push_str(&format!(
             "{},{:e},{},{:.4},{:.5},{},{:.1}\n",
-            r.law,
-            r.mean_radius_m,
-            s.seeds[q % s.seeds.len()],
-            r.peak_load_n,
-            r.kic_mpa_sqrt_m,
-            r.steps,
-            r.wall_s
+            r.law, r.mean_radius_m, r.seed, r.peak_load_n, r.kic_mpa_sqrt_m, r.steps, r.wall_s
         ));
     }
     write_text(&dir.join("kic.csv"), &csv)?;
@@ -678,7 +853,7 @@ fn size_dependency_report(s: &SizeDependency) -> String {
     let mut out = format!(
         "# Particle-size dependency (paper section 3.3, Figs. 12–13)\n\n\
          Three-point bending, D = {:.0} mm, σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m, {} per \
-         radius{}. `{}` on {}, {} threads, {}; wall time {:.0} s.\n\n\
+         radius{}{}. `{}` on {}, {} threads, {}; wall time {:.0} s.\n\n\
          | R̄ (mm) | particles | contact bond F_max (N) | contact bond K_IC (MPa√m) | \
          exponential F_max (N) | exponential K_IC (MPa√m) | exponential K_IC of each specimen |\n\
          | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n",
@@ -693,34 +868,54 @@ fn size_dependency_report(s: &SizeDependency) -> String {
         } else {
             "; loads and K_IC are means over the specimens"
         },
+        match (s.graded_band_over_depth, s.graded_coarse_radius_m) {
+            (Some(w), Some(c)) => format!(
+                "; graded packings: R̄ in a band {w} D wide around mid-span, mean radius {:.2} mm \
+                 elsewhere for every R̄ (so the beams differ only where the crack runs)",
+                c * 1e3
+            ),
+            _ => String::new(),
+        },
         p.command,
         p.date,
         p.threads,
         p.machine,
         p.wall_s
     );
-    let n = s.mean_radius_m.len();
     for (i, r) in s.mean_radius_m.iter().enumerate() {
-        let each: Vec<String> = s.kic_by_seed_mpa_sqrt_m["exponential_softening"][i]
-            .iter()
-            .map(|k| format!("{k:.3}"))
-            .collect();
+        let v = &s.kic_by_seed_mpa_sqrt_m["exponential_softening"][i];
+        // A few specimens are listed; many are summarized by their range.
+        let each = if v.len() <= 5 {
+            let each: Vec<String> = v.iter().map(|k| format!("{k:.3}")).collect();
+            each.join(" / ")
+        } else {
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+                    (a.min(k), b.max(k))
+                });
+            format!("{lo:.3} – {hi:.3} ({} specimens)", v.len())
+        };
+        let se = s
+            .exponential_kic_standard_error_mpa_sqrt_m
+            .as_ref()
+            .map_or(String::new(), |e| format!(" ± {:.3}", e[i]));
         out.push_str(&format!(
-            "| {:.2} | {} | {:.1} | {:.3} | {:.1} | {:.3} | {} |\n",
+            "| {:.2} | {} | {:.1} | {:.3} | {:.1} | {:.3}{se} | {each} |\n",
             r * 1e3,
-            s.runs[(n + i) * s.seeds.len()].n_particles,
+            s.first_run("exponential_softening", i)
+                .map_or(0, |r| r.n_particles),
             s.peak_loads_n["contact_bond"][i],
             s.kic_mpa_sqrt_m["contact_bond"][i],
             s.peak_loads_n["exponential_softening"][i],
             s.kic_mpa_sqrt_m["exponential_softening"][i],
-            each.join(" / "),
         ));
     }
     out.push_str(&format!(
         "\n| figure | paper | dembond |\n| --- | ---: | ---: |\n\
          | exponential K_IC (MPa√m) | 0.777, constant | mean {:.3} ({:+.1} %) |\n\
          | spread of the exponential K_IC over R̄, (max−min)/mean | ≈ 0 | {:.1} % |\n\
-         {}\
+         {}{}\
          | contact bond α of Eq. (18) | {:.2} | {:.2} |\n\n\
          ![CMOD–load](fig12_cmod_load.svg)\n\n![K_IC against √R̄](fig13_kic_sqrt_radius.svg)\n\n\
          Each run's curve, summary and crack picture at the peak are in `runs/`.\n",
@@ -734,9 +929,25 @@ fn size_dependency_report(s: &SizeDependency) -> String {
                 s.seeds.len(),
                 100.0 * c
             )),
+        s.exponential_kic_slope_per_sqrt_mm
+            .map_or(String::new(), |(b, e)| format!(
+                "| slope of the exponential K_IC against √R̄, least squares over every specimen \
+                 (MPa√m per √mm, ± standard error) | 0 | {b:+.3} ± {e:.3} ({:.1} standard errors) |\n",
+                b / e
+            )),
         s.paper_contact_bond_alpha,
         s.contact_bond_alpha,
     ));
+    if !s.rejected_specimens.is_empty() {
+        out.push_str(&format!(
+            "\n**Rejected specimens** ({}: defective packings, left out for both laws at that \
+             radius):\n\n",
+            s.rejected_specimens.len()
+        ));
+        for why in &s.rejected_specimens {
+            out.push_str(&format!("- {why}\n"));
+        }
+    }
     out
 }
 
