@@ -801,7 +801,7 @@ fn write_size_dependency(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result
             y_label: "K_IC (MPa·√m)".into(),
             series: {
                 let mean_of = if s.seeds.len() > 1 {
-                    format!(", mean of {}", s.seeds.len())
+                    format!(", mean of up to {}", s.seeds.len())
                 } else {
                     String::new()
                 };
@@ -925,7 +925,7 @@ fn size_dependency_report(s: &SizeDependency) -> String {
         s.exponential_kic_scatter_rel
             .map_or(String::new(), |c| format!(
                 "| scatter between specimens of one radius (pooled std/mean; a mean's standard \
-             error is this/√{}) | – | {:.1} % |\n",
+             error is this/√(specimens), {} at most) | – | {:.1} % |\n",
                 s.seeds.len(),
                 100.0 * c
             )),
