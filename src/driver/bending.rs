@@ -337,12 +337,6 @@ pub fn scale_packing(p: &Particles, factor: f64, density: f64, thickness: f64) -
 /// Generate the beam: packing, bonds, notch, platen and supports, relaxation.
 pub fn build(scene: &BendingScene, progress: &mut dyn FnMut(&str)) -> Result<Beam2d, String> {
     let (particles, report) = generate_packing(scene, &mut *progress);
-    if let Some(f) = check_graded(scene, &particles)? {
-        progress(&format!(
-            "graded packing: solid fractions {:.3} / {:.3} / {:.3} (left, band, right)",
-            f[0], f[1], f[2]
-        ));
-    }
     assemble(scene, particles, report, progress)
 }
 
@@ -393,13 +387,19 @@ pub const REJECTED: &str = "rejected specimen";
 pub const GRADED_MIN_SOLID_RATIO: f64 = 0.9;
 
 /// Make the beam from a packing of the scene's vessel: bonds, notch, platen and supports,
-/// relaxation.
+/// relaxation. A graded packing whose coarse part came loose is rejected ([`check_graded`]).
 pub fn assemble(
     scene: &BendingScene,
     particles: Particles,
     report: PackingReport,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Beam2d, String> {
+    if let Some(f) = check_graded(scene, &particles)? {
+        progress(&format!(
+            "graded packing: solid fractions {:.3} / {:.3} / {:.3} (left, band, right)",
+            f[0], f[1], f[2]
+        ));
+    }
     let (d, l) = (scene.specimen.depth_m, scene.length());
     let pk = &scene.packing;
     let b = &scene.bond;
