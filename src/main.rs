@@ -148,7 +148,8 @@ enum Command {
         #[arg(long, value_name = "N", default_value_t = dembond::driver::paper::CALIBRATION_ROUNDS)]
         calibration_rounds: usize,
         /// Studies: reuse the finished runs in OUT/runs/ whose scene.toml is the run's scene (to
-        /// resume an interrupted study, or to add specimens with a larger --seeds).
+        /// resume an interrupted study, or to add specimens with a larger --seeds). The check is on
+        /// the scene alone: after updating dembond, use a new folder.
         #[arg(long)]
         reuse_runs: bool,
         #[command(flatten)]

@@ -67,7 +67,8 @@ pub struct StudyOptions {
     /// Most secant rounds of that calibration (1: one proportional step).
     pub calibration_rounds: usize,
     /// Reuse the finished runs in `out/runs/` whose `scene.toml` is the job's scene (to resume an
-    /// interrupted study, or to add specimens to one).
+    /// interrupted study, or to add specimens to one). The check is on the scene alone, not on
+    /// the dembond that ran it: after changing dembond, start a new folder.
     pub reuse_runs: bool,
 }
 
@@ -559,6 +560,9 @@ impl SizeDependency {
     }
 }
 
+/// The size dependency's graded beams: coarse mean radius / D, the same for every R̄.
+pub const GRADED_COARSE_OVER_DEPTH: f64 = 1.0 / 50.0;
+
 /// One beam of the size dependency: depth `d`, mean radius `r_mean` (m), packing `seed`, with
 /// the options' stop fraction and, for `--graded W`, a graded packing: R̄ in a band W·D wide
 /// around mid-span, mean radius D/50 elsewhere whatever R̄ (so that the beams of one seed differ
@@ -572,7 +576,7 @@ pub fn size_dependency_beam(
 ) -> BendingScene {
     let micro = size_dependency_micro(&paper()["size_dependency"]);
     let mut scene = beam_scene(law, d, r_mean, seed, micro, opts.stop_fraction);
-    let coarse = d / 50.0;
+    let coarse = d * GRADED_COARSE_OVER_DEPTH;
     if let Some(w) = opts.graded.filter(|_| coarse > r_mean * (1.0 + 1e-9)) {
         make_graded(w, coarse, opts.quiet, &mut scene);
     }
@@ -596,7 +600,7 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
     let radii: Vec<f64> = radii.iter().map(|r| r * opts.coarsen).collect();
     let seeds: Vec<u64> = (1..=opts.seeds.unwrap_or(1).max(1) as u64).collect();
     let laws = [LawKind::ContactBond, LawKind::ExponentialSoftening];
-    let coarse_mean = opts.graded.map(|_| depth / 50.0);
+    let coarse_mean = opts.graded.map(|_| depth * GRADED_COARSE_OVER_DEPTH);
     let mut jobs = vec![];
     for law in laws {
         for &r in &radii {
