@@ -384,6 +384,8 @@ pub(crate) fn run_jobs_rejecting(
 
 /// The result of a finished run in `dir` (for `--reuse-runs`): its summary and curve, if the
 /// folder's `scene.toml` is `scene_text` (the same beam, packing seed and loading) and both read.
+/// The summary's figures come back bit for bit (serde_json's `float_roundtrip`); the curve as
+/// `curve.csv` holds it, to ten significant digits (it only draws Fig. 12).
 fn finished_run(dir: &Path, scene_text: &str) -> Option<BendingResult> {
     if std::fs::read_to_string(dir.join("scene.toml")).ok()? != scene_text {
         return None;
