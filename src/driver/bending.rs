@@ -383,8 +383,10 @@ pub fn check_graded(scene: &BendingScene, p: &Particles) -> Result<Option<[f64; 
 /// specimen out and names it.
 pub const REJECTED: &str = "rejected specimen";
 
-/// Least solid fraction of a graded packing's coarse part relative to its fine band.
-pub const GRADED_MIN_SOLID_RATIO: f64 = 0.9;
+/// Least solid fraction of a graded packing's coarse part relative to its fine band. A part that
+/// came loose is left nearly empty (0.0 seen); a narrow coarse strip beside the vessel's wall is
+/// legitimately less dense (0.80 of the band for a 0.3 D strip of 2 mm disks at D = 50 mm).
+pub const GRADED_MIN_SOLID_RATIO: f64 = 0.5;
 
 /// Make the beam from a packing of the scene's vessel: bonds, notch, platen and supports,
 /// relaxation. A graded packing whose coarse part came loose is rejected ([`check_graded`]).
