@@ -340,11 +340,11 @@ pub fn build(scene: &BendingScene, progress: &mut dyn FnMut(&str)) -> Result<Bea
     assemble(scene, particles, report, progress)
 }
 
-/// A graded packing's coarse parts must be as dense as its fine band: a compartment that came
-/// loose while its locked-in stress was reduced loses its disks as floaters (seen: one side of
-/// a beam left with a third of its disks). Such a specimen is rejected, with the solid
-/// fractions in the message; a uniform packing passes (`None`); a graded one gives its solid fractions
-/// (left, band, right).
+/// A graded packing's coarse parts must not have come loose: a compartment that unjams while its
+/// locked-in stress is reduced loses its disks as floaters (seen: one side of a beam left empty).
+/// A part below [`GRADED_MIN_SOLID_RATIO`] of the band's solid fraction rejects the specimen,
+/// with the fractions in the message. A uniform packing passes (`None`); a graded one that
+/// passes gives its solid fractions (left, band, right).
 pub fn check_graded(scene: &BendingScene, p: &Particles) -> Result<Option<[f64; 3]>, String> {
     let Some([x0, x1]) = scene.fine_band() else {
         return Ok(None);
