@@ -1,16 +1,30 @@
 //! Paired check of the graded beams' K_IC against uniform ones (size dependency, section 3.3):
 //! for each seed, the uniform beam (exponential law, D = 100 mm, hinged supports) and the graded
-//! beam whose fine band is cut from that same uniform packing (band 0.5 D, coarse mean radius
-//! D/50 = 2 mm, as `paper size-dependency --graded 0.5` builds it). The band is then the same
+//! beam whose fine band is cut from that same uniform packing (band W·D, coarse mean radius
+//! D/50 = 2 mm, as `paper size-dependency --graded W` builds it). The band is then the same
 //! specimen in both, so the ratio of the two K_IC shows what the coarse far field and its
 //! interface do, free of packing scatter.
 //!
 //! ```text
-//! cargo run --release --example graded_bias -- [R_MEAN_M [SEEDS]]   # default 1e-3 m, 11 seeds
+//! DEMBOND_BAND=W cargo run --release --example graded_bias -- [R_MEAN_M [SEEDS [COARSE_MEAN_M]]]
+//! # defaults: W = 0.5, 1e-3 m, 11 seeds, coarse mean radius D/50 = 2e-3 m
 //! ```
 //!
-//! Measured (2026-12-15, R̄ = 1 mm, seeds 1–11, seed 11's graded packing rejected): graded /
-//! uniform = 0.923 ± 0.009 (mean ± standard error over 10 seeds, every one below 1).
+//! Measured (2026-12-15, R̄ = 1 mm; graded / uniform K_IC, mean ± standard error over the seeds):
+//!
+//! | band W | coarse mean radius | seeds | graded / uniform |
+//! | ---: | ---: | --- | --- |
+//! | 0.5 | 2 mm | 1–11 (11 rejected) | 0.923 ± 0.009, every one below 1 |
+//! | 0.5 | 1 mm (= the band's) | 1–6 | 0.969 ± 0.006 |
+//! | 1.0 | 2 mm | 1–6 | 0.981 ± 0.002 |
+//! | 1.5 | 2 mm | 1–6 (2 rejected) | 0.991 ± 0.003 |
+//!
+//! So the bias comes from the interface where the separately filled compartments meet the
+//! band, and fades as the interface moves away from the crack: even at equal radii the
+//! construction costs 3 %. `examples/graded_residual.rs` shows why: the interface is a seam of
+//! fewer bonds (about 22 bonds cross it on a 0.1 m beam where 64–76 cross a line in the uniform
+//! beam, and 29–32 a line in the coarse part), while the residual stress is not the cause (mean
+//! σ_xx in the ligament 0.02–0.05 MPa in both beams, against σ_t = 6 MPa).
 
 use dembond::driver::bending::{self, BendingScene};
 use dembond::driver::packing;
@@ -32,8 +46,12 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let r: f64 = args.next().map_or(1e-3, |s| s.parse().expect("R_MEAN_M"));
     let n: u64 = args.next().map_or(11, |s| s.parse().expect("SEEDS"));
+    // Optional: the coarse mean radius (m), in place of the study's D/50.
+    let coarse: Option<f64> = args.next().map(|s| s.parse().expect("COARSE_MEAN_M"));
+    // Optional, as DEMBOND_BAND: the fine band's width / D (the study's 0.5 by default).
+    let band: f64 = std::env::var("DEMBOND_BAND").map_or(0.5, |s| s.parse().expect("DEMBOND_BAND"));
     let opts = StudyOptions {
-        graded: Some(0.5),
+        graded: Some(band),
         quiet: true,
         ..StudyOptions::default()
     };
@@ -45,6 +63,11 @@ fn main() {
             let mut graded =
                 paper::size_dependency_beam(&opts, LawKind::ExponentialSoftening, 0.1, r, seed);
             graded.specimen.supports = Some("hinge".into());
+            if let (Some(c), Some(g)) = (coarse, graded.graded.as_mut()) {
+                let ratio = g.coarse_radius_max_m / g.coarse_radius_min_m;
+                g.coarse_radius_min_m = 2.0 * c / (1.0 + ratio);
+                g.coarse_radius_max_m = ratio * g.coarse_radius_min_m;
+            }
             let mut uniform = graded.clone();
             uniform.graded = None;
             let quiet = &mut |_: &str| {};

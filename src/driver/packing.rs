@@ -398,7 +398,10 @@ pub fn generate_around(
     // No joint relaxation: the packing is only just jammed (overlaps of about 1e-5 R at the
     // locked-in stress), and relaxing the unbalanced forces where core and fill meet let the
     // whole packing rearrange and unjam (the isotropic stress fell from 1e5 to 10 Pa in 2,000
-    // cycles). The bonds hold the interface; the beam's own relaxation settles it.
+    // cycles). The bonds hold the interface; the beam's own relaxation settles it. (Tried again
+    // with every disk free and the radii servoed to the locked-in stress: the frictionless packing
+    // kept flowing, unbalanced ratio 4e-2 after 15,000 cycles, and the interface opened, the bonds
+    // across it falling from 22 to 7–15 on a 0.1 m beam.)
     let mut vessel = vessel.expect("one region at least");
     // Remove floaters (fewer than three contacts), once: repeating would eat into the packing,
     // since each removal takes a contact from its neighbours.
