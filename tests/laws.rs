@@ -427,3 +427,50 @@ fn unloading_past_the_plastic_displacement_and_reloading_returns_to_the_curve() 
         assert_eq!(back.damage, at_peak.damage, "{kind:?}: no new damage");
     }
 }
+
+/// Every inversion method of Eq. (15) drives a bond along the same path as the paper's: a path
+/// that softens in tension while its direction turns (the force guess is then not the root),
+/// unloads, reloads, softens on straight (the guess is the root and the step begins from it while
+/// the inversion checks it) and ends under compression and shear.
+#[test]
+fn every_inversion_method_follows_the_papers_path() {
+    use dembond::laws::InversionMethod;
+    let (base, geometry) = common::section31(LawKind::ExponentialSoftening);
+    let u_e = 35e3 / 33e9;
+    let mut path: Vec<(f64, f64)> = vec![];
+    for i in 0..400 {
+        let a = (i as f64 / 400.0) * 1.2; // the direction turns from 0 to ~70°
+        path.push((-0.02 * u_e * a.cos(), 0.02 * u_e * a.sin()));
+    }
+    path.extend(std::iter::repeat_n((0.02 * u_e, 0.0), 100)); // unload
+    path.extend(std::iter::repeat_n((-0.02 * u_e, 0.0), 300)); // reload and soften on
+    path.extend(std::iter::repeat_n((0.05 * u_e, 0.01 * u_e), 200)); // compression and shear
+    let run = |method: InversionMethod| {
+        let mut p = base;
+        p.inversion = method as u32;
+        let law = p.validate().expect("valid");
+        let mut st = api::create(&p, &geometry).expect("bond");
+        path.iter()
+            .map(|&(dn, ds)| {
+                api::update_validated(&law, &mut st, dn, [ds, 0.0, 0.0]).expect("update");
+                st
+            })
+            .collect::<Vec<[f64; STATE_LEN]>>()
+    };
+    let reference = run(InversionMethod::Paper);
+    let last = BondState::from_slice(reference.last().expect("a path"));
+    assert!(last.damage > 0.5 && !last.is_broken(), "{last:?}");
+    for method in InversionMethod::all() {
+        let states = run(method);
+        for (k, (a, b)) in states.iter().zip(&reference).enumerate() {
+            let (a, b) = (BondState::from_slice(a), BondState::from_slice(b));
+            let force = |s: &BondState| s.force_normal.hypot(s.force_shear[0]);
+            assert!(
+                (force(a) - force(b)).abs() <= 1e-9 * 35e3
+                    && (a.damage - b.damage).abs() <= 1e-9
+                    && (a.dissipated_normal - b.dissipated_normal).abs() <= 1e-9 * 0.25,
+                "{method:?}, step {k}: {a:?} against the paper's {b:?}"
+            );
+        }
+    }
+}

@@ -22,6 +22,12 @@ pub struct Inversion {
 
 /// A softening curve F(κ) for one direction.
 pub trait SofteningCurve {
+    /// True when [`SofteningCurve::kappa_from_damage_from`] returns the guess itself, bit for
+    /// bit, whenever the paper's iteration from it converges at once
+    /// ([`InversionMethod::PaperFromForce`]); the update then begins the step from the guess
+    /// while the inversion checks it.
+    const RETURNS_EXACT_GUESS: bool = false;
+
     /// Strength S (N) at the elastic limit.
     fn strength(&self) -> f64;
     /// Stiffness K (N/m) of the elastic branch (K_α, or K_s for shear under compression).

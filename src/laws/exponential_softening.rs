@@ -17,6 +17,12 @@ use super::{InversionMethod, Newton};
 /// The energy of the exponential tail left unworked is then below 1e-6 of A·g_f.
 pub const BREAK_STRENGTH_RATIO: f64 = 1e-6;
 
+/// A start whose first Newton step is below this fraction of it is the root to round-off: the
+/// guess from the force of a bond that stays on its yield surface lands within a few ulps (the
+/// stored force and D_f are themselves rounded), and a step this small moves κ by less than the
+/// rounding of D_f does.
+const START_IS_ROOT: f64 = 16.0 * f64::EPSILON;
+
 /// Exponential softening curve in one direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExponentialCurve {
@@ -75,10 +81,17 @@ impl ExponentialCurve {
             if !step.is_finite() {
                 return (u, it, false);
             }
+            if it == 1 && step.abs() <= START_IS_ROOT * u {
+                // The start is the root to round-off (the force guess of a bond that stays on its
+                // yield surface): it is returned unchanged, so that work begun from it while the
+                // iteration checked it stands (`softening::tension_shear`).
+                return (u, it, true);
+            }
+            let converged = step.abs() <= newton.tolerance;
             // Never below u_e: from the paper's start at u_e the iterates rise monotonically and
             // this never binds; from a guess to the right it keeps the first step in range.
             u = (u - step).max(u_e);
-            if step.abs() <= newton.tolerance {
+            if converged {
                 return (u, it, true);
             }
         }
@@ -144,6 +157,8 @@ pub fn winitzki_w0_of_exp(t: f64) -> f64 {
 }
 
 impl SofteningCurve for ExponentialCurve {
+    const RETURNS_EXACT_GUESS: bool = true;
+
     fn strength(&self) -> f64 {
         self.s
     }

@@ -16,7 +16,7 @@
 
 use super::curve::SofteningCurve;
 use super::direction::ForceSquares;
-use super::{frictional_contact, norm3, scale3, Law, Step};
+use super::{frictional_contact, norm3, scale3, InversionMethod, Law, Step};
 use crate::state::BondState;
 
 /// A force within this factor of the current strength is on the yield surface, not beyond it:
@@ -151,7 +151,29 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
     // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
     // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
     let guess = || tension_resultant(st) / ((1.0 - st.damage) * k);
-    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, guess); // Eq. (15)
+    let from_force = C::RETURNS_EXACT_GUESS && law.newton.method == InversionMethod::PaperFromForce;
+    let guess_kappa = if from_force { guess() } else { f64::NAN };
+    // While a bond keeps softening in one direction the guess is the root, and the inversion
+    // only confirms it: the step along the curve is begun from the guess at once, so that its
+    // exponential runs beside the inversion's instead of after it, and kept if the inversion
+    // returns the guess itself (then every value below is the one it would compute: bit for bit
+    // the same step).
+    let speculative = if from_force && guess_kappa >= curve.elastic_limit() {
+        let strength_guess = (1.0 - st.damage) * k * guess_kappa; // as in `at_damage`
+        (resultant > strength_guess * ON_SURFACE).then(|| {
+            let increment = (resultant - strength_guess) * compliance;
+            curve.advance(guess_kappa, strength_guess, increment)
+        })
+    } else {
+        None
+    };
+    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, || {
+        if from_force {
+            guess_kappa
+        } else {
+            guess()
+        }
+    }); // Eq. (15)
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
@@ -169,7 +191,10 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
         return step;
     }
     let inv_resultant = 1.0 / resultant; // computed while the curve advances
-    let (strength, g) = curve.advance(old.kappa, strength_old, increment);
+    let (strength, g) = match speculative {
+        Some(advanced) if old.kappa == guess_kappa => advanced,
+        _ => curve.advance(old.kappa, strength_old, increment),
+    };
     let share_n = squares.normal_energy_share(cn, cs);
     st.dissipated_normal += g * share_n;
     st.dissipated_shear += g * (1.0 - share_n);
