@@ -118,6 +118,30 @@ fn main() {
             let core =
                 packing::band_of(&fine, band, 0.0, pk.density_kg_per_m3, graded.bond.thickness_m);
             let (p, graded_report) = bending::graded_packing(&graded, &core, quiet);
+            if std::env::var("GAPS").is_ok() {
+                // Gaps between near neighbours, by pair class (fine = the band's radii), in units
+                // of the smaller radius: how close the interface's near-contacts come.
+                let split = 0.5 * (pk.radius_max_m + graded.graded.as_ref().expect("graded").coarse_radius_min_m);
+                let mut grid = packing::Grid::new(
+                    [graded.length(), graded.specimen.depth_m],
+                    2.0 * graded.radius_max(),
+                );
+                let edges = [-1.0, 0.0, 1e-3, 1e-2, 3e-2, 0.1, 0.3];
+                let mut hist = [[0usize; 6]; 3];
+                for (a, b) in packing::contacts(&p, &mut grid, 0.3 * pk.radius_max_m) {
+                    let class = (p.r[a] > split) as usize + (p.r[b] > split) as usize;
+                    let d = (p.x[b][0] - p.x[a][0]).hypot(p.x[b][1] - p.x[a][1]);
+                    let gap = (d - p.r[a] - p.r[b]) / p.r[a].min(p.r[b]);
+                    if let Some(k) = (0..6).find(|&k| gap >= edges[k] && gap < edges[k + 1]) {
+                        hist[class][k] += 1;
+                    }
+                }
+                let mut out = format!("seed {seed} gaps/r_min bins {edges:?}:");
+                for (name, h) in ["fine-fine", "fine-coarse", "coarse-coarse"].iter().zip(hist) {
+                    out += &format!(" {name} {h:?}");
+                }
+                return out;
+            }
             let u = bending::assemble(&uniform, fine, report, quiet).expect("uniform");
             let g = bending::assemble(&graded, p, graded_report, quiet);
             let Ok(g) = g else {

@@ -219,11 +219,6 @@ impl Job {
         self
     }
 
-    /// The run's name (its folder under `runs/`).
-    pub(crate) fn name(&self) -> &str {
-        &self.name
-    }
-
     /// The run on the shared packing `index` of [`run_jobs`]' list (at its own scale).
     pub(crate) fn on_packing(mut self, index: usize) -> Self {
         self.packing = Some((index, 1.0));

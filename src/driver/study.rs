@@ -634,118 +634,228 @@ pub fn radius(out: &Path, quick: bool) -> Result<Study, String> {
     })
 }
 
+/// Specimens (seeds) of the full graded study. One specimen hid the bias of a narrow band: on
+/// seed 1 a band 0.5 D wide came within 1.9 % of the uniform peak, on ten seeds it is 7.7 % low.
+pub const GRADED_SEEDS: u64 = 4;
+
 /// The graded-packing study: a D = 100 mm beam (50 mm when quick), exponential law with the
 /// size-dependency parameters. The reference is the uniform fine beam; the graded beams keep the
 /// fine particles of its packing within bands of several widths around mid-span and fill the
 /// rest with coarse particles, so the crack runs through the same fine disks and the comparison
 /// is free of packing scatter. Also run: a graded packing generated on its own (its own fine
-/// band, as a user would make it), and uniform beams of the coarse radius.
+/// band, as a user would make it), and uniform beams of the coarse radius. The full study does
+/// this for [`GRADED_SEEDS`] specimens and charts the mean of each setting's peak over its own
+/// specimen's uniform fine peak (the quick one, for one).
 pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
     use super::bending::{self, Graded};
     use super::packing;
+    use rayon::prelude::*;
     let (d, r_fine, r_coarse, widths): (f64, f64, f64, &[f64]) = if quick {
         (0.05, 1.0e-3, 2.0e-3, &[0.4, 3.9])
     } else {
-        (0.1, 0.75e-3, 2.0e-3, &[0.1, 0.2, 0.3, 0.5, 1.0])
+        (0.1, 0.75e-3, 2.0e-3, &[0.2, 0.5, 1.0, 1.5])
     };
+    let seeds: Vec<u64> = (1..=if quick { 1 } else { GRADED_SEEDS }).collect();
+    let own_width = if quick { 0.4 } else { 0.5 };
     let law = LawKind::ExponentialSoftening;
-    let mut fine = paper::size_dependency_scene(law, d, r_fine);
-    let mut coarse = paper::size_dependency_scene(law, d, r_coarse);
-    // Hinged supports for all: a glued punch's window is at least 4 R_max wide, so coarse
-    // supports would clamp the beam more than fine ones (see `Beam::supports`).
-    for s in [&mut fine, &mut coarse] {
-        s.specimen.supports = Some("hinge".into());
-    }
-    let graded_scene = |width: f64| {
+    let scenes = |seed: u64| {
+        let mut fine = paper::size_dependency_scene(law, d, r_fine);
+        let mut coarse = paper::size_dependency_scene(law, d, r_coarse);
+        // Hinged supports for all: a glued punch's window is at least 4 R_max wide, so coarse
+        // supports would clamp the beam more than fine ones (see `Beam::supports`).
+        for s in [&mut fine, &mut coarse] {
+            s.specimen.supports = Some("hinge".into());
+            s.packing.seed = seed;
+        }
+        (fine, coarse)
+    };
+    let graded_scene = |fine: &bending::BendingScene, coarse: &bending::BendingScene, w: f64| {
         let mut s = fine.clone();
         s.graded = Some(Graded {
-            band_width_over_depth: width,
+            band_width_over_depth: w,
             coarse_radius_min_m: coarse.packing.radius_min_m,
             coarse_radius_max_m: coarse.packing.radius_max_m,
         });
         s.validate().map(|_| s).map_err(|e| e.to_string())
     };
-    let quiet = &mut |_: &str| {};
-    // Packings: 0 the uniform fine one, then one graded per width cut from it.
-    let start = Instant::now();
-    let (fine_p, fine_report) = bending::generate_packing(&fine, quiet);
-    let mut gen_s = vec![start.elapsed().as_secs_f64()];
-    let mut packings = vec![(fine_p.clone(), fine_report)];
-    let mut jobs = vec![paper::Job::new("uniform_fine".into(), fine.clone()).on_packing(0)];
-    for &w in widths {
-        let scene = graded_scene(w)?;
-        let band = scene.fine_band().expect("graded");
-        let pk = &scene.packing;
-        let core = packing::band_of(
-            &fine_p,
-            band,
-            0.0,
-            pk.density_kg_per_m3,
-            scene.bond.thickness_m,
-        );
-        let start = Instant::now();
-        packings.push(bending::graded_packing(&scene, &core, quiet));
-        gen_s.push(start.elapsed().as_secs_f64());
-        jobs.push(paper::Job::new(format!("graded_w{w}"), scene).on_packing(packings.len() - 1));
+    // Settings, in the order of the table: the uniform fine reference, the graded beams that
+    // share its band, the graded beam generated on its own, the uniform coarse beam.
+    let mut settings: Vec<(String, f64)> = vec![("uniform_fine".into(), 0.0)];
+    settings.extend(widths.iter().map(|&w| (format!("graded_w{w}"), w)));
+    settings.push((format!("graded_own_w{own_width}"), own_width));
+    settings.push(("uniform_coarse".into(), 0.0));
+    // Per specimen: the uniform fine packing, then one graded packing per width cut from it
+    // (generated in parallel over the specimens), with the time each took.
+    type Built = (Vec<(super::model::Particles, packing::PackingReport)>, Vec<f64>);
+    let built: Vec<Result<Built, String>> = seeds
+        .par_iter()
+        .with_max_len(1)
+        .map(|&seed| {
+            let quiet = &mut |_: &str| {};
+            let (fine, coarse) = scenes(seed);
+            let start = Instant::now();
+            let (fine_p, fine_report) = bending::generate_packing(&fine, quiet);
+            let mut gen_s = vec![start.elapsed().as_secs_f64()];
+            let mut packings = vec![(fine_p.clone(), fine_report)];
+            for &w in widths {
+                let scene = graded_scene(&fine, &coarse, w)?;
+                let band = scene.fine_band().expect("graded");
+                let pk = &scene.packing;
+                let core = packing::band_of(
+                    &fine_p,
+                    band,
+                    0.0,
+                    pk.density_kg_per_m3,
+                    scene.bond.thickness_m,
+                );
+                let start = Instant::now();
+                packings.push(bending::graded_packing(&scene, &core, quiet));
+                gen_s.push(start.elapsed().as_secs_f64());
+            }
+            Ok((packings, gen_s))
+        })
+        .collect();
+    let mut packings = vec![];
+    let mut gen_s = vec![];
+    let mut jobs = vec![];
+    for (&seed, b) in seeds.iter().zip(built) {
+        let (p, g) = b?;
+        let first = packings.len();
+        packings.extend(p);
+        let (fine, coarse) = scenes(seed);
+        // Seed 1 keeps the one-specimen study's run names.
+        let tag = if seed == 1 {
+            String::new()
+        } else {
+            format!("_seed{seed}")
+        };
+        let name = |k: usize| format!("{}{tag}", settings[k].0);
+        jobs.push((
+            seed,
+            0,
+            paper::Job::new(name(0), fine.clone()).on_packing(first),
+        ));
+        gen_s.push(g[0]);
+        for (i, &w) in widths.iter().enumerate() {
+            let scene = graded_scene(&fine, &coarse, w)?;
+            jobs.push((
+                seed,
+                i + 1,
+                paper::Job::new(name(i + 1), scene).on_packing(first + i + 1),
+            ));
+            gen_s.push(g[i + 1]);
+        }
+        // The graded packing as a user makes it, and the uniform coarse beam, with their own
+        // packings (generated inside the run: their wall time includes the generation).
+        let k = widths.len() + 1;
+        let own = graded_scene(&fine, &coarse, own_width)?;
+        jobs.push((seed, k, paper::Job::new(name(k), own)));
+        jobs.push((seed, k + 1, paper::Job::new(name(k + 1), coarse)));
+        gen_s.extend([f64::NAN, f64::NAN]);
     }
-    // The graded packing as a user makes it, and the uniform coarse beam, with their own
-    // packings (generated inside the run: their wall time includes the generation).
-    let own_width = if quick { 0.4 } else { 0.3 };
-    jobs.push(paper::Job::new(
-        format!("graded_own_w{own_width}"),
-        graded_scene(own_width)?,
-    ));
-    jobs.push(paper::Job::new("uniform_coarse".into(), coarse.clone()));
-    let jobs: Vec<paper::Job> = jobs.into_iter().map(paper::Job::with_picture).collect();
-    let labels: Vec<String> = jobs.iter().map(|j| j.name().to_string()).collect();
     let opts = StudyOptions {
         out: out.to_path_buf(),
         quiet: true,
         ..StudyOptions::default()
     };
     // One failed run (a packing that could not be built) is listed, not fatal.
-    use rayon::prelude::*;
+    let keys: Vec<(u64, usize)> = jobs.iter().map(|(s, k, _)| (*s, *k)).collect();
     let results: Vec<Result<BendingResult, String>> = jobs
         .into_par_iter()
         .with_max_len(1)
-        .map(|j| paper::run_jobs(vec![j], &packings, &opts).map(|mut v| v.remove(0)))
-        .collect();
-    let reference = results[0].clone()?;
-    let points = results
-        .iter()
-        .enumerate()
-        .map(|(k, r)| {
-            let setting = match k {
-                0 => 0.0,
-                k if k <= widths.len() => widths[k - 1],
-                k if k == widths.len() + 1 => own_width,
-                _ => 0.0,
-            };
-            let r = match r {
-                Ok(r) => r,
-                Err(e) => {
-                    return Point {
-                        label: labels[k].clone(),
-                        setting,
-                        error: f64::NAN,
-                        cost: f64::NAN,
-                        extra: vec![],
-                        failed: Some(e.clone()),
-                    }
-                }
-            };
-            let mut p = beam_point(labels[k].clone(), setting, r, reference.peak_load_n);
-            p.extra.push((
-                "packing generation (s)".into(),
-                gen_s.get(k).copied().unwrap_or(f64::NAN),
-            ));
-            p.extra.push((
-                "wall time / uniform fine".into(),
-                r.wall_s / reference.wall_s,
-            ));
-            p
+        .map(|(_, _, j)| {
+            paper::run_jobs(vec![j.with_picture()], &packings, &opts).map(|mut v| v.remove(0))
         })
         .collect();
+    // Each specimen's uniform fine peak is the reference of that specimen's settings.
+    let reference = |seed: u64| -> Result<&BendingResult, String> {
+        let k = keys
+            .iter()
+            .position(|&key| key == (seed, 0))
+            .expect("a reference per seed");
+        results[k]
+            .as_ref()
+            .map_err(|e| format!("uniform fine beam, seed {seed}: {e}"))
+    };
+    let mut points = vec![];
+    for (k, (label, setting)) in settings.iter().enumerate() {
+        let mut runs = vec![]; // (result, its specimen's reference)
+        let mut failed = vec![];
+        for &seed in &seeds {
+            let i = keys
+                .iter()
+                .position(|&key| key == (seed, k))
+                .expect("a run per setting");
+            match &results[i] {
+                Ok(r) => runs.push((r, reference(seed)?)),
+                Err(e) => failed.push(format!("seed {seed}: {e}")),
+            }
+        }
+        if runs.is_empty() {
+            points.push(Point {
+                label: label.clone(),
+                setting: *setting,
+                error: f64::NAN,
+                cost: f64::NAN,
+                extra: vec![],
+                failed: Some(failed.join("; ")),
+            });
+            continue;
+        }
+        let n = runs.len() as f64;
+        let mean = |f: &dyn Fn(&BendingResult, &BendingResult) -> f64| {
+            runs.iter().map(|(r, u)| f(r, u)).sum::<f64>() / n
+        };
+        let ratios: Vec<f64> = runs
+            .iter()
+            .map(|(r, u)| r.peak_load_n / u.peak_load_n)
+            .collect();
+        let ratio = ratios.iter().sum::<f64>() / n;
+        let se = if runs.len() > 1 {
+            (ratios.iter().map(|x| (x - ratio).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
+        } else {
+            f64::NAN
+        };
+        let generation: Vec<f64> = seeds
+            .iter()
+            .filter_map(|&seed| {
+                let i = keys.iter().position(|&key| key == (seed, k))?;
+                results[i].is_ok().then(|| gen_s[i])
+            })
+            .collect();
+        points.push(Point {
+            label: label.clone(),
+            setting: *setting,
+            error: (ratio - 1.0).abs(),
+            cost: mean(&|r, _| r.wall_s),
+            extra: vec![
+                ("peak / uniform fine peak (mean)".into(), ratio),
+                ("standard error of that mean".into(), se),
+                ("specimens".into(), n),
+                ("peak load (N)".into(), mean(&|r, _| r.peak_load_n)),
+                ("K_IC (MPa m^0.5)".into(), mean(&|r, _| r.kic_mpa_sqrt_m)),
+                ("particles".into(), mean(&|r, _| r.n_particles as f64)),
+                (
+                    "K/U before the peak (largest)".into(),
+                    runs.iter()
+                        .map(|(r, _)| r.kinetic_over_elastic_max_prepeak)
+                        .fold(0.0, f64::max),
+                ),
+                (
+                    "packing generation (s)".into(),
+                    generation.iter().sum::<f64>() / generation.len().max(1) as f64,
+                ),
+                (
+                    "wall time / uniform fine".into(),
+                    mean(&|r, u| r.wall_s / u.wall_s),
+                ),
+            ],
+            failed: None,
+        });
+        if !failed.is_empty() {
+            points.last_mut().expect("pushed").label += &format!(" ({} rejected)", failed.len());
+        }
+    }
     Ok(Study {
         key: "graded",
         title: "Graded packing, three-point bending: peak-load error against cost".into(),
@@ -754,20 +864,24 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
         points,
         notes: vec![format!(
             "A D = {} mm beam, exponential law with the size-dependency parameters, loaded at {} \
-             m/s, fine R = {} mm, coarse R = {} mm (R_max/R_min = 1.6). Reference: the uniform \
-             fine beam (its own error is zero, so it is not charted). `graded_wW`: the \
-             reference packing's disks with centres in a band W·D wide centred on mid-span, \
-             the rest of the beam refilled with coarse disks (the same fine disks \
-             carry the crack, so the error is the coarse far field's alone). `graded_own_wW`: \
-             a graded packing generated on its own, with its own fine band (its error includes \
-             the packing scatter, which one specimen per setting does not average out). \
-             `uniform_coarse`: coarse disks everywhere. Wall times are the runs' (bonds, \
-             relaxation, loading); the generation of the shared packings is listed apart, the \
-             own packings' is inside their wall time.",
+             m/s, fine R = {} mm, coarse R = {} mm (R_max/R_min = 1.6), {} specimen(s) (seeds \
+             1–{}). Reference: each specimen's uniform fine beam (its own error is zero, so it \
+             is not charted); a setting's error is |mean over the specimens of its peak / its \
+             specimen's uniform fine peak − 1|, with the standard error of that mean. \
+             `graded_wW`: the reference packing's disks with centres in a band W·D wide centred \
+             on mid-span, the rest of the beam refilled with coarse disks (the same fine disks \
+             carry the crack, so the error is the coarse far field's and its interface's alone). \
+             `graded_own_wW`: a graded packing generated on its own, with its own fine band (its \
+             error includes the packing scatter). `uniform_coarse`: coarse disks everywhere \
+             (packing scatter too). Wall times are the runs' (bonds, relaxation, loading), means \
+             over the specimens; the generation of the shared packings is listed apart, the own \
+             packings' is inside their wall time.",
             d * 1e3,
             paper::STUDY_VELOCITY_M_PER_S,
             r_fine * 1e3,
-            r_coarse * 1e3
+            r_coarse * 1e3,
+            seeds.len(),
+            seeds.len()
         )],
     })
 }
