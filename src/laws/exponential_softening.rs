@@ -129,6 +129,35 @@ impl ExponentialCurve {
     }
 }
 
+/// Below this |x| the softening step's e^x − 1 is a polynomial: a step of an explicit DEM
+/// moves κ by a small fraction of the decay length δ, and libm's `exp_m1` is the slowest link of
+/// the update (about twice `exp`).
+const EXP_M1_POLYNOMIAL_RANGE: f64 = 1.0 / 64.0;
+
+/// e^x − 1 for x ≤ 0: for |x| ≤ 1/64 the Taylor polynomial of degree 7 (the first term left out,
+/// x⁸/8!, is below 1.2e-17 of the result), evaluated by Estrin's scheme (no fused multiply-add on
+/// the baseline x86-64 target), within 2 ulps of `exp_m1`; `exp_m1` beyond.
+#[inline]
+pub fn exp_m1_nonpositive(x: f64) -> f64 {
+    if x < -EXP_M1_POLYNOMIAL_RANGE {
+        return x.exp_m1();
+    }
+    const C: [f64; 8] = [
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40320.0,
+    ];
+    let (x2, x4) = (x * x, x * x * (x * x));
+    let (a, b) = (C[0] + C[1] * x, C[2] + C[3] * x);
+    let (c, d) = (C[4] + C[5] * x, C[6] + C[7] * x);
+    x * ((a + b * x2) + (c + d * x2) * x4)
+}
+
 /// W₀(e^t) for any finite t: the y > 0 with y + ln y = t.
 pub fn lambert_w0_of_exp(t: f64) -> f64 {
     let mut w = winitzki_w0_of_exp(t);
@@ -180,7 +209,7 @@ impl SofteningCurve for ExponentialCurve {
     /// e_new)/2 + δ). One `exp_m1`, exact to round-off for small steps.
     #[inline]
     fn advance(&self, _kappa_old: f64, strength_old: f64, increment: f64) -> (f64, f64) {
-        let m = (-increment * self.inv_delta).exp_m1(); // e_new/e_old − 1 ∈ (−1, 0]
+        let m = exp_m1_nonpositive(-increment * self.inv_delta); // e_new/e_old − 1 ∈ (−1, 0]
         let strength_new = strength_old * (1.0 + m);
         let e_old = strength_old / self.s;
         let g = -m * strength_old * (0.5 * self.u_e * e_old * (2.0 + m) + self.delta);
@@ -317,6 +346,21 @@ mod tests {
                     inv.kappa
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_polynomial_exp_m1_is_within_two_ulps() {
+        for i in 0..=20_000 {
+            let x = -(i as f64 / 20_000.0) * EXP_M1_POLYNOMIAL_RANGE * 1.01;
+            let (ours, libm) = (exp_m1_nonpositive(x), x.exp_m1());
+            assert!(
+                (ours - libm).abs() <= 2.0 * f64::EPSILON * libm.abs(),
+                "x = {x}: {ours} vs {libm}"
+            );
+        }
+        for x in [-1e-300, -1e-20, -1e-10, -5e-324, 0.0] {
+            assert_eq!(exp_m1_nonpositive(x), x.exp_m1(), "x = {x}");
         }
     }
 

@@ -190,7 +190,9 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
         accept(st, f_n, f_s); // on the surface to round-off
         return step;
     }
-    let inv_resultant = 1.0 / resultant; // computed while the curve advances
+    // Computed while the curve advances: no division waits for its result.
+    let inv_resultant = 1.0 / resultant;
+    let inv_k_kappa = 1.0 / (k * kappa);
     let (strength, g) = match speculative {
         Some(advanced) if old.kappa == guess_kappa => advanced,
         _ => curve.advance(old.kappa, strength_old, increment),
@@ -201,7 +203,7 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
     let scale = strength * inv_resultant; // Eq. (17)
     accept(st, f_n * scale, scale3(f_s, scale));
     st.approach_plastic = st.approach - st.force_normal * cn; // where F_n unloads to zero
-    st.damage = (1.0 - strength / (k * kappa)).max(st.damage); // Eq. (9)
+    st.damage = (1.0 - strength * inv_k_kappa).max(st.damage); // Eq. (9)
     if curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
     }
