@@ -686,7 +686,10 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
     settings.push(("uniform_coarse".into(), 0.0));
     // Per specimen: the uniform fine packing, then one graded packing per width cut from it
     // (generated in parallel over the specimens), with the time each took.
-    type Built = (Vec<(super::model::Particles, packing::PackingReport)>, Vec<f64>);
+    type Built = (
+        Vec<(super::model::Particles, packing::PackingReport)>,
+        Vec<f64>,
+    );
     let built: Vec<Result<Built, String>> = seeds
         .par_iter()
         .with_max_len(1)
