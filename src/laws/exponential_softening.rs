@@ -206,7 +206,7 @@ impl SofteningCurve for ExponentialCurve {
 
     /// S_sof(κ_new) = S_sof(κ_old)·e^(−Δx) with Δx = (κ_new − κ_old)/δ, and from G(κ) of
     /// [`SofteningCurve::dissipated`] in e = S_sof/S: G_new − G_old = (e_old − e_new)·S·(u_e(e_old +
-    /// e_new)/2 + δ). One `exp_m1`, exact to round-off for small steps.
+    /// e_new)/2 + δ). One e^x − 1 ([`exp_m1_nonpositive`]), exact to round-off for small steps.
     #[inline]
     fn advance(&self, _kappa_old: f64, strength_old: f64, increment: f64) -> (f64, f64) {
         let m = exp_m1_nonpositive(-increment * self.inv_delta); // e_new/e_old − 1 ∈ (−1, 0]
