@@ -26,10 +26,9 @@
 //! beam, and 29–32 a line in the coarse part), while the residual stress is not the cause (mean
 //! σ_xx in the ligament 0.02–0.05 MPa in both beams, against σ_t = 6 MPa).
 
+mod common;
+
 use dembond::driver::bending::{self, BendingScene};
-use dembond::driver::packing;
-use dembond::driver::paper::{self, StudyOptions};
-use dembond::laws::LawKind;
 use rayon::prelude::*;
 
 /// A K_IC (MPa·√m), or why the specimen was rejected.
@@ -50,38 +49,18 @@ fn main() {
     let coarse: Option<f64> = args.next().map(|s| s.parse().expect("COARSE_MEAN_M"));
     // Optional, as DEMBOND_BAND: the fine band's width / D (the study's 0.5 by default).
     let band: f64 = std::env::var("DEMBOND_BAND").map_or(0.5, |s| s.parse().expect("DEMBOND_BAND"));
-    let opts = StudyOptions {
-        graded: Some(band),
-        quiet: true,
-        ..StudyOptions::default()
-    };
     let pairs: Vec<(u64, Kic, Kic)> = (1..=n)
         .collect::<Vec<_>>()
         .par_iter()
         .with_max_len(1)
         .map(|&seed| {
-            let mut graded =
-                paper::size_dependency_beam(&opts, LawKind::ExponentialSoftening, 0.1, r, seed);
-            graded.specimen.supports = Some("hinge".into());
-            if let (Some(c), Some(g)) = (coarse, graded.graded.as_mut()) {
-                let ratio = g.coarse_radius_max_m / g.coarse_radius_min_m;
-                g.coarse_radius_min_m = 2.0 * c / (1.0 + ratio);
-                g.coarse_radius_max_m = ratio * g.coarse_radius_min_m;
-            }
-            let mut uniform = graded.clone();
-            uniform.graded = None;
+            let common::Pair {
+                uniform,
+                graded,
+                fine: (fine, report),
+                graded_packing: (p, graded_report),
+            } = common::pair(band, r, seed, coarse);
             let quiet = &mut |_: &str| {};
-            let (fine, report) = bending::generate_packing(&uniform, quiet);
-            let pk = &graded.packing;
-            let band = graded.fine_band().expect("graded");
-            let core = packing::band_of(
-                &fine,
-                band,
-                0.0,
-                pk.density_kg_per_m3,
-                graded.bond.thickness_m,
-            );
-            let (p, graded_report) = bending::graded_packing(&graded, &core, quiet);
             let u = kic(&uniform, bending::assemble(&uniform, fine, report, quiet));
             let g = kic(&graded, bending::assemble(&graded, p, graded_report, quiet));
             eprintln!("seed {seed}: uniform {u:?}, graded {g:?}");

@@ -17,31 +17,37 @@
 //! bonds (22 cross x = mid + 0.25 D against 58–76 in the uniform beam; 41–55 with a fine "coarse"
 //! part); at the peak all the fracture energy is within 0.1 D of mid-span in both beams.
 
+mod common;
+
 use dembond::driver::bending::{self, Beam2d};
 use dembond::driver::packing;
-use dembond::driver::paper::{self, StudyOptions};
-use dembond::laws::LawKind;
 use rayon::prelude::*;
 
-/// σ_xx (Pa, tension positive) from the normal forces of the bonds whose midpoint is in the
-/// window [x0, x1] × [y0, y1], and the number of bonds there.
-fn sigma_xx(beam: &Beam2d, t: f64, w: [f64; 4]) -> (f64, usize) {
+/// The bonds whose midpoint lies in the window [x0, x1] × [y0, y1]: index and branch vector
+/// (m, from the first particle to the second).
+fn bonds_in(beam: &Beam2d, w: [f64; 4]) -> impl Iterator<Item = (usize, [f64; 2])> + '_ {
     let m = &beam.model;
-    let (mut sum, mut n) = (0.0, 0);
-    for k in 0..m.bonds.len() {
-        let (i, j) = (m.bonds.i[k] as usize, m.bonds.j[k] as usize);
-        let (a, b) = (m.particles.x[i], m.particles.x[j]);
+    (0..m.bonds.len()).filter_map(move |k| {
+        let (a, b) = (
+            m.particles.x[m.bonds.i[k] as usize],
+            m.particles.x[m.bonds.j[k] as usize],
+        );
         let c = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-        if c[0] < w[0] || c[0] > w[1] || c[1] < w[2] || c[1] > w[3] {
-            continue;
-        }
-        let st = m.bonds.state(k);
+        let inside = (w[0]..=w[1]).contains(&c[0]) && (w[2]..=w[3]).contains(&c[1]);
+        inside.then_some((k, [b[0] - a[0], b[1] - a[1]]))
+    })
+}
+
+/// σ_xx (Pa, tension positive) from the normal forces of the intact bonds whose midpoint is in
+/// the window, and the number of them.
+fn sigma_xx(beam: &Beam2d, t: f64, w: [f64; 4]) -> (f64, usize) {
+    let (mut sum, mut n) = (0.0, 0);
+    for (k, l) in bonds_in(beam, w) {
+        let st = beam.model.bonds.state(k);
         if st.broken != 0.0 {
             continue;
         }
-        let l = [b[0] - a[0], b[1] - a[1]];
-        let len = l[0].hypot(l[1]);
-        sum -= st.force_normal * l[0] * l[0] / len;
+        sum -= st.force_normal * l[0] * l[0] / l[0].hypot(l[1]);
         n += 1;
     }
     (sum / ((w[1] - w[0]) * (w[3] - w[2]) * t), n)
@@ -50,20 +56,13 @@ fn sigma_xx(beam: &Beam2d, t: f64, w: [f64; 4]) -> (f64, usize) {
 /// The affine (Voigt) estimate of the modulus C_xxxx (Pa) of the bonds whose midpoint is in the
 /// window: (1/V) Σ (K_n n_x⁴ + K_s n_x² n_y²) |l|².
 fn voigt_xxxx(beam: &Beam2d, t: f64, kn: f64, ks: f64, w: [f64; 4]) -> f64 {
-    let m = &beam.model;
-    let mut sum = 0.0;
-    for k in 0..m.bonds.len() {
-        let (i, j) = (m.bonds.i[k] as usize, m.bonds.j[k] as usize);
-        let (a, b) = (m.particles.x[i], m.particles.x[j]);
-        let c = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-        if c[0] < w[0] || c[0] > w[1] || c[1] < w[2] || c[1] > w[3] {
-            continue;
-        }
-        let l = [b[0] - a[0], b[1] - a[1]];
-        let l2 = l[0] * l[0] + l[1] * l[1];
-        let (nx2, ny2) = (l[0] * l[0] / l2, l[1] * l[1] / l2);
-        sum += (kn * nx2 * nx2 + ks * nx2 * ny2) * l2;
-    }
+    let sum: f64 = bonds_in(beam, w)
+        .map(|(_, l)| {
+            let l2 = l[0] * l[0] + l[1] * l[1];
+            let (nx2, ny2) = (l[0] * l[0] / l2, l[1] * l[1] / l2);
+            (kn * nx2 * nx2 + ks * nx2 * ny2) * l2
+        })
+        .sum();
     sum / ((w[1] - w[0]) * (w[3] - w[2]) * t)
 }
 
@@ -91,33 +90,19 @@ fn main() {
     let n: u64 = args.next().map_or(4, |s| s.parse().expect("SEEDS"));
     // Optional: the coarse mean radius (m), in place of the study's D/50.
     let coarse: Option<f64> = args.next().map(|s| s.parse().expect("COARSE_MEAN_M"));
-    let opts = StudyOptions {
-        graded: Some(0.5),
-        quiet: true,
-        ..StudyOptions::default()
-    };
     let rows: Vec<String> = (1..=n)
         .collect::<Vec<_>>()
         .par_iter()
         .with_max_len(1)
         .map(|&seed| {
-            let mut graded =
-                paper::size_dependency_beam(&opts, LawKind::ExponentialSoftening, 0.1, r, seed);
-            graded.specimen.supports = Some("hinge".into());
-            if let (Some(c), Some(g)) = (coarse, graded.graded.as_mut()) {
-                let ratio = g.coarse_radius_max_m / g.coarse_radius_min_m;
-                g.coarse_radius_min_m = 2.0 * c / (1.0 + ratio);
-                g.coarse_radius_max_m = ratio * g.coarse_radius_min_m;
-            }
-            let mut uniform = graded.clone();
-            uniform.graded = None;
-            let quiet = &mut |_: &str| {};
-            let (fine, report) = bending::generate_packing(&uniform, quiet);
+            let common::Pair {
+                uniform,
+                graded,
+                fine: (fine, report),
+                graded_packing: (p, graded_report),
+            } = common::pair(0.5, r, seed, coarse);
             let pk = &graded.packing;
-            let band = graded.fine_band().expect("graded");
-            let core =
-                packing::band_of(&fine, band, 0.0, pk.density_kg_per_m3, graded.bond.thickness_m);
-            let (p, graded_report) = bending::graded_packing(&graded, &core, quiet);
+            let quiet = &mut |_: &str| {};
             if std::env::var("GAPS").is_ok() {
                 // Gaps between near neighbours, by pair class (fine = the band's radii), in units
                 // of the smaller radius: how close the interface's near-contacts come.
