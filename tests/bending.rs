@@ -450,3 +450,42 @@ fn a_hinged_support_is_never_a_disk_held_by_one_bond() {
         assert!(held >= 2, "support particle {q} held by {held} bond(s)");
     }
 }
+
+/// A run that loses its load with no bond failed is a mechanism, not a fracture test: the rows
+/// of `bending::mechanism` are (step, deflection, cmod, load, ..., broken, softened).
+#[test]
+fn a_load_lost_without_a_failed_bond_is_a_mechanism() {
+    let row = |step: f64, load: f64, failed: f64| {
+        let mut r = [0.0; 13];
+        (r[0], r[1], r[3], r[12]) = (step, step * 1e-9, load, failed);
+        r
+    };
+    // The platen's start rings (a dip at a few per cent of the peak), the load rises, bonds
+    // soften before the peak and it falls: a fracture test.
+    let sound: Vec<_> = [
+        (0.7, 0.0),
+        (0.2, 0.0),
+        (60.0, 0.0),
+        (130.0, 3.0),
+        (135.0, 9.0),
+    ]
+    .iter()
+    .chain(&[(90.0, 20.0), (40.0, 30.0)])
+    .enumerate()
+    .map(|(k, &(load, failed))| row(k as f64 * 4000.0, load, failed))
+    .collect();
+    assert_eq!(bending::mechanism(&sound, 135.0, 0.7), None);
+    // The size dependency's R̄ = 0.5 mm beam of seed 24: its load fell from 135 N to below the
+    // stop fraction with no bond failed (a support rolled out), then rose again.
+    let loose: Vec<_> = [0.7, 0.2, 60.0, 133.0, 135.5, 113.0, 93.0, 57.0, -18.0, 80.0]
+        .iter()
+        .enumerate()
+        .map(|(k, &load)| row(k as f64 * 4000.0, load, 0.0))
+        .collect();
+    let why = bending::mechanism(&loose, 135.5, 0.7).expect("a mechanism");
+    assert!(why.contains("69 %") && why.contains("step 24000"), "{why}");
+    // The same fall after a bond failed is fracture.
+    let mut cracked = loose.clone();
+    cracked[5][12] = 1.0;
+    assert_eq!(bending::mechanism(&cracked, 135.5, 0.7), None);
+}

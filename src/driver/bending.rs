@@ -597,6 +597,9 @@ pub struct BendingResult {
     pub warnings: Vec<String>,
     /// Whether the load fell below the stop fraction of its peak.
     pub completed: bool,
+    /// Why the run is a mechanism, not a fracture test ([`mechanism`]); `None` for a sound run.
+    #[serde(default)]
+    pub mechanism: Option<String>,
     /// Particles.
     pub n_particles: usize,
     /// Bonds.
@@ -616,6 +619,38 @@ pub struct BendingResult {
 /// platen).
 fn in_ligament(c: [f64; 2], mid: f64, d: f64) -> bool {
     (c[0] - mid).abs() < 0.25 * d && c[1] < 0.85 * d
+}
+
+/// The load, as a fraction of the run's peak, above which a fall of the load with no bond
+/// failed marks a mechanism ([`mechanism`]); below it the platen's start rings (the load dips
+/// while the beam gathers speed, at a few per cent of the peak).
+pub const MECHANISM_PEAK_FRACTION: f64 = 0.5;
+
+/// Whether a run lost its load without fracture, from its curve (`rows`, [`CURVE_COLUMNS`]):
+/// before any bond of the beam softened or broke, the load fell below `stop_fraction` of the
+/// largest load so far, once that had reached [`MECHANISM_PEAK_FRACTION`] of the peak `peak_n`
+/// (N, for the report thickness). A fracture test loses load only as bonds fail; this one lost
+/// it to a mechanism. Found once in 376 graded beams (R̄ = 0.5 mm, seed 24 of the size
+/// dependency): the hinge support, a disk of the coarse part's bottom row held by two bonds in a
+/// cluster of disks held by two or three, rolled out (0.97 mm sideways, 196 rad/s) and the
+/// beam's end dropped; its "peak" was 135 N, K_IC 0.26 against 0.69 for the other beams.
+/// Returns the reason, or `None` for a sound run.
+pub fn mechanism(rows: &[[f64; 13]], peak_n: f64, stop_fraction: f64) -> Option<String> {
+    let mut largest = 0.0f64;
+    for r in rows.iter().take_while(|r| r[11] + r[12] == 0.0) {
+        largest = largest.max(r[3]);
+        if largest >= MECHANISM_PEAK_FRACTION * peak_n && r[3] < stop_fraction * largest {
+            return Some(format!(
+                "mechanism: the load fell to {:.0} % of {largest:.1} N at step {} (deflection \
+                 {:.4} mm) with no bond softened or broken (a loose disk, e.g. a support, gave \
+                 way)",
+                100.0 * r[3] / largest,
+                r[0],
+                r[1] * 1e3
+            ));
+        }
+    }
+    None
 }
 
 /// Whether a bond of the ligament band is broken.
@@ -836,6 +871,7 @@ pub fn load(
             .into_iter()
             .collect(),
         completed,
+        mechanism: mechanism(&rows, peak_load, l.stop_force_fraction),
         n_particles: model.particles.len(),
         n_bonds: model.bonds.len(),
         steps: model.step,
@@ -843,7 +879,7 @@ pub fn load(
         wall_s: start.elapsed().as_secs_f64(),
         rows,
     };
-    for w in &result.warnings {
+    for w in result.warnings.iter().chain(&result.mechanism) {
         eprintln!("dembond: warning (D = {d} m, {}): {w}", scene.bond.law);
     }
     Ok(Finished {

@@ -258,8 +258,9 @@ pub(crate) fn run_jobs(
         .collect())
 }
 
-/// [`run_jobs`], where a specimen rejected at build time (a defective packing) is left out
-/// (`None`) and named in the second list ("NAME: why") instead of stopping the study.
+/// [`run_jobs`], where a specimen rejected at build time (a defective packing) or whose run
+/// lost its load to a mechanism ([`bending::mechanism`]) is left out (`None`) and named in the
+/// second list ("NAME: why") instead of stopping the study.
 pub(crate) fn run_jobs_rejecting(
     jobs: Vec<Job>,
     packings: &[(Particles, PackingReport)],
@@ -290,17 +291,31 @@ pub(crate) fn run_jobs_rejecting(
     let next = std::sync::atomic::AtomicUsize::new(0);
     let failure: Mutex<Option<String>> = Mutex::new(None);
     let workers = rayon::current_num_threads().min(jobs.len()).max(1);
+    // A run that lost its load to a mechanism rejects its specimen, as a defective packing does.
+    let keep = |k: usize, r: BendingResult| match &r.mechanism {
+        Some(m) => {
+            let why = format!("{}: {}: {m}", jobs[k].name, bending::REJECTED);
+            if !opts.quiet {
+                eprintln!("dembond: {why}");
+            }
+            rejected.lock().expect("lock").push(why);
+        }
+        None => results.lock().expect("lock")[k] = Some(r),
+    };
     let run_one = |k: usize| -> Result<(), String> {
         let job = &jobs[k];
         let dir = opts.out.join("runs").join(&job.name);
         let scene_text = toml::to_string(&job.scene).map_err(|e| e.to_string())?;
         if opts.reuse_runs {
-            if let Some(r) = finished_run(&dir, &scene_text) {
+            if let Some(mut r) = finished_run(&dir, &scene_text) {
                 bar.inc(1);
                 if bar.is_hidden() && !opts.quiet {
                     eprintln!("dembond: {}: reused (same scene)", job.name);
                 }
-                results.lock().expect("lock")[k] = Some(r);
+                // Judged again: a run stored before the check was written has none.
+                let stop = job.scene.loading.stop_force_fraction;
+                r.mechanism = bending::mechanism(&r.rows, r.peak_load_n, stop);
+                keep(k, r);
                 return Ok(());
             }
         }
@@ -356,7 +371,7 @@ pub(crate) fn run_jobs_rejecting(
             eprintln!("dembond: {line}");
         }
         bar.set_message(line);
-        results.lock().expect("lock")[k] = Some(finished.result);
+        keep(k, finished.result);
         Ok(())
     };
     (0..workers).into_par_iter().for_each(|_| loop {
@@ -538,8 +553,8 @@ pub struct SizeDependency {
     pub paper_kic_exponential_mpa_sqrt_m: f64,
     /// Paper figures.
     pub paper_contact_bond_alpha: f64,
-    /// Specimens rejected at build time for a defective packing ("RUN: why"); their seed is left
-    /// out at that radius for both laws.
+    /// Runs rejected, at build time for a defective packing or after loading for a mechanism
+    /// ("RUN: why"); their seed is left out at that radius for both laws.
     pub rejected_specimens: Vec<String>,
     /// Where and when.
     pub provenance: Provenance,
@@ -854,7 +869,8 @@ fn size_dependency_report(s: &SizeDependency) -> String {
     let mut out = format!(
         "# Particle-size dependency (paper section 3.3, Figs. 12–13)\n\n\
          Three-point bending, D = {:.0} mm, σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m, {} per \
-         radius{}{}. `{}` on {}, {} threads, {}; wall time {:.0} s.\n\n\
+         radius{}{}. `{}` on {}, {} threads, {}; wall time {:.0} s (the kept runs' own times, \
+         reused ones included, sum to {:.1} core-hours).\n\n\
          | R̄ (mm) | particles | contact bond F_max (N) | contact bond K_IC (MPa√m) | \
          exponential F_max (N) | exponential K_IC (MPa√m) | exponential K_IC of each specimen |\n\
          | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n",
@@ -881,7 +897,8 @@ fn size_dependency_report(s: &SizeDependency) -> String {
         p.date,
         p.threads,
         p.machine,
-        p.wall_s
+        p.wall_s,
+        s.runs.iter().map(|r| r.wall_s).sum::<f64>() / 3600.0
     );
     for (i, r) in s.mean_radius_m.iter().enumerate() {
         let v = &s.kic_by_seed_mpa_sqrt_m["exponential_softening"][i];
@@ -941,8 +958,8 @@ fn size_dependency_report(s: &SizeDependency) -> String {
     ));
     if !s.rejected_specimens.is_empty() {
         out.push_str(&format!(
-            "\n**Rejected specimens** ({}: defective packings, left out for both laws at that \
-             radius):\n\n",
+            "\n**Rejected runs** ({}: a defective packing, or a run that lost its load to a \
+             mechanism; the specimen is left out for both laws at that radius):\n\n",
             s.rejected_specimens.len()
         ));
         for why in &s.rejected_specimens {
