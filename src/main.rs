@@ -379,8 +379,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 PaperCase::SizeEffect => {
                     let s = paper::size_effect(&opts)?;
                     eprintln!(
-                        "dembond: average error (N) {:?}, ordering holds: {}, {:.0} s",
-                        s.average_error_n, s.ordering_holds, s.provenance.wall_s
+                        "dembond: average error (N) {:?}, contact bond < experiment < linear: {}, \
+                         contact bond < exponential < linear: {}, {:.0} s",
+                        s.average_error_n,
+                        s.experiment_bracketed,
+                        s.ordering_holds,
+                        s.provenance.wall_s
                     );
                 }
                 PaperCase::Calibration => {

@@ -1001,8 +1001,12 @@ pub struct SizeEffect {
     pub process_zone_over_depth: BTreeMap<String, Vec<f64>>,
     /// Mean radius per law and height (m).
     pub mean_radius_m: BTreeMap<String, Vec<f64>>,
-    /// Whether the paper's ordering holds at every height: contact bond < exponential < linear.
+    /// Whether the paper's ordering of the laws holds at every height (mean peaks): contact bond
+    /// < exponential < linear.
     pub ordering_holds: bool,
+    /// Whether the paper's laws bracket the experiment at every height (mean peaks): contact bond
+    /// below it, linear softening above it (Table 4: 237.6 < 405.7 < 459.1 N at 101.6 mm).
+    pub experiment_bracketed: bool,
     /// The paper's Table 4.
     pub paper_peak_loads_n: BTreeMap<String, Vec<Vec<f64>>>,
     /// The paper's average errors.
@@ -1220,6 +1224,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         process_zone_over_depth: BTreeMap::new(),
         mean_radius_m: BTreeMap::new(),
         ordering_holds: true,
+        experiment_bracketed: true,
         paper_peak_loads_n: BTreeMap::new(),
         paper_average_error_n: BTreeMap::new(),
         provenance: provenance(start),
@@ -1279,6 +1284,10 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
             && m("exponential_softening") < m("linear_softening"))
         {
             s.ordering_holds = false;
+        }
+        let experiment = mean(&s.paper_peak_loads_n["experiment"][h]);
+        if !(m("contact_bond") < experiment && experiment < m("linear_softening")) {
+            s.experiment_bracketed = false;
         }
     }
     s.runs = runs;
@@ -1400,7 +1409,8 @@ fn size_effect_report(s: &SizeEffect) -> String {
          Three-point bending with the Table 3 parameters; R̄ = D/{:.0} for the softening laws (one \
          packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
          for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
-         **wall time {:.0} s ({:.1} min)** for {} runs. Supports: {}. Packings: {}.\n\n",
+         **wall time {:.0} s ({:.1} min)** for {} runs (their own times, reused runs \
+         included, sum to {:.2} core-hours). Supports: {}. Packings: {}.\n\n",
         s.heights_m[0] / s.mean_radius_m["exponential_softening"][0],
         p.command,
         p.date,
@@ -1409,6 +1419,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
         p.wall_s,
         p.wall_s / 60.0,
         s.runs.len(),
+        s.runs.iter().map(|r| r.wall_s).sum::<f64>() / 3600.0,
         s.supports,
         match s.graded_band_over_depth {
             Some(w) => format!(
@@ -1472,11 +1483,41 @@ fn size_effect_report(s: &SizeEffect) -> String {
             s.average_error_n[law]
         ));
     }
+    let holds = |b: bool| if b { "holds" } else { "does not hold" };
     out.push_str(&format!(
         "\n\nAverage error: the mean over the heights of |mean simulated − mean experimental \
-         peak|{}. Ordering contact bond < exponential < linear softening at every height: **{}**.\n\n",
-        if nh < 4 { " (over the quick variant's heights only)" } else { "" },
-        if s.ordering_holds { "holds" } else { "does not hold" }
+         peak|{}.\n\n\
+         Mean peaks (N) and the paper's ordering at each height:\n\n\
+         | D (mm) | experiment | contact bond | linear softening | exponential softening | \
+         contact bond < experiment < linear | contact bond < exponential < linear |\n\
+         | ---: | ---: | ---: | ---: | ---: | --- | --- |\n",
+        if nh < 4 {
+            " (over the quick variant's heights only)"
+        } else {
+            ""
+        },
+    ));
+    for h in 0..nh {
+        let m = |law: &str| mean(&s.peak_loads_n[law][h]);
+        let experiment = mean(&s.paper_peak_loads_n["experiment"][h]);
+        let (cb, ls, es) = (
+            m("contact_bond"),
+            m("linear_softening"),
+            m("exponential_softening"),
+        );
+        let yes = |b: bool| if b { "yes" } else { "**no**" };
+        out.push_str(&format!(
+            "| {:.1} | {experiment:.1} | {cb:.1} | {ls:.1} | {es:.1} | {} | {} |\n",
+            s.heights_m[h] * 1e3,
+            yes(cb < experiment && experiment < ls),
+            yes(cb < es && es < ls)
+        ));
+    }
+    out.push_str(&format!(
+        "\nAt every height: contact bond below the experiment and linear softening above it \
+         **{}**; contact bond < exponential < linear softening **{}**.\n\n",
+        holds(s.experiment_bracketed),
+        holds(s.ordering_holds)
     ));
     out.push_str(
         "## K_IC (Eq. 19) and the fracture process zone at the peak (Fig. 16)\n\n\
@@ -1582,13 +1623,12 @@ pub fn all(
         ));
     }
     out.pop();
+    let holds = |b: bool| if b { "holds" } else { "does not hold" };
     out.push_str(&format!(
-        "; ordering {}\n",
-        if se.ordering_holds {
-            "holds"
-        } else {
-            "does not hold"
-        }
+        "; contact bond < experiment < linear softening {}; contact bond < exponential < linear \
+         {}\n",
+        holds(se.experiment_bracketed),
+        holds(se.ordering_holds)
     ));
     write_text(&opts.out.join("report.md"), &out)
 }
