@@ -1279,21 +1279,47 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     s.paper_peak_loads_n
         .insert("experiment".into(), experiment[..nh].to_vec());
     for h in 0..nh {
-        let m = |law: &str| mean(&s.peak_loads_n[law][h]);
-        if !(m("contact_bond") < m("exponential_softening")
-            && m("exponential_softening") < m("linear_softening"))
-        {
-            s.ordering_holds = false;
-        }
-        let experiment = mean(&s.paper_peak_loads_n["experiment"][h]);
-        if !(m("contact_bond") < experiment && experiment < m("linear_softening")) {
-            s.experiment_bracketed = false;
-        }
+        let o = s.ordering_at(h);
+        s.experiment_bracketed &= o.bracketed;
+        s.ordering_holds &= o.laws_ordered;
     }
     s.runs = runs;
     s.provenance = provenance(start);
     write_size_effect(&opts.out, &s, se)?;
     Ok(s)
+}
+
+/// The mean peaks (N) of one height and the paper's two orderings of them.
+struct HeightOrdering {
+    experiment: f64,
+    contact: f64,
+    linear: f64,
+    exponential: f64,
+    /// Contact bond < experiment < linear softening.
+    bracketed: bool,
+    /// Contact bond < exponential < linear softening.
+    laws_ordered: bool,
+}
+
+impl SizeEffect {
+    /// The mean peaks of height `h` and the paper's orderings of them.
+    fn ordering_at(&self, h: usize) -> HeightOrdering {
+        let m = |law: &str| mean(&self.peak_loads_n[law][h]);
+        let (contact, linear, exponential) = (
+            m("contact_bond"),
+            m("linear_softening"),
+            m("exponential_softening"),
+        );
+        let experiment = mean(&self.paper_peak_loads_n["experiment"][h]);
+        HeightOrdering {
+            experiment,
+            contact,
+            linear,
+            exponential,
+            bracketed: contact < experiment && experiment < linear,
+            laws_ordered: contact < exponential && exponential < linear,
+        }
+    }
 }
 
 fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(), String> {
@@ -1498,19 +1524,17 @@ fn size_effect_report(s: &SizeEffect) -> String {
         },
     ));
     for h in 0..nh {
-        let m = |law: &str| mean(&s.peak_loads_n[law][h]);
-        let experiment = mean(&s.paper_peak_loads_n["experiment"][h]);
-        let (cb, ls, es) = (
-            m("contact_bond"),
-            m("linear_softening"),
-            m("exponential_softening"),
-        );
+        let o = s.ordering_at(h);
         let yes = |b: bool| if b { "yes" } else { "**no**" };
         out.push_str(&format!(
-            "| {:.1} | {experiment:.1} | {cb:.1} | {ls:.1} | {es:.1} | {} | {} |\n",
+            "| {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} |\n",
             s.heights_m[h] * 1e3,
-            yes(cb < experiment && experiment < ls),
-            yes(cb < es && es < ls)
+            o.experiment,
+            o.contact,
+            o.linear,
+            o.exponential,
+            yes(o.bracketed),
+            yes(o.laws_ordered)
         ));
     }
     out.push_str(&format!(
