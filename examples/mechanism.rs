@@ -1,5 +1,5 @@
 //! Where a beam moves as a mechanism: load a three-point-bending scene for a number of steps
-//! (the platen's start as in `bending::load`), then print the mean motion, the supports' and the
+//! (the platen driven by `bending::platen_velocity`, as in `bending::load`), then print the mean motion, the supports' and the
 //! platen's disks, the fastest disks relative to the mean motion with their bond counts, and the
 //! kinetic energy per D/2 of length.
 //!
@@ -24,11 +24,9 @@ fn main() {
     let steps: u64 = steps.parse().expect("STEPS is a number");
     let beam = bending::build(&scene, &mut |s| eprintln!("{s}")).expect("the beam builds");
     let mut m = beam.model.clone();
-    let ramp_steps = (2.0 * bending::bending_period(&scene) / m.dt).ceil() as u64;
     let x0 = m.particles.x.clone();
     for _ in 0..steps {
-        let s = ((m.step + 1) as f64 / ramp_steps as f64).min(1.0);
-        let v = -scene.loading.velocity_m_per_s * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
+        let v = bending::platen_velocity(&scene, m.dt, m.step + 1);
         for &q in &beam.platen {
             m.particles.v[q][1] = v;
         }

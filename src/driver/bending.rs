@@ -721,6 +721,20 @@ pub fn run(scene: &BendingScene, progress: &mut dyn FnMut(&str)) -> Result<Finis
     load(scene, beam, start, progress)
 }
 
+/// The platen's vertical velocity (m/s, downwards negative) at loading step `step` (from 1) with
+/// time step `dt`: the scene's velocity reached by a half-cosine ramp over `loading.ramp_steps`
+/// (0: two periods of the first bending mode), so that the beam starts without a shock.
+pub fn platen_velocity(scene: &BendingScene, dt: f64, step: u64) -> f64 {
+    let l = &scene.loading;
+    let ramp_steps = match l.ramp_steps {
+        0 => (2.0 * bending_period(scene) / dt).ceil() as u64,
+        n => n,
+    };
+    let s = (step as f64 / ramp_steps as f64).min(1.0);
+    let ramp = 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
+    -l.velocity_m_per_s * ramp
+}
+
 /// Load a built beam until the stop criterion; `start` is when its generation began.
 pub fn load(
     scene: &BendingScene,
@@ -734,10 +748,6 @@ pub fn load(
     let t_report = scene.specimen.report_thickness_m / scene.bond.thickness_m;
     let l = &scene.loading;
     let every = scene.integration.output_every;
-    let ramp_steps = match l.ramp_steps {
-        0 => (2.0 * bending_period(scene) / model.dt).ceil() as u64,
-        n => n,
-    };
     let x0 = [
         model.particles.x[beam.mouth[0]][0],
         model.particles.x[beam.mouth[1]][0],
@@ -779,9 +789,7 @@ pub fn load(
     };
     rows.push(row(&model, 0.0, load_of(&model)));
     loop {
-        let s = ((model.step + 1) as f64 / ramp_steps as f64).min(1.0);
-        let ramp = 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
-        let v = -l.velocity_m_per_s * ramp;
+        let v = platen_velocity(scene, model.dt, model.step + 1);
         for &q in &beam.platen {
             model.particles.v[q][1] = v;
         }
