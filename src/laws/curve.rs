@@ -20,6 +20,36 @@ pub struct Inversion {
     pub fallback: bool,
 }
 
+/// A bond's spring in one loading direction: strength, stiffness and fracture work, with the
+/// reciprocals that the update has computed anyway, so that a curve is built without divisions of
+/// its own (they sit on the update's critical path).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spring {
+    /// Strength S (N).
+    pub s: f64,
+    /// 1/S (1/N).
+    pub inv_s: f64,
+    /// Stiffness K (N/m).
+    pub k: f64,
+    /// Compliance 1/K (m/N).
+    pub compliance: f64,
+    /// Fracture work A·g_f (J).
+    pub work: f64,
+}
+
+impl Spring {
+    /// The spring of strength `s` (N), stiffness `k` (N/m) and fracture work `work` (J).
+    pub fn new(s: f64, k: f64, work: f64) -> Self {
+        Spring {
+            s,
+            inv_s: 1.0 / s,
+            k,
+            compliance: 1.0 / k,
+            work,
+        }
+    }
+}
+
 /// A softening curve F(κ) for one direction.
 pub trait SofteningCurve {
     /// True when [`SofteningCurve::kappa_from_damage_from`] returns the guess itself, bit for
@@ -82,6 +112,13 @@ pub trait SofteningCurve {
     /// True when the bond counts as broken at κ, whose softened strength `strength` is known.
     fn is_exhausted_at(&self, kappa: f64, _strength: f64) -> bool {
         self.is_exhausted(kappa)
+    }
+
+    /// True when [`SofteningCurve::kappa_from_damage_from`] with the paper's iteration started at
+    /// `kappa` (m) returns `kappa` itself after one iteration, for [`Self::RETURNS_EXACT_GUESS`]
+    /// curves; false by default.
+    fn is_root(&self, _damage: f64, _kappa: f64, _newton: &Newton) -> bool {
+        false
     }
 
     /// [`SofteningCurve::kappa_from_damage`] with a starting guess κ (m; ignored by default).

@@ -3,6 +3,8 @@
 //! α is the angle between the resultant force and the (tensile) normal: α = 0 is pure tension,
 //! α = 90° pure shear. Only the tension side uses these (Eq. (7), F_n ≤ 0).
 
+use super::curve::Spring;
+
 /// A loading direction given by cos α and sin α (both ≥ 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Direction {
@@ -62,34 +64,37 @@ impl ForceSquares {
         self.normal + self.shear
     }
 
-    /// F_n²/K_n + |F_s|²/K_s = F_α²/K_α by Eq. (6) (m·N), from the compliances 1/K_n and 1/K_s.
-    fn compliance_weight(&self, compliance_n: f64, compliance_s: f64) -> f64 {
-        self.normal * compliance_n + self.shear * compliance_s
-    }
-
-    /// Equivalent stiffness K_α of Eq. (6) (N/m): F_α² / (F_n²/K_n + |F_s|²/K_s).
-    pub fn stiffness(&self, compliance_n: f64, compliance_s: f64) -> f64 {
-        self.resultant2() / self.compliance_weight(compliance_n, compliance_s)
-    }
-
-    /// Equivalent compliance 1/K_α of Eq. (6) (m/N): (F_n²/K_n + |F_s|²/K_s) / F_α².
-    pub fn compliance(&self, compliance_n: f64, compliance_s: f64) -> f64 {
-        self.compliance_weight(compliance_n, compliance_s) / self.resultant2()
-    }
-
-    /// Strength S_α of Eq. (8) (N) for a force of magnitude `resultant` = F_α:
-    /// F_α / √(F_n²/S_n² + |F_s|²/S_s²). The reciprocals 1/S² depend on the bond only, so their
-    /// divisions do not wait for the force.
-    pub fn strength(&self, resultant: f64, sn: f64, ss: f64) -> f64 {
+    /// The spring in this force's direction, for a force of magnitude `resultant` = F_α > 0 (and
+    /// `inv_resultant` = 1/F_α, which the caller needs as well): K_α of
+    /// Eq. (6) = F_α² / (F_n²/K_n + |F_s|²/K_s) from the compliances 1/K_n, 1/K_s (m/N), and
+    /// S_α of Eq. (8) = F_α / √(F_n²/S_n² + |F_s|²/S_s²) from the strengths `sn`, `ss` (N), with
+    /// their reciprocals; and the share of the resultant's elastic energy held by the normal
+    /// spring, K_α cos²α/K_n = (F_n²/K_n)/(F_n²/K_n + |F_s|²/K_s) (the shear spring holds the
+    /// rest; on the paper's single-contact path this is also g_n/g_α of Table 1, because the
+    /// plastic displacement follows the elastic one).
+    ///
+    /// Two divisions, neither waiting for the other: 1/(F_α²/K_α) and F_α/√(…); the reciprocals
+    /// 1/S² depend on the bond only.
+    #[inline(always)]
+    pub fn spring(
+        &self,
+        (resultant, inv_resultant): (f64, f64),
+        (compliance_n, compliance_s): (f64, f64),
+        (sn, ss): (f64, f64),
+        work: f64,
+    ) -> (Spring, f64) {
+        let normal_weight = self.normal * compliance_n;
+        let weight = normal_weight + self.shear * compliance_s; // F_α²/K_α
+        let inv_weight = 1.0 / weight;
         let (inv_sn2, inv_ss2) = (1.0 / (sn * sn), 1.0 / (ss * ss));
-        resultant / (self.normal * inv_sn2 + self.shear * inv_ss2).sqrt()
-    }
-
-    /// Share of the resultant's elastic energy held by the normal spring, K_α cos²α/K_n =
-    /// (F_n²/K_n)/(F_n²/K_n + |F_s|²/K_s) (the shear spring holds the rest). On the paper's
-    /// single-contact path this is also g_n/g_α of Table 1, because the plastic displacement
-    /// follows the elastic one.
-    pub fn normal_energy_share(&self, compliance_n: f64, compliance_s: f64) -> f64 {
-        self.normal * compliance_n / self.compliance_weight(compliance_n, compliance_s)
+        let root = (self.normal * inv_sn2 + self.shear * inv_ss2).sqrt(); // F_α/S_α
+        let spring = Spring {
+            s: resultant / root,
+            inv_s: root * inv_resultant,
+            k: self.resultant2() * inv_weight,
+            compliance: weight * inv_resultant * inv_resultant,
+            work,
+        };
+        (spring, normal_weight * inv_weight)
     }
 }

@@ -10,7 +10,7 @@
 //!   solve of the same equation in log form (a Lambert-W problem), which converges in a few
 //!   iterations for every D_f < 1. Both are exact inverses; the fallback is flagged.
 
-use super::curve::{Inversion, SofteningCurve};
+use super::curve::{Inversion, SofteningCurve, Spring};
 use super::{InversionMethod, Newton};
 
 /// The bond is treated as broken once its softened strength falls below this fraction of S.
@@ -28,10 +28,14 @@ const START_IS_ROOT: f64 = 16.0 * f64::EPSILON;
 pub struct ExponentialCurve {
     /// S (N).
     pub s: f64,
+    /// 1/S (1/N).
+    pub inv_s: f64,
     /// K (N/m).
     pub k: f64,
     /// u_e = S/K (m).
     pub u_e: f64,
+    /// 1/u_e = K/S (1/m).
+    pub inv_u_e: f64,
     /// u_f − u_e (m), the decay length of Eq. (9).
     pub delta: f64,
     /// 1/(u_f − u_e) (1/m).
@@ -42,15 +46,29 @@ impl ExponentialCurve {
     /// Curve for strength `s` (N), stiffness `k` (N/m) and fracture work `work` = A·g_f (J),
     /// regularized by Eq. (14). The caller guarantees u_f > u_e (see [`crate::laws::snap_back`]).
     pub fn new(s: f64, k: f64, work: f64) -> Self {
-        let u_e = s / k;
-        let u_f = s / (2.0 * k) + work / s; // Eq. (14)
+        Self::from_spring(&Spring::new(s, k, work))
+    }
+
+    /// The curve of a spring whose reciprocals are known: one division, for 1/(u_f − u_e).
+    #[inline(always)]
+    pub fn from_spring(spring: &Spring) -> Self {
+        let Spring {
+            s,
+            inv_s,
+            k,
+            compliance,
+            work,
+        } = *spring;
+        let u_e = s * compliance;
         let two_k = 2.0 * k;
         ExponentialCurve {
             s,
+            inv_s,
             k,
             u_e,
-            delta: u_f - u_e,
-            // 1/(u_f − u_e) = 2KS/(2K·A g_f − S²) by Eq. (14): one division after S, not two.
+            inv_u_e: k * inv_s,
+            delta: work * inv_s - 0.5 * u_e, // u_f − u_e, u_f = S/(2K) + A·g_f/S by Eq. (14)
+            // 1/(u_f − u_e) = 2KS/(2K·A g_f − S²) by Eq. (14): it waits for S only.
             inv_delta: two_k * s / (two_k * work - s * s),
         }
     }
@@ -73,19 +91,19 @@ impl ExponentialCurve {
     /// = (u/u_e)e^x needs no division, and uδ/(u + δ) depends on u alone, so no division waits
     /// for the exponential. (It also keeps the digits that 1 − a − D_f loses as D_f → 1.)
     pub fn newton_paper_from(&self, mut u: f64, damage: f64, newton: &Newton) -> (f64, u32, bool) {
-        let (u_e, delta, inv_delta) = (self.u_e, self.delta, self.inv_delta);
-        let remaining_per_u_e = (1.0 - damage) / u_e; // (1 − D_f)/u_e
+        let (u_e, delta) = (self.u_e, self.delta);
+        let remaining_per_u_e = (1.0 - damage) * self.inv_u_e; // (1 − D_f)/u_e
         for it in 1..=newton.max_iterations {
-            let growth = ((u - u_e) * inv_delta).exp(); // e^x = (u_e/u)/a
-            let step = (remaining_per_u_e * u * growth - 1.0) * (u * delta / (u + delta));
-            if !step.is_finite() {
-                return (u, it, false);
-            }
-            if it == 1 && step.abs() <= START_IS_ROOT * u {
+            let ratio = self.newton_ratio(u, remaining_per_u_e);
+            if it == 1 && self.ratio_is_root(ratio, u) {
                 // The start is the root to round-off (the force guess of a bond that stays on its
                 // yield surface): it is returned unchanged, so that work begun from it while the
-                // iteration checked it stands (`softening::tension_shear`).
+                // iteration checked it stands (`softening::keep_softening`).
                 return (u, it, true);
+            }
+            let step = ratio * (u * delta / (u + delta));
+            if !step.is_finite() {
+                return (u, it, false);
             }
             let converged = step.abs() <= newton.tolerance;
             // Never below u_e: from the paper's start at u_e the iterates rise monotonically and
@@ -96,6 +114,21 @@ impl ExponentialCurve {
             }
         }
         (u, newton.max_iterations, false)
+    }
+
+    /// (1 − D_f)/a − 1 at κ = `u`, with a = 1 − D_f(u) (Eq. (9)) and `remaining_per_u_e` =
+    /// (1 − D_f)/u_e: the Newton step of [`Self::newton_paper_from`] is this times uδ/(u + δ).
+    #[inline(always)]
+    fn newton_ratio(&self, u: f64, remaining_per_u_e: f64) -> f64 {
+        let growth = ((u - self.u_e) * self.inv_delta).exp(); // e^x = (u_e/u)/a
+        remaining_per_u_e * u * growth - 1.0
+    }
+
+    /// |step| ≤ START_IS_ROOT·u for the step of `ratio` at `u`, multiplied out so that no division
+    /// waits for the exponential.
+    #[inline(always)]
+    fn ratio_is_root(&self, ratio: f64, u: f64) -> bool {
+        ratio.abs() * self.delta <= START_IS_ROOT * (u + self.delta)
     }
 
     /// Exact inverse in log form: with y = κ/δ and c = u_e/δ, Eq. (9) reads
@@ -196,6 +229,10 @@ impl SofteningCurve for ExponentialCurve {
         self.k
     }
 
+    fn elastic_limit(&self) -> f64 {
+        self.u_e
+    }
+
     fn softened_strength(&self, kappa: f64) -> f64 {
         self.s * (-(kappa - self.u_e) / self.delta).exp() // Eq. (10)
     }
@@ -211,13 +248,24 @@ impl SofteningCurve for ExponentialCurve {
     fn advance(&self, _kappa_old: f64, strength_old: f64, increment: f64) -> (f64, f64) {
         let m = exp_m1_nonpositive(-increment * self.inv_delta); // e_new/e_old − 1 ∈ (−1, 0]
         let strength_new = strength_old * (1.0 + m);
-        let e_old = strength_old / self.s;
+        let e_old = strength_old * self.inv_s;
         let g = -m * strength_old * (0.5 * self.u_e * e_old * (2.0 + m) + self.delta);
         (strength_new, g)
     }
 
     fn is_exhausted_at(&self, _kappa: f64, strength: f64) -> bool {
         strength <= BREAK_STRENGTH_RATIO * self.s
+    }
+
+    #[inline(always)]
+    fn is_root(&self, damage: f64, kappa: f64, newton: &Newton) -> bool {
+        damage > 0.0
+            && kappa >= self.u_e
+            && newton.max_iterations >= 1
+            && self.ratio_is_root(
+                self.newton_ratio(kappa, (1.0 - damage) * self.inv_u_e),
+                kappa,
+            )
     }
 
     fn kappa_from_damage_from(&self, damage: f64, newton: &Newton, guess: f64) -> Inversion {

@@ -5,7 +5,7 @@
 //! prescribed fracture work A·g_f whatever the bond radius (the linear analogue of Eq. (14)).
 //! Its damage function inverts in closed form, so no iteration is needed.
 
-use super::curve::{Inversion, SofteningCurve};
+use super::curve::{Inversion, SofteningCurve, Spring};
 use super::Newton;
 
 /// Linear softening curve in one direction.
@@ -24,11 +24,17 @@ pub struct LinearCurve {
 impl LinearCurve {
     /// Curve for strength `s` (N), stiffness `k` (N/m) and fracture work `work` = A·g_f (J).
     pub fn new(s: f64, k: f64, work: f64) -> Self {
+        Self::from_spring(&Spring::new(s, k, work))
+    }
+
+    /// The curve of a spring whose reciprocals are known: no division.
+    #[inline(always)]
+    pub fn from_spring(spring: &Spring) -> Self {
         LinearCurve {
-            s,
-            k,
-            u_e: s / k,
-            u_f: 2.0 * work / s,
+            s: spring.s,
+            k: spring.k,
+            u_e: spring.s * spring.compliance,
+            u_f: 2.0 * spring.work * spring.inv_s,
         }
     }
 
@@ -45,6 +51,10 @@ impl SofteningCurve for LinearCurve {
 
     fn stiffness(&self) -> f64 {
         self.k
+    }
+
+    fn elastic_limit(&self) -> f64 {
+        self.u_e
     }
 
     fn softened_strength(&self, kappa: f64) -> f64 {

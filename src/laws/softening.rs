@@ -14,7 +14,7 @@
 //! side it is split between the springs in the ratio of their elastic energies,
 //! K_α cos²α/K_n : K_α sin²α/K_s, which is g_n : g_s of Table 1 on the paper's path.
 
-use super::curve::SofteningCurve;
+use super::curve::{SofteningCurve, Spring};
 use super::direction::ForceSquares;
 use super::{frictional_contact, norm3, scale3, InversionMethod, Law, Step};
 use crate::state::BondState;
@@ -25,21 +25,23 @@ use crate::state::BondState;
 /// must not soften again.
 const ON_SURFACE: f64 = 1.0 + 4.0 * f64::EPSILON;
 
-/// A softening curve built from a bond's strength, stiffness and fracture work.
+/// A softening curve built from a bond's spring in one direction.
 pub trait FromBond: SofteningCurve {
-    /// Curve with strength `s` (N), stiffness `k` (N/m) and fracture work `work` = A·g_f (J).
-    fn from_bond(s: f64, k: f64, work: f64) -> Self;
+    /// Curve of the spring's strength, stiffness and fracture work.
+    fn from_spring(spring: &Spring) -> Self;
 }
 
 impl FromBond for super::exponential_softening::ExponentialCurve {
-    fn from_bond(s: f64, k: f64, work: f64) -> Self {
-        Self::new(s, k, work)
+    #[inline(always)]
+    fn from_spring(spring: &Spring) -> Self {
+        Self::from_spring(spring)
     }
 }
 
 impl FromBond for super::linear_softening::LinearCurve {
-    fn from_bond(s: f64, k: f64, work: f64) -> Self {
-        Self::new(s, k, work)
+    #[inline(always)]
+    fn from_spring(spring: &Spring) -> Self {
+        Self::from_spring(spring)
     }
 }
 
@@ -143,78 +145,148 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
         accept(st, f_n, f_s);
         return Step::default();
     }
-    let (cn, cs) = (law.compliance_normal, law.compliance_shear);
-    let k = squares.stiffness(cn, cs); // Eq. (6)
-    let compliance = squares.compliance(cn, cs); // 1/K_α, a parallel division (not 1/k after k)
-    let s = squares.strength(resultant, st.strength_normal, st.strength_shear); // Eq. (8)
-    let curve = C::from_bond(s, k, st.fracture_work);
+    let inv_resultant = 1.0 / resultant;
+    // Eq. (6) and (8): K_α, S_α and their reciprocals, divisions side by side.
+    let (spring, share_n) = squares.spring(
+        (resultant, inv_resultant),
+        (law.compliance_normal, law.compliance_shear),
+        (st.strength_normal, st.strength_shear),
+        st.fracture_work,
+    );
+    let trial = Trial {
+        f_n,
+        f_s,
+        resultant,
+        inv_resultant,
+        share_n,
+    };
+    let curve = C::from_spring(&spring);
     // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
     // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
-    let guess = || tension_resultant(st) / ((1.0 - st.damage) * k);
-    let from_force = C::RETURNS_EXACT_GUESS && law.newton.method == InversionMethod::PaperFromForce;
-    let guess_kappa = if from_force { guess() } else { f64::NAN };
-    // While a bond keeps softening in one direction the guess is the root, and the inversion
-    // only confirms it: the step along the curve is begun from the guess at once, so that its
-    // exponential runs beside the inversion's instead of after it, and kept if the inversion
-    // returns the guess itself (then every value below is the one it would compute: bit for bit
-    // the same step).
-    let speculative = if from_force && guess_kappa >= curve.elastic_limit() {
-        let strength_guess = (1.0 - st.damage) * k * guess_kappa; // as in `at_damage`
-        (resultant > strength_guess * ON_SURFACE).then(|| {
-            let increment = (resultant - strength_guess) * compliance;
-            curve.advance(guess_kappa, strength_guess, increment)
-        })
-    } else {
-        None
-    };
-    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, || {
-        if from_force {
-            guess_kappa
-        } else {
-            guess()
+    let guess = tension_resultant(st) * spring.compliance / (1.0 - st.damage);
+    if C::RETURNS_EXACT_GUESS && law.newton.method == InversionMethod::PaperFromForce {
+        if let Some(step) = keep_softening(law, st, &trial, &spring, &curve, guess) {
+            return step;
         }
-    }); // Eq. (15)
+    }
+    tension_shear_general(law, st, &trial, &spring, &curve, guess)
+}
+
+/// The elastic trial force on the tension side, and what the update derives from it alone.
+struct Trial {
+    f_n: f64,
+    f_s: [f64; 3],
+    /// F_α of Eq. (1) (N) and its reciprocal.
+    resultant: f64,
+    inv_resultant: f64,
+    /// The normal spring's share of the elastic energy ([`ForceSquares::spring`]).
+    share_n: f64,
+}
+
+/// The common softening step of [`InversionMethod::PaperFromForce`]: a bond that keeps softening
+/// in one direction, whose stored force implies the κ that its D_f holds. The step along the curve
+/// is taken from that guess at once, while the paper's Newton–Raphson (its first iteration) checks
+/// that the guess is the root; so the exponential of the check runs beside the step's instead of
+/// before it. Every value is the one [`tension_shear_general`] computes from the same root, bit for
+/// bit; None (nothing written) where the guess is not the root or the step is not a softening one,
+/// and the general update decides.
+#[inline(always)]
+fn keep_softening<C: FromBond>(
+    law: &Law,
+    st: &mut BondState,
+    trial: &Trial,
+    spring: &Spring,
+    curve: &C,
+    guess: f64,
+) -> Option<Step> {
+    let strength_old = (1.0 - st.damage) * spring.k * guess; // as in `SofteningCurve::at_damage`
+    let increment = (trial.resultant - strength_old) * spring.compliance; // Eq. (16), as below
+    let softens = guess >= curve.elastic_limit()
+        && trial.resultant > strength_old * ON_SURFACE
+        && guess + increment > guess;
+    if !softens {
+        return None;
+    }
+    let advanced = curve.advance(guess, strength_old, increment);
+    if !curve.is_root(st.damage, guess, &law.newton) {
+        return None; // Eq. (15) from the guess needs more than its first iteration
+    }
+    soften(law, st, trial, spring, curve, guess + increment, advanced);
+    Some(Step {
+        iterations: 1,
+        fallback: false,
+    })
+}
+
+/// Every tension-side update but [`keep_softening`]'s: κ from D_f by the inversion of Eq. (15),
+/// then an elastic step inside the current yield surface or a softening step onto it.
+#[inline(never)]
+fn tension_shear_general<C: FromBond>(
+    law: &Law,
+    st: &mut BondState,
+    trial: &Trial,
+    spring: &Spring,
+    curve: &C,
+    guess: f64,
+) -> Step {
+    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, || guess); // Eq. (15)
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
     };
-    if resultant <= strength_old * ON_SURFACE {
-        accept(st, f_n, f_s); // inside the current yield surface: elastic
+    if trial.resultant <= strength_old * ON_SURFACE {
+        accept(st, trial.f_n, trial.f_s); // inside the current yield surface: elastic
         return step;
     }
     // Eq. (16), κ = u_p + F_α/K_α with u_p = D_f κ_old (Eq. (11)); as an increment over κ_old,
     // with S_old = (1 − D_f)K_α κ_old (Eq. (10)): κ − κ_old = (F_α − S_old)/K_α.
-    let increment = (resultant - strength_old) * compliance;
+    let increment = (trial.resultant - strength_old) * spring.compliance;
     let kappa = old.kappa + increment;
     if kappa <= old.kappa {
-        accept(st, f_n, f_s); // on the surface to round-off
+        accept(st, trial.f_n, trial.f_s); // on the surface to round-off
         return step;
     }
-    // Computed while the curve advances: no division waits for its result.
-    let inv_resultant = 1.0 / resultant;
-    let inv_k_kappa = 1.0 / (k * kappa);
-    let (strength, g) = match speculative {
-        Some(advanced) if old.kappa == guess_kappa => advanced,
-        _ => curve.advance(old.kappa, strength_old, increment),
-    };
-    let share_n = squares.normal_energy_share(cn, cs);
-    st.dissipated_normal += g * share_n;
-    st.dissipated_shear += g * (1.0 - share_n);
-    let scale = strength * inv_resultant; // Eq. (17)
-    accept(st, f_n * scale, scale3(f_s, scale));
-    st.approach_plastic = st.approach - st.force_normal * cn; // where F_n unloads to zero
+    let advanced = curve.advance(old.kappa, strength_old, increment);
+    soften(law, st, trial, spring, curve, kappa, advanced);
+    step
+}
+
+/// A softening step to κ, with `advanced` = (S_sof(κ), energy dissipated on the way): the forces
+/// scaled onto the new surface in their direction (Eq. (17)), D_f by Eq. (9), the dissipation
+/// split between the springs, and the bond broken once the curve is exhausted.
+#[inline(always)]
+fn soften<C: FromBond>(
+    law: &Law,
+    st: &mut BondState,
+    trial: &Trial,
+    spring: &Spring,
+    curve: &C,
+    kappa: f64,
+    (strength, g): (f64, f64),
+) {
+    let inv_k_kappa = spring.compliance / kappa;
+    st.dissipated_normal += g * trial.share_n;
+    st.dissipated_shear += g * (1.0 - trial.share_n);
+    let scale = strength * trial.inv_resultant; // Eq. (17)
+    accept(st, trial.f_n * scale, scale3(trial.f_s, scale));
+    st.approach_plastic = st.approach - st.force_normal * law.compliance_normal; // F_n = 0 there
     st.damage = (1.0 - strength * inv_k_kappa).max(st.damage); // Eq. (9)
     if curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
     }
-    step
 }
 
 fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
     let shear = norm3(f_s);
     let friction = law.friction * f_n;
     let excess = shear - friction; // F_s − μF_n, the ordinate of Fig. 5 in shear
-    let curve = C::from_bond(st.strength_shear, law.ks, st.fracture_work);
+    let curve = C::from_spring(&Spring {
+        s: st.strength_shear,
+        inv_s: 1.0 / st.strength_shear,
+        k: law.ks,
+        compliance: law.compliance_shear,
+        work: st.fracture_work,
+    });
     let guess = || {
         let stored = norm3(st.force_shear) - law.friction * st.force_normal.max(0.0);
         stored / ((1.0 - st.damage) * law.ks) // as in tension_shear
