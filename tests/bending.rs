@@ -427,8 +427,9 @@ fn a_graded_packing_with_an_empty_side_is_rejected() {
 /// A hinged support rests on a disk held by two bonds or more. This graded beam's surface disk
 /// nearest its right support hangs by one bond: chosen, it let the beam swing about it and the
 /// beam carried no load (K_IC 0.13 MPa√m, kinetic energy 0.8 of the elastic before the "peak").
+/// The studies' hinge (`Beam::hinge`) is a disk held by `HINGE_MIN_BONDS` (3) bonds or more.
 #[test]
-fn a_hinged_support_is_never_a_disk_held_by_one_bond() {
+fn a_hinged_support_is_a_disk_held_by_three_bonds_or_more() {
     use dembond::laws::LawKind;
     let opts = StudyOptions {
         graded: Some(0.5),
@@ -436,7 +437,7 @@ fn a_hinged_support_is_never_a_disk_held_by_one_bond() {
         ..StudyOptions::default()
     };
     let mut s = paper::size_dependency_beam(&opts, LawKind::ExponentialSoftening, 0.1, 0.75e-3, 20);
-    s.specimen.supports = Some("hinge".into());
+    s.specimen.hinge();
     let beam = bending::build(&s, &mut |_: &str| {}).unwrap();
     let bonds = &beam.model.bonds;
     assert_eq!(beam.supports.len(), 2);
@@ -447,7 +448,10 @@ fn a_hinged_support_is_never_a_disk_held_by_one_bond() {
             .zip(&bonds.j)
             .filter(|(&i, &j)| i as usize == q || j as usize == q)
             .count();
-        assert!(held >= 2, "support particle {q} held by {held} bond(s)");
+        assert!(
+            held >= bending::HINGE_MIN_BONDS as usize,
+            "support particle {q} held by {held} bond(s)"
+        );
     }
 }
 

@@ -102,6 +102,26 @@ pub struct Beam {
     /// the particle size (the platen stays a punch: at mid-span the beam does not rotate).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub supports: Option<String>,
+    /// Hinged supports only: the fewest bonds that hold the support disk. Absent: 2, the rule of
+    /// the scene files written before this key. [`Beam::hinge`] (the paper's studies) sets
+    /// [`HINGE_MIN_BONDS`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hinge_min_bonds: Option<u32>,
+}
+
+/// The fewest bonds that hold a hinge support disk in the paper's studies. A disk held by one
+/// bond is free to slide and rotate (a graded beam that carried no load hung from one); one held
+/// by two, in a loose row of coarse bottom disks each held by two or three, rolled out from
+/// under a beam of the size-dependency set (R̄ 0.5 mm, seed 24, band 1.0 D) before any bond had
+/// failed ([`mechanism`]).
+pub const HINGE_MIN_BONDS: u32 = 3;
+
+impl Beam {
+    /// Hinged supports (see [`Beam::supports`]) held by [`HINGE_MIN_BONDS`] bonds or more.
+    pub fn hinge(&mut self) {
+        self.supports = Some("hinge".into());
+        self.hinge_min_bonds = Some(HINGE_MIN_BONDS);
+    }
 }
 
 /// Platen loading and stop criteria.
@@ -168,6 +188,12 @@ impl BendingScene {
             "specimen.supports",
             "must be punch or hinge",
             b.supports.as_deref().unwrap_or(""),
+        )?;
+        scene::check(
+            b.hinge_min_bonds.is_none_or(|n| n >= 1),
+            "specimen.hinge_min_bonds",
+            "must be at least 1",
+            b.hinge_min_bonds.unwrap_or(0),
         )?;
         scene::validate_packing(&self.packing, b.depth_m)?;
         scene::validate_bond(&self.bond, &self.packing)?;
@@ -461,16 +487,15 @@ pub fn assemble(
         .fold(f64::INFINITY, f64::min);
     let span = scene.specimen.span_over_depth * d;
     let platen = glued(mid, true);
+    let min_bonds = scene.specimen.hinge_min_bonds.unwrap_or(2);
     let support = |centre: f64| {
         let window = glued(centre, false);
         match scene.specimen.supports.as_deref() {
             // The window's surface particle nearest the support's centre among those held by
-            // two bonds or more. A disk held by one bond is a mechanism: free to slide and
-            // rotate, it lets the beam swing about it (seen on a graded beam that carried no
-            // load: its support disk hung by one bond).
+            // `hinge_min_bonds` bonds or more ([`HINGE_MIN_BONDS`] in the paper's studies).
             Some("hinge") => window
                 .into_iter()
-                .filter(|&q| bond_count[q] >= 2)
+                .filter(|&q| bond_count[q] >= min_bonds)
                 .min_by(|&u, &v| {
                     (p.x[u][0] - centre)
                         .abs()

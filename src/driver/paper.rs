@@ -269,7 +269,11 @@ pub(crate) fn run_jobs_rejecting(
     let mut jobs = jobs;
     if let Some(kind) = &opts.supports {
         for j in &mut jobs {
-            j.scene.specimen.supports = Some(kind.clone());
+            if kind == "hinge" {
+                j.scene.specimen.hinge();
+            } else {
+                j.scene.specimen.supports = Some(kind.clone());
+            }
         }
     }
     let bar = if opts.quiet {

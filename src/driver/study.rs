@@ -598,7 +598,7 @@ pub fn radius(out: &Path, quick: bool) -> Result<Study, String> {
             let mut scene = paper::size_dependency_scene(LawKind::ExponentialSoftening, d, r);
             // Hinged supports: a glued punch's window grows with R_max (at least 4 R_max) and
             // clamps the beam more at the coarser radii, which would read as a size dependence.
-            scene.specimen.supports = Some("hinge".into());
+            scene.specimen.hinge();
             paper::Job::new(format!("beam_r{}", r * 1e3), scene)
         })
         .collect();
@@ -664,7 +664,7 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
         // Hinged supports for all: a glued punch's window is at least 4 R_max wide, so coarse
         // supports would clamp the beam more than fine ones (see `Beam::supports`).
         for s in [&mut fine, &mut coarse] {
-            s.specimen.supports = Some("hinge".into());
+            s.specimen.hinge();
             s.packing.seed = seed;
         }
         (fine, coarse)
