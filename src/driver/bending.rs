@@ -658,8 +658,9 @@ pub const MECHANISM_PEAK_FRACTION: f64 = 0.5;
 /// it to a mechanism. Found once in 376 graded beams (R̄ = 0.5 mm, seed 24 of the size
 /// dependency): the hinge support, a disk of the coarse part's bottom row held by two bonds in a
 /// cluster of disks held by two or three, rolled out (0.97 mm sideways, 196 rad/s) and the
-/// beam's end dropped; its "peak" was 135 N, K_IC 0.26 against 0.69 for the other beams.
-/// Returns the reason, or `None` for a sound run.
+/// beam's end dropped; its "peak" was 135 N, K_IC 0.26 against 0.69 for the other beams (with
+/// the support rule of [`HINGE_MIN_BONDS`] since, it loads soundly). Returns the reason, or `None`
+/// for a sound run.
 pub fn mechanism(rows: &[[f64; 13]], peak_n: f64, stop_fraction: f64) -> Option<String> {
     let mut largest = 0.0f64;
     for r in rows.iter().take_while(|r| r[11] + r[12] == 0.0) {
