@@ -153,27 +153,31 @@ fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64
         (st.strength_normal, st.strength_shear),
         st.fracture_work,
     );
+    let curve = C::from_spring(&spring);
+    // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
+    // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
+    let guess = tension_resultant(st) * spring.compliance / (1.0 - st.damage);
     let trial = Trial {
         f_n,
         f_s,
         resultant,
         inv_resultant,
         share_n,
+        spring,
+        curve,
+        guess,
     };
-    let curve = C::from_spring(&spring);
-    // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
-    // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
-    let guess = tension_resultant(st) * spring.compliance / (1.0 - st.damage);
     if C::RETURNS_EXACT_GUESS && law.newton.method == InversionMethod::PaperFromForce {
-        if let Some(step) = keep_softening(law, st, &trial, &spring, &curve, guess) {
+        if let Some(step) = keep_softening(law, st, &trial) {
             return step;
         }
     }
-    tension_shear_general(law, st, &trial, &spring, &curve, guess)
+    tension_shear_general(law, st, &trial)
 }
 
-/// The elastic trial force on the tension side, and what the update derives from it alone.
-struct Trial {
+/// The elastic trial force on the tension side, and what the update derives from it and the state
+/// alone.
+struct Trial<C> {
     f_n: f64,
     f_s: [f64; 3],
     /// F_α of Eq. (1) (N) and its reciprocal.
@@ -181,6 +185,11 @@ struct Trial {
     inv_resultant: f64,
     /// The normal spring's share of the elastic energy ([`ForceSquares::spring`]).
     share_n: f64,
+    /// The spring in the trial force's direction (Eq. (6), (8)) and its softening curve.
+    spring: Spring,
+    curve: C,
+    /// The κ that the stored force implies (m), the from-force start of Eq. (15).
+    guess: f64,
 }
 
 /// The common softening step of [`InversionMethod::PaperFromForce`]: a bond that keeps softening
@@ -191,14 +200,8 @@ struct Trial {
 /// bit; None (nothing written) where the guess is not the root or the step is not a softening one,
 /// and the general update decides.
 #[inline(always)]
-fn keep_softening<C: FromBond>(
-    law: &Law,
-    st: &mut BondState,
-    trial: &Trial,
-    spring: &Spring,
-    curve: &C,
-    guess: f64,
-) -> Option<Step> {
+fn keep_softening<C: FromBond>(law: &Law, st: &mut BondState, trial: &Trial<C>) -> Option<Step> {
+    let (spring, curve, guess) = (&trial.spring, &trial.curve, trial.guess);
     let strength_old = (1.0 - st.damage) * spring.k * guess; // as in `SofteningCurve::at_damage`
     let increment = (trial.resultant - strength_old) * spring.compliance; // Eq. (16), as below
     let softens = guess >= curve.elastic_limit()
@@ -211,7 +214,7 @@ fn keep_softening<C: FromBond>(
     if !curve.is_root(st.damage, guess, &law.newton) {
         return None; // Eq. (15) from the guess needs more than its first iteration
     }
-    soften(law, st, trial, spring, curve, guess + increment, advanced);
+    soften(law, st, trial, guess + increment, advanced);
     Some(Step {
         iterations: 1,
         fallback: false,
@@ -221,15 +224,9 @@ fn keep_softening<C: FromBond>(
 /// Every tension-side update but [`keep_softening`]'s: κ from D_f by the inversion of Eq. (15),
 /// then an elastic step inside the current yield surface or a softening step onto it.
 #[inline(never)]
-fn tension_shear_general<C: FromBond>(
-    law: &Law,
-    st: &mut BondState,
-    trial: &Trial,
-    spring: &Spring,
-    curve: &C,
-    guess: f64,
-) -> Step {
-    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, || guess); // Eq. (15)
+fn tension_shear_general<C: FromBond>(law: &Law, st: &mut BondState, trial: &Trial<C>) -> Step {
+    let (spring, curve) = (&trial.spring, &trial.curve);
+    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, || trial.guess); // Eq. (15)
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
@@ -247,7 +244,7 @@ fn tension_shear_general<C: FromBond>(
         return step;
     }
     let advanced = curve.advance(old.kappa, strength_old, increment);
-    soften(law, st, trial, spring, curve, kappa, advanced);
+    soften(law, st, trial, kappa, advanced);
     step
 }
 
@@ -258,20 +255,18 @@ fn tension_shear_general<C: FromBond>(
 fn soften<C: FromBond>(
     law: &Law,
     st: &mut BondState,
-    trial: &Trial,
-    spring: &Spring,
-    curve: &C,
+    trial: &Trial<C>,
     kappa: f64,
     (strength, g): (f64, f64),
 ) {
-    let inv_k_kappa = spring.compliance / kappa;
+    let inv_k_kappa = trial.spring.compliance / kappa;
     st.dissipated_normal += g * trial.share_n;
     st.dissipated_shear += g * (1.0 - trial.share_n);
     let scale = strength * trial.inv_resultant; // Eq. (17)
     accept(st, trial.f_n * scale, scale3(trial.f_s, scale));
     st.approach_plastic = st.approach - st.force_normal * law.compliance_normal; // F_n = 0 there
     st.damage = (1.0 - strength * inv_k_kappa).max(st.damage); // Eq. (9)
-    if curve.is_exhausted_at(kappa, strength) {
+    if trial.curve.is_exhausted_at(kappa, strength) {
         frictional_contact::break_bond(law, st);
     }
 }
