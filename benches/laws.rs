@@ -7,8 +7,10 @@
 //! ```
 //!
 //! Part 1, ns per update for each law and each state (elastic; softening, i.e. loading on the
-//! softening branch so that every update inverts Eq. (15); broken and open; compression-shear on
-//! the Mohr–Coulomb branch), through four entries: the batched Rust entry (`api::update_batch`),
+//! softening branch so that every update inverts Eq. (15), in a fixed direction, where the force
+//! of the last step gives the root at once; softening-turning, the same with the direction
+//! turning a little at every step, as in a packing, where it gives a close start; broken and open;
+//! compression-shear on the Mohr–Coulomb branch), through four entries: the batched Rust entry (`api::update_batch`),
 //! the batched C entry (`dembond_bond_update_batch_2d`), the single-bond C entry
 //! (`dembond_bond_update_2d`, which validates the parameters at every call) and the single-bond
 //! Rust entry with a pre-validated law (`api::update_validated`). A batched update reads and
@@ -59,6 +61,9 @@ const RADIUS: f64 = 5e-3;
 enum Kind {
     Elastic,
     Softening,
+    /// Softening while the loading direction turns a little at every update, as in a packing:
+    /// the increments are 10° off the direction in which the bond was brought to softening.
+    SofteningTurning,
     Broken,
     CompressionShear,
 }
@@ -68,6 +73,7 @@ impl Kind {
         match self {
             Kind::Elastic => "elastic",
             Kind::Softening => "softening",
+            Kind::SofteningTurning => "softening-turning",
             Kind::Broken => "broken",
             Kind::CompressionShear => "compression-shear",
         }
@@ -97,7 +103,7 @@ struct Batch {
 }
 
 fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
-    if kind == Kind::Softening && law == LawKind::ContactBond {
+    if matches!(kind, Kind::Softening | Kind::SofteningTurning) && law == LawKind::ContactBond {
         return None;
     }
     let p = params(law);
@@ -138,6 +144,11 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
                 go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
                 (-1e-5 * u_e * c, 1e-5 * u_e * s, false)
             }
+            Kind::SofteningTurning => {
+                go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
+                let turned = alpha + 10f64.to_radians();
+                (-1e-5 * u_e * turned.cos(), 1e-5 * u_e * turned.sin(), false)
+            }
             // Far past failure, then ± a small opening (no contact).
             Kind::Broken => {
                 go(&mut st, -400.0 * u_e * c, 400.0 * u_e * s, 4000);
@@ -159,12 +170,14 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
         let b = BondState::from_slice(&st);
         let ok = match kind {
             Kind::Elastic => b.damage == 0.0 && !b.is_broken(),
-            Kind::Softening | Kind::CompressionShear if law != LawKind::ContactBond => {
+            Kind::Softening | Kind::SofteningTurning | Kind::CompressionShear
+                if law != LawKind::ContactBond =>
+            {
                 b.damage > 0.0 && !b.is_broken()
             }
             Kind::CompressionShear => b.damage == 0.0 && !b.is_broken(),
             Kind::Broken => b.is_broken(),
-            Kind::Softening => false,
+            Kind::Softening | Kind::SofteningTurning => false,
         };
         assert!(ok, "{} {}: state not reached", law.key(), kind.name());
         templates.push((st, dn, ds, alternate));
@@ -294,12 +307,16 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
         for kind in [
             Kind::Elastic,
             Kind::Softening,
+            Kind::SofteningTurning,
             Kind::Broken,
             Kind::CompressionShear,
         ] {
             for &n in sizes {
                 if variant.1 != InversionMethod::Paper
-                    && !matches!(kind, Kind::Softening | Kind::CompressionShear)
+                    && !matches!(
+                        kind,
+                        Kind::Softening | Kind::SofteningTurning | Kind::CompressionShear
+                    )
                 {
                     continue; // the inversion only runs on the softening branches
                 }

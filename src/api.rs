@@ -628,6 +628,14 @@ fn step_validated(
             return Ok(Step::default());
         }
     }
+    // A damaged bond in tension (softening, or elastic inside its current yield surface),
+    // likewise stored only when finite.
+    if let Some((values, step)) = laws::try_tension(law, st, du_n, du_s) {
+        if values.is_finite() {
+            values.store(st);
+            return Ok(step);
+        }
+    }
     step_general(law, block, du_n, du_s)
 }
 
@@ -727,8 +735,8 @@ pub fn update_batch<const DIM: usize>(
     }
     let mut first: Option<(usize, Error)> = None;
     for (i, block) in states.iter_mut().enumerate() {
-        let mut s = [0.0; 3];
-        s[..DIM].copy_from_slice(&du_s[i * DIM..(i + 1) * DIM]);
+        // The components past DIM as constants, so that a 2D batch leaves their arithmetic out.
+        let s = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
         match step_validated(&law, block, du_n[i], s) {
             Ok(step) => {
                 if let Some(o) = out.as_deref_mut() {

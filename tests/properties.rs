@@ -2,7 +2,9 @@
 //! to compression and back. Invariants checked at every step: damage never decreases, the force
 //! stays on or inside the current yield surface, every energy term is non-negative, the work done
 //! on the bond equals U + G + friction (within the trapezoidal rule's own bound), a broken bond
-//! stays broken, forces are finite, and the 3D entry with shear on one axis is the 2D entry.
+//! stays broken, forces are finite, the 3D entry with shear on one axis is the 2D entry, and the
+//! ABI's entry (which takes its straight paths for the elastic and the damaged tension-side
+//! updates) leaves the same state, bit for bit, as the law's full update called directly.
 
 mod common;
 
@@ -11,7 +13,7 @@ use dembond::laws::curve::SofteningCurve;
 use dembond::laws::direction::Direction;
 use dembond::laws::exponential_softening::ExponentialCurve;
 use dembond::laws::linear_softening::LinearCurve;
-use dembond::laws::{LawKind, Newton};
+use dembond::laws::{InversionMethod, LawKind, Newton};
 use dembond::state::{BondState, STATE_LEN};
 use proptest::prelude::*;
 
@@ -68,11 +70,15 @@ fn capacity(params: &LawParams, st: &BondState, r: &Response) -> f64 {
 
 fn check_path(
     kind: LawKind,
+    inversion: InversionMethod,
     segments: &[((f64, f64), usize)],
     angle: f64,
 ) -> Result<(), TestCaseError> {
-    let (params, geometry) = common::section31(kind);
+    let (mut params, geometry) = common::section31(kind);
+    params.inversion = inversion as u32;
+    let law = params.validate().unwrap();
     let mut s2 = api::create(&params, &geometry).unwrap();
+    let mut full = s2;
     let mut s3 = api::create(&params, &geometry).unwrap();
     let mut sx = api::create(&params, &geometry).unwrap();
     let (c, s) = (angle.cos(), angle.sin());
@@ -83,6 +89,17 @@ fn check_path(
         for _ in 0..n {
             let (du_n, du_s) = (dn * U_E, ds * U_E);
             let r = api::update_2d(&params, &mut s2, du_n, du_s).unwrap();
+            dembond::laws::update(
+                &law,
+                BondState::from_slice_mut(&mut full),
+                du_n,
+                [du_s, 0.0, 0.0],
+            );
+            prop_assert_eq!(
+                full,
+                s2,
+                "the ABI's straight paths are the law's full update"
+            );
             let r3 = api::update_3d(&params, &mut s3, du_n, [du_s * c, du_s * s, 0.0]).unwrap();
             // 3D with shear along a direction in the tangent plane = 2D with the same magnitude.
             let f3 = r3.force_shear[0].hypot(r3.force_shear[1]);
@@ -158,17 +175,25 @@ proptest! {
 
     #[test]
     fn exponential_softening_invariants(p in path(), angle in 0.0f64..std::f64::consts::TAU) {
-        check_path(LawKind::ExponentialSoftening, &p, angle)?;
+        check_path(LawKind::ExponentialSoftening, InversionMethod::Paper, &p, angle)?;
+    }
+
+    #[test]
+    fn exponential_softening_invariants_from_the_force(
+        p in path(),
+        angle in 0.0f64..std::f64::consts::TAU,
+    ) {
+        check_path(LawKind::ExponentialSoftening, InversionMethod::PaperFromForce, &p, angle)?;
     }
 
     #[test]
     fn linear_softening_invariants(p in path(), angle in 0.0f64..std::f64::consts::TAU) {
-        check_path(LawKind::LinearSoftening, &p, angle)?;
+        check_path(LawKind::LinearSoftening, InversionMethod::Paper, &p, angle)?;
     }
 
     #[test]
     fn contact_bond_invariants(p in path(), angle in 0.0f64..std::f64::consts::TAU) {
-        check_path(LawKind::ContactBond, &p, angle)?;
+        check_path(LawKind::ContactBond, InversionMethod::Paper, &p, angle)?;
     }
 }
 

@@ -170,7 +170,7 @@ const EXP_M1_POLYNOMIAL_RANGE: f64 = 1.0 / 64.0;
 /// e^x − 1 for x ≤ 0: for |x| ≤ 1/64 the Taylor polynomial of degree 7 (the first term left out,
 /// x⁸/8!, is below 1.2e-17 of the result), evaluated by Estrin's scheme (no fused multiply-add on
 /// the baseline x86-64 target), within 2 ulps of `exp_m1`; `exp_m1` beyond.
-#[inline]
+#[inline(always)]
 pub fn exp_m1_nonpositive(x: f64) -> f64 {
     if x < -EXP_M1_POLYNOMIAL_RANGE {
         return x.exp_m1();
@@ -244,7 +244,7 @@ impl SofteningCurve for ExponentialCurve {
     /// S_sof(κ_new) = S_sof(κ_old)·e^(−Δx) with Δx = (κ_new − κ_old)/δ, and from G(κ) of
     /// [`SofteningCurve::dissipated`] in e = S_sof/S: G_new − G_old = (e_old − e_new)·S·(u_e(e_old +
     /// e_new)/2 + δ). One e^x − 1 ([`exp_m1_nonpositive`]), exact to round-off for small steps.
-    #[inline]
+    #[inline(always)]
     fn advance(&self, _kappa_old: f64, strength_old: f64, increment: f64) -> (f64, f64) {
         let m = exp_m1_nonpositive(-increment * self.inv_delta); // e_new/e_old − 1 ∈ (−1, 0]
         let strength_new = strength_old * (1.0 + m);

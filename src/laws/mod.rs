@@ -262,6 +262,27 @@ pub fn try_elastic(
     inside.then_some((f_n, f_s))
 }
 
+/// The tension-side update of a damaged softening bond by itself
+/// ([`softening::try_tension`]), for a caller that stores the result only once it is finite; None
+/// for the contact bond and for every other state, where [`update`] does the work.
+#[inline(always)]
+pub fn try_tension(
+    law: &Law,
+    st: &BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Option<(softening::TensionValues, Step)> {
+    match law.kind {
+        LawKind::ContactBond => None,
+        LawKind::LinearSoftening => {
+            softening::try_tension::<linear_softening::LinearCurve>(law, st, du_n, du_s)
+        }
+        LawKind::ExponentialSoftening => {
+            softening::try_tension::<exponential_softening::ExponentialCurve>(law, st, du_n, du_s)
+        }
+    }
+}
+
 /// Elastic energy stored in the bond's springs (J): F_n²/(2K_n) + |F_s|²/(2K_s), which equals
 /// F_α²/(2K_α) by Eq. (6).
 pub fn elastic_energy(law: &Law, st: &BondState) -> f64 {

@@ -123,56 +123,67 @@ fn accept(st: &mut BondState, f_n: f64, f_s: [f64; 3]) {
     st.force_shear = f_s;
 }
 
-/// The resultant of the stored force if it is on the tension side (Eq. (1)), else 0.
-fn tension_resultant(st: &BondState) -> f64 {
-    if st.force_normal > 0.0 {
+/// The resultant of the stored force, normal `f_n` and shear `f_s` (N), if it is on the tension
+/// side (Eq. (1)), else 0.
+#[inline(always)]
+fn tension_resultant(f_n: f64, f_s: [f64; 3]) -> f64 {
+    if f_n > 0.0 {
         0.0
     } else {
-        let s = st.force_shear;
-        (st.force_normal * st.force_normal + s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt()
+        (f_n * f_n + f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2]).sqrt()
     }
 }
 
 fn tension_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: [f64; 3]) -> Step {
-    let squares = ForceSquares {
-        normal: f_n * f_n,
-        shear: f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2],
-    };
-    // Eq. (1); a plain square root (hypot's overflow guard is the caller's: a non-finite result is
-    // refused and the state restored).
-    let resultant = squares.resultant2().sqrt();
-    if resultant == 0.0 {
-        accept(st, f_n, f_s);
+    let Some(trial) = Trial::<C>::new(law, st, st.force_shear, f_n, f_s) else {
+        accept(st, f_n, f_s); // no force: nothing to soften
         return Step::default();
-    }
-    let inv_resultant = 1.0 / resultant;
-    // Eq. (6) and (8): K_α, S_α and their reciprocals, divisions side by side.
-    let (spring, share_n) = squares.spring(
-        (resultant, inv_resultant),
-        (law.compliance_normal, law.compliance_shear),
-        (st.strength_normal, st.strength_shear),
-        st.fracture_work,
-    );
-    let curve = C::from_spring(&spring);
-    // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while the
-    // bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
-    let guess = tension_resultant(st) * spring.compliance / (1.0 - st.damage);
-    let trial = Trial {
-        f_n,
-        f_s,
-        resultant,
-        inv_resultant,
-        share_n,
-        spring,
-        curve,
-        guess,
     };
-    if C::RETURNS_EXACT_GUESS && law.newton.method == InversionMethod::PaperFromForce {
-        if let Some(step) = keep_softening(law, st, &trial) {
-            return step;
-        }
+    let update = tension_update(law, st, &trial, st.approach);
+    update.values.store(st);
+    if update.breaks {
+        frictional_contact::break_bond(law, st);
     }
-    tension_shear_general(law, st, &trial)
+    update.step
+}
+
+/// The tension-side update of a damaged bond by itself, from a state that it only reads: what
+/// [`crate::laws::update`] writes when it advances the bond by `du_n`, `du_s` (m), bit for bit, for
+/// a bond that is damaged (0 < D_f < 1), not broken, and loaded on the tension side. None for every
+/// other case, and for the step that breaks the bond ([`frictional_contact::break_bond`] writes
+/// more); the full update handles those. A host's batch takes this path without backing the state
+/// up, because nothing is written here.
+#[inline(always)]
+pub fn try_tension<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Option<(TensionValues, Step)> {
+    if st.is_broken() || !(st.damage > 0.0 && st.damage < 1.0) {
+        return None;
+    }
+    // The trial forces of `laws::update` for a damaged bond; on the tension side the crack cap
+    // of `close_crack` does not apply.
+    let approach = st.approach + du_n;
+    let f_n = law.kn * (approach - st.approach_plastic);
+    if f_n > 0.0 {
+        return None;
+    }
+    let planar =
+        du_s[1] == 0.0 && du_s[2] == 0.0 && st.force_shear[1] == 0.0 && st.force_shear[2] == 0.0;
+    let (stored, f_s) = if planar {
+        // A 2D bond (or a 3D one sheared along its first tangent axis): the same values, with
+        // the zero components known to the compiler, which leaves their arithmetic out.
+        let stored = [st.force_shear[0], 0.0, 0.0];
+        (stored, [stored[0] + law.ks * du_s[0], 0.0, 0.0])
+    } else {
+        let f_s = std::array::from_fn(|i| st.force_shear[i] + law.ks * du_s[i]);
+        (st.force_shear, f_s)
+    };
+    let trial = Trial::<C>::new(law, st, stored, f_n, f_s)?;
+    let update = tension_update(law, st, &trial, approach);
+    (!update.breaks).then_some((update.values, update.step))
 }
 
 /// The elastic trial force on the tension side, and what the update derives from it and the state
@@ -192,17 +203,148 @@ struct Trial<C> {
     guess: f64,
 }
 
+impl<C: FromBond> Trial<C> {
+    /// The trial force (`f_n` ≤ 0) of a bond in state `st`, whose stored shear force is
+    /// `stored_shear` (N; passed apart so that a 2D caller can give its zero components as
+    /// constants); None when the trial force is zero.
+    #[inline(always)]
+    fn new(
+        law: &Law,
+        st: &BondState,
+        stored_shear: [f64; 3],
+        f_n: f64,
+        f_s: [f64; 3],
+    ) -> Option<Self> {
+        let squares = ForceSquares {
+            normal: f_n * f_n,
+            shear: f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2],
+        };
+        // Eq. (1); a plain square root (hypot's overflow guard is the caller's: a non-finite
+        // result is refused and the state restored).
+        let resultant = squares.resultant2().sqrt();
+        if resultant == 0.0 {
+            return None;
+        }
+        let inv_resultant = 1.0 / resultant;
+        // Eq. (6) and (8): K_α, S_α and their reciprocals, divisions side by side.
+        let (spring, share_n) = squares.spring(
+            (resultant, inv_resultant),
+            (law.compliance_normal, law.compliance_shear),
+            (st.strength_normal, st.strength_shear),
+            st.fracture_work,
+        );
+        let curve = C::from_spring(&spring);
+        // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while
+        // the bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
+        let guess = tension_resultant(st.force_normal, stored_shear) * spring.compliance
+            / (1.0 - st.damage);
+        Some(Trial {
+            f_n,
+            f_s,
+            resultant,
+            inv_resultant,
+            share_n,
+            spring,
+            curve,
+            guess,
+        })
+    }
+}
+
+/// The values that a tension-side update writes into the state: forces, approaches, damage and
+/// dissipation. Computed from a state that is only read, so that a caller can store them once it
+/// knows that they are finite.
+#[derive(Clone, Copy, Debug)]
+pub struct TensionValues {
+    /// Normal approach (m).
+    pub approach: f64,
+    /// Normal force F_n (N), compression positive.
+    pub force_normal: f64,
+    /// Shear force (N).
+    pub force_shear: [f64; 3],
+    /// Plastic approach (m).
+    pub approach_plastic: f64,
+    /// Damage D_f.
+    pub damage: f64,
+    /// Fracture energy dissipated by the normal spring so far (J).
+    pub dissipated_normal: f64,
+    /// Fracture energy dissipated by the shear spring so far (J).
+    pub dissipated_shear: f64,
+}
+
+impl TensionValues {
+    /// True when every value is finite: one sum, through which a NaN or an infinity propagates
+    /// (a sum that only overflowed reads as not finite, and the caller takes the general path,
+    /// which tells the two apart).
+    #[inline(always)]
+    pub fn is_finite(&self) -> bool {
+        let f = self.force_shear;
+        let f2 = self.force_normal * self.force_normal + f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+        (f2 + self.approach
+            + self.approach_plastic
+            + self.damage
+            + self.dissipated_normal
+            + self.dissipated_shear)
+            .is_finite()
+    }
+
+    /// Write the values into the state.
+    #[inline(always)]
+    pub fn store(&self, st: &mut BondState) {
+        st.approach = self.approach;
+        st.force_normal = self.force_normal;
+        st.force_shear = self.force_shear;
+        st.approach_plastic = self.approach_plastic;
+        st.damage = self.damage;
+        st.dissipated_normal = self.dissipated_normal;
+        st.dissipated_shear = self.dissipated_shear;
+    }
+}
+
+/// A tension-side update: the values, the inversion's count, and whether the bond breaks.
+struct TensionUpdate {
+    values: TensionValues,
+    step: Step,
+    breaks: bool,
+}
+
+/// The tension-side update of a bond in state `st` at the new `approach` (m) with the trial force
+/// `trial`: κ from D_f by the inversion of Eq. (15), then an elastic step inside the current yield
+/// surface or a softening step onto it.
+#[inline(always)]
+fn tension_update<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    trial: &Trial<C>,
+    approach: f64,
+) -> TensionUpdate {
+    if C::RETURNS_EXACT_GUESS && law.newton.method == InversionMethod::PaperFromForce {
+        if let Some((kappa, advanced)) = keep_softening(law, st.damage, trial) {
+            let step = Step {
+                iterations: 1,
+                fallback: false,
+            };
+            return softened(law, st, trial, approach, kappa, advanced, step);
+        }
+    }
+    tension_update_general(law, st, trial, approach)
+}
+
 /// The common softening step of [`InversionMethod::PaperFromForce`]: a bond that keeps softening
 /// in one direction, whose stored force implies the κ that its D_f holds. The step along the curve
 /// is taken from that guess at once, while the paper's Newton–Raphson (its first iteration) checks
 /// that the guess is the root; so the exponential of the check runs beside the step's instead of
-/// before it. Every value is the one [`tension_shear_general`] computes from the same root, bit for
-/// bit; None (nothing written) where the guess is not the root or the step is not a softening one,
-/// and the general update decides.
+/// before it. Returns the new κ (m) and (S_sof(κ), energy dissipated on the way), the values that
+/// [`tension_update_general`] computes from the same root, bit for bit; None where the guess is not
+/// the root or the step is not a softening one, and the general update decides.
 #[inline(always)]
-fn keep_softening<C: FromBond>(law: &Law, st: &mut BondState, trial: &Trial<C>) -> Option<Step> {
+fn keep_softening<C: FromBond>(
+    law: &Law,
+    damage: f64,
+    trial: &Trial<C>,
+) -> Option<(f64, (f64, f64))> {
     let (spring, curve, guess) = (&trial.spring, &trial.curve, trial.guess);
-    let strength_old = (1.0 - st.damage) * spring.k * guess; // as in `SofteningCurve::at_damage`
+    let strength_old = (1.0 - damage) * spring.k * guess; // as in `SofteningCurve::at_damage`
     let increment = (trial.resultant - strength_old) * spring.compliance; // Eq. (16), as below
     let softens = guess >= curve.elastic_limit()
         && trial.resultant > strength_old * ON_SURFACE
@@ -211,63 +353,80 @@ fn keep_softening<C: FromBond>(law: &Law, st: &mut BondState, trial: &Trial<C>) 
         return None;
     }
     let advanced = curve.advance(guess, strength_old, increment);
-    if !curve.is_root(st.damage, guess, &law.newton) {
+    if !curve.is_root(damage, guess, &law.newton) {
         return None; // Eq. (15) from the guess needs more than its first iteration
     }
-    soften(law, st, trial, guess + increment, advanced);
-    Some(Step {
-        iterations: 1,
-        fallback: false,
-    })
+    Some((guess + increment, advanced))
 }
 
-/// Every tension-side update but [`keep_softening`]'s: κ from D_f by the inversion of Eq. (15),
-/// then an elastic step inside the current yield surface or a softening step onto it.
+/// Every tension-side update but [`keep_softening`]'s.
 #[inline(never)]
-fn tension_shear_general<C: FromBond>(law: &Law, st: &mut BondState, trial: &Trial<C>) -> Step {
+fn tension_update_general<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    trial: &Trial<C>,
+    approach: f64,
+) -> TensionUpdate {
     let (spring, curve) = (&trial.spring, &trial.curve);
     let (old, strength_old) = curve.at_damage(st.damage, &law.newton, || trial.guess); // Eq. (15)
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
     };
-    if trial.resultant <= strength_old * ON_SURFACE {
-        accept(st, trial.f_n, trial.f_s); // inside the current yield surface: elastic
-        return step;
-    }
     // Eq. (16), κ = u_p + F_α/K_α with u_p = D_f κ_old (Eq. (11)); as an increment over κ_old,
     // with S_old = (1 − D_f)K_α κ_old (Eq. (10)): κ − κ_old = (F_α − S_old)/K_α.
     let increment = (trial.resultant - strength_old) * spring.compliance;
     let kappa = old.kappa + increment;
-    if kappa <= old.kappa {
-        accept(st, trial.f_n, trial.f_s); // on the surface to round-off
-        return step;
+    // Inside the current yield surface, or on it to round-off: elastic.
+    if trial.resultant <= strength_old * ON_SURFACE || kappa <= old.kappa {
+        let values = TensionValues {
+            approach,
+            force_normal: trial.f_n,
+            force_shear: trial.f_s,
+            approach_plastic: st.approach_plastic,
+            damage: st.damage,
+            dissipated_normal: st.dissipated_normal,
+            dissipated_shear: st.dissipated_shear,
+        };
+        return TensionUpdate {
+            values,
+            step,
+            breaks: false,
+        };
     }
     let advanced = curve.advance(old.kappa, strength_old, increment);
-    soften(law, st, trial, kappa, advanced);
-    step
+    softened(law, st, trial, approach, kappa, advanced, step)
 }
 
 /// A softening step to κ, with `advanced` = (S_sof(κ), energy dissipated on the way): the forces
 /// scaled onto the new surface in their direction (Eq. (17)), D_f by Eq. (9), the dissipation
 /// split between the springs, and the bond broken once the curve is exhausted.
 #[inline(always)]
-fn soften<C: FromBond>(
+fn softened<C: FromBond>(
     law: &Law,
-    st: &mut BondState,
+    st: &BondState,
     trial: &Trial<C>,
+    approach: f64,
     kappa: f64,
     (strength, g): (f64, f64),
-) {
+    step: Step,
+) -> TensionUpdate {
     let inv_k_kappa = trial.spring.compliance / kappa;
-    st.dissipated_normal += g * trial.share_n;
-    st.dissipated_shear += g * (1.0 - trial.share_n);
     let scale = strength * trial.inv_resultant; // Eq. (17)
-    accept(st, trial.f_n * scale, scale3(trial.f_s, scale));
-    st.approach_plastic = st.approach - st.force_normal * law.compliance_normal; // F_n = 0 there
-    st.damage = (1.0 - strength * inv_k_kappa).max(st.damage); // Eq. (9)
-    if trial.curve.is_exhausted_at(kappa, strength) {
-        frictional_contact::break_bond(law, st);
+    let force_normal = trial.f_n * scale;
+    let values = TensionValues {
+        approach,
+        force_normal,
+        force_shear: scale3(trial.f_s, scale),
+        approach_plastic: approach - force_normal * law.compliance_normal, // F_n = 0 there
+        damage: (1.0 - strength * inv_k_kappa).max(st.damage),             // Eq. (9)
+        dissipated_normal: st.dissipated_normal + g * trial.share_n,
+        dissipated_shear: st.dissipated_shear + g * (1.0 - trial.share_n),
+    };
+    TensionUpdate {
+        values,
+        step,
+        breaks: trial.curve.is_exhausted_at(kappa, strength),
     }
 }
 
