@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The project's test command (README, .ci/run): formatting, lints, then every test in release mode,
+# The project's test command (README, .ci/run): formatting, lints, the API docs, then every test in release mode,
 # then the hosts and cross-checks against other DEM codes. It installs what those need first (YADE
 # from Debian, the LAMMPS wheel and MPICH from PyPI into a venv under target/; about two minutes
 # the first time, nothing when present), so it passes on a fresh machine.
@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 bash hosts/yade/install.sh
 cargo fmt --check
 cargo clippy --release --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet   # the API docs build without broken links
 cargo test --release
 bash hosts/yade/check.sh       # YADE cross-checks (hosts/yade/README.md); YADE missing fails
 bash hosts/lammps/check.sh     # the LAMMPS plugin host and BPM check (hosts/lammps/README.md)

@@ -44,7 +44,7 @@ pub struct ExponentialCurve {
 
 impl ExponentialCurve {
     /// Curve for strength `s` (N), stiffness `k` (N/m) and fracture work `work` = A·g_f (J),
-    /// regularized by Eq. (14). The caller guarantees u_f > u_e (see [`crate::laws::snap_back`]).
+    /// regularized by Eq. (14). The caller guarantees u_f > u_e (see [`crate::laws::snap_back_margin`]).
     pub fn new(s: f64, k: f64, work: f64) -> Self {
         Self::from_spring(&Spring::new(s, k, work))
     }

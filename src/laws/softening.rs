@@ -13,6 +13,10 @@
 //! G(κ_new) − G(κ_old) along the curve, so a monotonic path is exact to round-off. On the tension
 //! side it is split between the springs in the ratio of their elastic energies,
 //! K_α cos²α/K_n : K_α sin²α/K_s, which is g_n : g_s of Table 1 on the paper's path.
+//!
+//! Code: [`update`] writes the state; on the tension side it stores what `tension_update`
+//! computes as a value from a state it only reads (`Trial` → κ by Eq. (15) → `softened`), and
+//! [`try_tension`] gives a host's batch that same value for a damaged bond, to store once finite.
 
 use super::curve::{SofteningCurve, Spring};
 use super::direction::ForceSquares;
