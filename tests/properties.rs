@@ -78,7 +78,7 @@ fn check_path(
     params.inversion = inversion as u32;
     let law = params.validate().unwrap();
     let mut s2 = api::create(&params, &geometry).unwrap();
-    let mut full = s2;
+    let (mut full, mut full3) = (s2, s2);
     let mut s3 = api::create(&params, &geometry).unwrap();
     let mut sx = api::create(&params, &geometry).unwrap();
     let (c, s) = (angle.cos(), angle.sin());
@@ -101,6 +101,13 @@ fn check_path(
                 "the ABI's straight paths are the law's full update"
             );
             let r3 = api::update_3d(&params, &mut s3, du_n, [du_s * c, du_s * s, 0.0]).unwrap();
+            dembond::laws::update(
+                &law,
+                BondState::from_slice_mut(&mut full3),
+                du_n,
+                [du_s * c, du_s * s, 0.0],
+            );
+            prop_assert_eq!(full3, s3, "in 3D as well");
             // 3D with shear along a direction in the tangent plane = 2D with the same magnitude.
             let f3 = r3.force_shear[0].hypot(r3.force_shear[1]);
             prop_assert!((f3 - r.force_shear[0].abs()).abs() <= 1e-9 * (1.0 + f3));
