@@ -1,6 +1,7 @@
 //! Behaviour of the laws through the Rust face of the ABI: Newton–Raphson near full damage
 //! (Fig. 6), unloading and reloading (Eq. (11)), shear under compression with friction, shear
-//! reversal, 2D/3D agreement and long-run energy drift.
+//! reversal, 2D/3D agreement, long-run energy drift, and the batch's straight path equal to the full update
+//! to the bit (signed zeros included).
 
 mod common;
 
@@ -471,6 +472,35 @@ fn every_inversion_method_follows_the_papers_path() {
                     && (a.dissipated_normal - b.dissipated_normal).abs() <= 1e-9 * 0.25,
                 "{method:?}, step {k}: {a:?} against the paper's {b:?}"
             );
+        }
+    }
+}
+
+#[test]
+fn the_batch_straight_path_keeps_the_sign_of_a_zero_shear_component() {
+    // A softening bond whose shear force and increment have −0.0 components off the first axis:
+    // the ABI's straight path for damaged bonds takes the general 3D branch, so the state is the
+    // law's full update to the bit (a −0.0 keeps its sign through F_s + K_s·Δu_s there).
+    for method in [
+        dembond::laws::InversionMethod::Paper,
+        dembond::laws::InversionMethod::PaperFromForce,
+    ] {
+        let (mut params, geometry) = common::section31(LawKind::ExponentialSoftening);
+        params.inversion = method as u32;
+        let law = params.validate().unwrap();
+        let u_e = 35e3 / 33e9;
+        let mut s = api::create(&params, &geometry).unwrap();
+        for _ in 0..200 {
+            api::update_3d(&params, &mut s, -0.01 * u_e, [0.005 * u_e, -0.0, 0.0]).unwrap();
+        }
+        BondState::from_slice_mut(&mut s).force_shear[1] = -0.0;
+        assert!(BondState::from_slice(&s).damage > 0.0, "softening");
+        let mut full = s;
+        for _ in 0..50 {
+            let (du_n, du_s) = (-0.01 * u_e, [0.005 * u_e, -0.0, 0.0]);
+            api::update_3d(&params, &mut s, du_n, du_s).unwrap();
+            dembond::laws::update(&law, BondState::from_slice_mut(&mut full), du_n, du_s);
+            assert_eq!(common::bits(&s), common::bits(&full), "{method:?}");
         }
     }
 }
