@@ -1,7 +1,7 @@
 //! Behaviour of the laws through the Rust face of the ABI: Newton–Raphson near full damage
 //! (Fig. 6), unloading and reloading (Eq. (11)), shear under compression with friction, shear
-//! reversal, 2D/3D agreement, long-run energy drift, and the batch's straight path equal to the full update
-//! to the bit (signed zeros included).
+//! reversal, 2D/3D agreement, long-run energy drift, and the batch's straight path equal to the
+//! full update to the bit (signed zeros included).
 
 mod common;
 
