@@ -57,6 +57,11 @@ fn bending_scene_errors_name_the_key() {
             "depth_m = 0.100\nwidth_m = 1.0",
             "width_m",
         ),
+        (
+            "thickness_m = 1.0",
+            "thickness_m = 1.0\ninversion = \"bisection\"",
+            "bond.inversion",
+        ),
     ] {
         assert!(good.contains(from), "{from}");
         let bad = good.replace(from, to);
@@ -492,4 +497,27 @@ fn a_load_lost_without_a_failed_bond_is_a_mechanism() {
     let mut cracked = loose.clone();
     cracked[5][12] = 1.0;
     assert_eq!(bending::mechanism(&cracked, 135.5, 0.7), None);
+}
+
+#[test]
+fn a_scene_chooses_the_inversion_of_eq15() {
+    use dembond::laws::InversionMethod;
+    let good = paper::THREE_POINT_BENDING;
+    assert_eq!(
+        BendingScene::parse(good)
+            .unwrap()
+            .law_params()
+            .unwrap()
+            .inversion,
+        InversionMethod::Paper as u32,
+        "the paper's Newton-Raphson unless the scene says otherwise"
+    );
+    for m in InversionMethod::all() {
+        let text = good.replace(
+            "thickness_m = 1.0",
+            &format!("thickness_m = 1.0\ninversion = \"{}\"", m.key()),
+        );
+        let p = BendingScene::parse(&text).unwrap().law_params().unwrap();
+        assert_eq!(p.inversion, m as u32, "{}", m.key());
+    }
 }

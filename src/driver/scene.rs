@@ -2,7 +2,7 @@
 //! errors that name the key.
 
 use crate::api::{self, Geometry, LawParams};
-use crate::laws::LawKind;
+use crate::laws::{InversionMethod, LawKind};
 use serde::{Deserialize, Serialize};
 
 /// The embedded default scene of the paper's uniaxial tension case (section 3.2).
@@ -93,6 +93,12 @@ pub struct Bond {
     pub fracture_energy_n_per_m: f64,
     /// Out-of-plane thickness t (m).
     pub thickness_m: f64,
+    /// How the exponential law recovers κ from D_f (Eq. (15)): `paper_newton` (the paper's
+    /// Newton–Raphson from u_e, the reference), `paper_newton_from_force` (the same iteration
+    /// started from the κ the stored force implies: 1–2 iterations in a packing against 2–12),
+    /// `paper_newton_from_estimate`, `log_newton` or `lambert_w`. Absent: `paper_newton`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inversion: Option<String>,
 }
 
 /// Boundary loading.
@@ -237,7 +243,7 @@ pub fn law_kind(b: &Bond) -> Result<LawKind, SceneError> {
 
 /// The ABI parameters of a `[bond]` table (strengths as stresses).
 pub fn bond_params(b: &Bond) -> Result<LawParams, SceneError> {
-    Ok(LawParams::new(
+    let mut p = LawParams::new(
         law_kind(b)?,
         b.kn_n_per_m,
         b.ks_n_per_m,
@@ -246,7 +252,21 @@ pub fn bond_params(b: &Bond) -> Result<LawParams, SceneError> {
         b.friction,
         b.fracture_energy_n_per_m,
     )
-    .with_stress_strengths())
+    .with_stress_strengths();
+    if let Some(key) = &b.inversion {
+        let method = InversionMethod::all()
+            .into_iter()
+            .find(|m| m.key() == key)
+            .ok_or_else(|| {
+                let keys: Vec<&str> = InversionMethod::all().iter().map(|m| m.key()).collect();
+                SceneError(format!(
+                    "scene key `bond.inversion` must be one of {}, got {key:?}",
+                    keys.join(", ")
+                ))
+            })?;
+        p.inversion = method as u32;
+    }
+    Ok(p)
 }
 
 /// Check a `[packing]` table for a specimen whose smallest dimension is `min_dimension` (m).
@@ -283,6 +303,7 @@ pub fn validate_packing(p: &Packing, min_dimension: f64) -> Result<(), SceneErro
 /// Check a `[bond]` table, including snap-back at the largest radius of the packing.
 pub fn validate_bond(b: &Bond, p: &Packing) -> Result<(), SceneError> {
     let kind = law_kind(b)?;
+    bond_params(b)?; // the inversion key
     positive("bond.kn_n_per_m", b.kn_n_per_m)?;
     positive("bond.ks_n_per_m", b.ks_n_per_m)?;
     positive("bond.tensile_strength_pa", b.tensile_strength_pa)?;
