@@ -174,10 +174,13 @@ pub fn try_tension<C: FromBond>(
     if f_n > 0.0 {
         return None;
     }
-    // Components that are +0.0 exactly (a −0.0 would keep its sign through the general arithmetic).
-    let zero = |x: f64| x.to_bits() == 0;
-    let planar =
-        zero(du_s[1]) && zero(du_s[2]) && zero(st.force_shear[1]) && zero(st.force_shear[2]);
+    // Shear off the first axis: increments that are +0.0 (a 2D batch's constants) on stored
+    // components that are zero. Then F_s + K_s·Δu_s is +0.0 there as in the general arithmetic
+    // (only −0.0 + −0.0 keeps a sign), so the constants below give the same bits.
+    let planar = du_s[1].to_bits() == 0
+        && du_s[2].to_bits() == 0
+        && st.force_shear[1] == 0.0
+        && st.force_shear[2] == 0.0;
     let (stored, f_s) = if planar {
         // A 2D bond (or a 3D one sheared along its first tangent axis): the same values, with
         // the zero components known to the compiler, which leaves their arithmetic out.
