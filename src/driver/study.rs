@@ -262,6 +262,11 @@ pub fn newton(quick: bool) -> Study {
             1.0,
         ),
         (
+            "paper NR from the force, start 1e-6 high (a packing's turning direction)",
+            InversionMethod::PaperFromForce,
+            1.0 + 1e-6,
+        ),
+        (
             "paper NR from the force, start 10 % low (unloaded)",
             InversionMethod::PaperFromForce,
             0.9,
