@@ -6,8 +6,8 @@
 //! interface do, free of packing scatter.
 //!
 //! ```text
-//! DEMBOND_BAND=W cargo run --release --example graded_bias -- [R_MEAN_M [SEEDS [COARSE_MEAN_M]]]
-//! # defaults: W = 0.5, 1e-3 m, 11 seeds, coarse mean radius D/50 = 2e-3 m
+//! [DEMBOND_SEAM_GAP=G] DEMBOND_BAND=W cargo run --release --example graded_bias -- [R_MEAN_M [SEEDS [COARSE_MEAN_M]]]
+//! # defaults: W = 0.5, 1e-3 m, 11 seeds, coarse mean radius D/50 = 2e-3 m, no seam bonds
 //! ```
 //!
 //! Measured (2026-12-15, R̄ = 1 mm; graded / uniform K_IC, mean ± standard error over the seeds):
@@ -18,13 +18,16 @@
 //! | 0.5 | 1 mm (= the band's) | 1–6 | 0.969 ± 0.006 |
 //! | 1.0 | 2 mm | 1–6 | 0.981 ± 0.002 |
 //! | 1.5 | 2 mm | 1–6 (2 rejected) | 0.991 ± 0.003 |
+//! | 0.5 | 2 mm, seams bonded within 1.2 smaller radii (`DEMBOND_SEAM_GAP=1.2`) | 1–6 | 0.978 ± 0.006 (0.911 ± 0.013 without) |
 //!
 //! So the bias comes from the interface where the separately filled compartments meet the
 //! band, and fades as the interface moves away from the crack: even at equal radii the
 //! construction costs 3 %. `examples/graded_residual.rs` shows why: the interface is a seam of
 //! fewer bonds (about 22 bonds cross it on a 0.1 m beam where 64–76 cross a line in the uniform
 //! beam, and 29–32 a line in the coarse part), while the residual stress is not the cause (mean
-//! σ_xx in the ligament 0.02–0.05 MPa in both beams, against σ_t = 6 MPa).
+//! σ_xx in the ligament 0.02–0.05 MPa in both beams, against σ_t = 6 MPa), and
+//! `examples/graded_tip.rs` that the seam's compliance raises the notch tip's stress in the
+//! elastic field already; bonding across the seam (`graded.seam_bond_gap`) removes most of it.
 
 mod common;
 

@@ -140,6 +140,11 @@ enum Command {
         /// Size effect: how much coarser the coarse part of a graded beam is.
         #[arg(long, value_name = "F", default_value_t = dembond::driver::paper::GRADED_COARSENING)]
         graded_coarsening: f64,
+        /// Graded packings: also bond the pairs across the fine band's edges whose gap is below
+        /// G times the smaller radius (the edges are seams with fewer contacts; README, "Graded
+        /// packing").
+        #[arg(long, value_name = "G")]
+        seam_bond_gap: Option<f64>,
         /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t
         /// matches Table 2 (the paper calibrated Table 3 on its own packing).
         #[arg(long)]
@@ -341,6 +346,7 @@ fn run(cli: Cli) -> Result<(), String> {
             supports,
             graded,
             graded_coarsening,
+            seam_bond_gap,
             calibrate_strengths,
             calibration_rounds,
             reuse_runs,
@@ -359,6 +365,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     supports,
                     graded,
                     graded_coarsening,
+                    seam_bond_gap,
                     calibrate_strengths,
                     calibration_rounds,
                     reuse_runs,

@@ -236,6 +236,7 @@ fn graded_scene() -> BendingScene {
         band_width_over_depth: 0.4,
         coarse_radius_min_m: 2.0 * 2.0e-3 / 2.6,
         coarse_radius_max_m: 1.6 * 2.0 * 2.0e-3 / 2.6,
+        seam_bond_gap: None,
     });
     s.specimen.supports = Some("hinge".into());
     s.validate().unwrap();
@@ -266,12 +267,48 @@ fn graded_scene_errors_name_the_key() {
             "supports = \"roller\"",
             "specimen.supports",
         ),
+        (
+            "band_width_over_depth = 0.4",
+            "band_width_over_depth = 0.4\nseam_bond_gap = 3.0",
+            "graded.seam_bond_gap",
+        ),
     ] {
         assert!(text.contains(from), "{from} in {text}");
         let e = BendingScene::parse(&text.replace(from, to))
             .unwrap_err()
             .to_string();
         assert!(e.contains(key), "{key}: {e}");
+    }
+}
+
+#[test]
+fn seam_bonds_cross_the_band_edges_within_the_gap() {
+    use dembond::driver::model::Bonds;
+    let mut scene = graded_scene();
+    let (p, _) = bending::generate_packing(&scene, &mut |_: &str| {});
+    let [x0, x1] = scene.fine_band().unwrap();
+    let params = scene.law_params().unwrap();
+    let mut none = Bonds::new(params);
+    assert_eq!(bending::bond_seam(&scene, &p, &mut none).unwrap(), 0);
+    let gap = 1.2;
+    scene.graded.as_mut().unwrap().seam_bond_gap = Some(gap);
+    scene.validate().unwrap();
+    let mut bonds = Bonds::new(params);
+    let added = bending::bond_seam(&scene, &p, &mut bonds).unwrap();
+    assert_eq!(added, bonds.len());
+    // Tens of them on a 50 mm beam: the two seams' contacts are fewer than that.
+    assert!(added > 20, "{added}");
+    let inside = |x: f64| (x0..x1).contains(&x);
+    for k in 0..bonds.len() {
+        let (a, b) = (bonds.i[k] as usize, bonds.j[k] as usize);
+        assert_ne!(
+            inside(p.x[a][0]),
+            inside(p.x[b][0]),
+            "bond {k} crosses an edge"
+        );
+        let d = (p.x[b][0] - p.x[a][0]).hypot(p.x[b][1] - p.x[a][1]);
+        let g = d - p.r[a] - p.r[b];
+        assert!(g > 0.0 && g < gap * p.r[a].min(p.r[b]), "bond {k}: gap {g}");
     }
 }
 

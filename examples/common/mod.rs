@@ -32,6 +32,10 @@ pub fn pair(band: f64, r: f64, seed: u64, coarse: Option<f64>) -> Pair {
         g.coarse_radius_min_m = 2.0 * c / (1.0 + ratio);
         g.coarse_radius_max_m = ratio * g.coarse_radius_min_m;
     }
+    // Optional, as DEMBOND_SEAM_GAP: `graded.seam_bond_gap`.
+    if let (Ok(g), Some(gr)) = (std::env::var("DEMBOND_SEAM_GAP"), graded.graded.as_mut()) {
+        gr.seam_bond_gap = Some(g.parse().expect("DEMBOND_SEAM_GAP"));
+    }
     let mut uniform = graded.clone();
     uniform.graded = None;
     let quiet = &mut |_: &str| {};

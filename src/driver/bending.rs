@@ -77,6 +77,11 @@ pub struct Graded {
     pub coarse_radius_min_m: f64,
     /// Largest radius outside the band (m).
     pub coarse_radius_max_m: f64,
+    /// Also bond the pairs across the band's edges whose gap is below this fraction of the
+    /// smaller radius ([`bond_seam`]). Absent: none, only touching pairs are bonded, as
+    /// everywhere (the scene files written before this key).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seam_bond_gap: Option<f64>,
 }
 
 /// Beam geometry, in multiples of the depth D (Fig. 11(a)).
@@ -203,6 +208,15 @@ impl BendingScene {
                 "graded.band_width_over_depth",
                 "must be positive and less than specimen.span_over_depth",
                 g.band_width_over_depth,
+            )?;
+            let gap = g.seam_bond_gap.unwrap_or(0.0);
+            scene::check(
+                (0.0..=MAX_SEAM_BOND_GAP).contains(&gap),
+                "graded.seam_bond_gap",
+                &format!(
+                    "must be within 0 and {MAX_SEAM_BOND_GAP} (a fraction of the smaller radius)"
+                ),
+                gap,
             )?;
             // The coarse region is checked like a packing of its own (size, snap-back).
             let coarse = self.coarse_packing().expect("graded");
@@ -414,6 +428,53 @@ pub const REJECTED: &str = "rejected specimen";
 /// legitimately less dense (0.80 of the band for a 0.3 D strip of 2 mm disks at D = 50 mm).
 pub const GRADED_MIN_SOLID_RATIO: f64 = 0.5;
 
+/// Largest `graded.seam_bond_gap`: two smaller radii, beyond which a bond would span a disk.
+pub const MAX_SEAM_BOND_GAP: f64 = 2.0;
+
+/// Bond the pairs across a graded beam's band edges (one centre in the band, one outside) whose
+/// gap is at least the touching tolerance and below `graded.seam_bond_gap` times the smaller
+/// radius; returns how many. Each compartment beside the band is filled against it as against
+/// a rough wall, so the edges are seams with fewer contacts than the packing on either side
+/// (about 22 bonds cross one on a 0.1 m beam where 29–32 cross a line of the coarse part); their
+/// compliance raises the stress at the notch tip for a given load, and the graded beam's peak
+/// falls (README, "Graded packing"). A bond across a gap is installed stress-free, as every bond
+/// is at its creation (`Geometry::overlap` is the negative gap).
+pub fn bond_seam(
+    scene: &BendingScene,
+    particles: &Particles,
+    bonds: &mut Bonds,
+) -> Result<usize, String> {
+    let (Some([x0, x1]), Some(g)) = (
+        scene.fine_band(),
+        scene.graded.as_ref().and_then(|g| g.seam_bond_gap),
+    ) else {
+        return Ok(0);
+    };
+    let touching = super::tension::BOND_GAP_FRACTION * scene.packing.radius_min_m;
+    let r_max = particles.r.iter().copied().fold(0.0, f64::max);
+    let inside = |x: f64| (x0..x1).contains(&x);
+    // Cells as wide as the farthest pair looked at, so that the neighbour search sees it.
+    let reach = (2.0 + g) * r_max;
+    let mut grid = packing::Grid::new([scene.length(), scene.specimen.depth_m], reach);
+    let mut added = 0;
+    for (p, q) in packing::contacts(particles, &mut grid, g * r_max) {
+        let (xp, xq) = (particles.x[p], particles.x[q]);
+        let gap = (xq[0] - xp[0]).hypot(xq[1] - xp[1]) - particles.r[p] - particles.r[q];
+        let smaller = particles.r[p].min(particles.r[q]);
+        // Never across the notch (a band narrower than a few disks).
+        let (mid, a) = (0.5 * scene.length(), scene.notch());
+        let notch = (xp[0] < mid) != (xq[0] < mid)
+            && xp[1] + (mid - xp[0]) / (xq[0] - xp[0]) * (xq[1] - xp[1]) < a;
+        if inside(xp[0]) != inside(xq[0]) && gap >= touching && gap < g * smaller && !notch {
+            bonds
+                .add(particles, p, q, scene.bond.thickness_m)
+                .map_err(|e| format!("seam bond {p}-{q}: {e}"))?;
+            added += 1;
+        }
+    }
+    Ok(added)
+}
+
 /// Make the beam from a packing of the scene's vessel: bonds, notch, platen and supports,
 /// relaxation. A graded packing whose coarse part came loose is rejected ([`check_graded`]).
 pub fn assemble(
@@ -454,6 +515,12 @@ pub fn assemble(
         bonds
             .add(&particles, p, q, b.thickness_m)
             .map_err(|e| format!("bond {p}-{q}: {e}"))?;
+    }
+    let seam = bond_seam(scene, &particles, &mut bonds)?;
+    if seam > 0 {
+        progress(&format!(
+            "{seam} bonds across the fine band's edges (graded.seam_bond_gap)"
+        ));
     }
     progress(&format!(
         "{} particles, {} bonds ({} removed for the notch)",

@@ -61,6 +61,9 @@ pub struct StudyOptions {
     pub graded: Option<f64>,
     /// How much coarser the coarse part of a graded beam is (default [`GRADED_COARSENING`]).
     pub graded_coarsening: f64,
+    /// Graded beams: `graded.seam_bond_gap`, bond the pairs across the band's edges within this
+    /// many smaller radii (`None`: only touching pairs, as everywhere).
+    pub seam_bond_gap: Option<f64>,
     /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t matches
     /// Table 2 (see `calibrate_strengths`).
     pub calibrate_strengths: bool,
@@ -84,21 +87,22 @@ fn graded_per(opts: &StudyOptions, s: &mut BendingScene) {
     if coarse_mean > d / 50.0 * (1.0 + 1e-9) {
         return;
     }
-    make_graded(width, coarse_mean, opts.quiet, s);
+    make_graded(width, coarse_mean, opts, s);
 }
 
 /// Make `s` graded: its `[packing]` radii in a band `width`·D wide around mid-span, coarse disks
 /// of mean radius `coarse_mean` (m) elsewhere; left uniform if that scene would be invalid.
-fn make_graded(width: f64, coarse_mean: f64, quiet: bool, s: &mut BendingScene) {
+fn make_graded(width: f64, coarse_mean: f64, opts: &StudyOptions, s: &mut BendingScene) {
     let d = s.specimen.depth_m;
     let coarse_min = 2.0 * coarse_mean / (1.0 + RADIUS_RATIO);
     s.graded = Some(super::bending::Graded {
         band_width_over_depth: width,
         coarse_radius_min_m: coarse_min,
         coarse_radius_max_m: RADIUS_RATIO * coarse_min,
+        seam_bond_gap: opts.seam_bond_gap,
     });
     if let Err(e) = s.validate() {
-        if !quiet {
+        if !opts.quiet {
             eprintln!(
                 "dembond: D = {d} m, {}: no graded packing ({e}); uniform instead",
                 s.bond.law
@@ -120,6 +124,7 @@ impl Default for StudyOptions {
             supports: None,
             graded: None,
             graded_coarsening: GRADED_COARSENING,
+            seam_bond_gap: None,
             calibrate_strengths: false,
             calibration_rounds: CALIBRATION_ROUNDS,
             reuse_runs: false,
@@ -594,7 +599,7 @@ pub fn size_dependency_beam(
     let mut scene = beam_scene(law, d, r_mean, seed, micro, opts.stop_fraction);
     let coarse = d * GRADED_COARSE_OVER_DEPTH;
     if let Some(w) = opts.graded.filter(|_| coarse > r_mean * (1.0 + 1e-9)) {
-        make_graded(w, coarse, opts.quiet, &mut scene);
+        make_graded(w, coarse, opts, &mut scene);
     }
     scene
 }

@@ -267,6 +267,11 @@ pub fn newton(quick: bool) -> Study {
             1.0 + 1e-6,
         ),
         (
+            "paper NR from the force, start 1e-3 high (a sharper turn)",
+            InversionMethod::PaperFromForce,
+            1.0 + 1e-3,
+        ),
+        (
             "paper NR from the force, start 10 % low (unloaded)",
             InversionMethod::PaperFromForce,
             0.9,
@@ -655,10 +660,26 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
     use super::bending::{self, Graded};
     use super::packing;
     use rayon::prelude::*;
-    let (d, r_fine, r_coarse, widths): (f64, f64, f64, &[f64]) = if quick {
-        (0.05, 1.0e-3, 2.0e-3, &[0.4, 3.9])
+    // The bands: width / D, and `Graded::seam_bond_gap` where the seams are bonded across gaps.
+    type Band = (f64, Option<f64>);
+    let (d, r_fine, r_coarse, widths): (f64, f64, f64, &[Band]) = if quick {
+        (0.05, 1.0e-3, 2.0e-3, &[(0.4, None), (3.9, None)])
     } else {
-        (0.1, 0.75e-3, 2.0e-3, &[0.2, 0.5, 1.0, 1.5])
+        (
+            0.1,
+            0.75e-3,
+            2.0e-3,
+            &[
+                (0.2, None),
+                (0.3, Some(1.2)),
+                (0.5, None),
+                (0.5, Some(0.6)),
+                (0.5, Some(1.2)),
+                (1.0, None),
+                (1.0, Some(1.2)),
+                (1.5, None),
+            ],
+        )
     };
     let seeds: Vec<u64> = (1..=if quick { 1 } else { GRADED_SEEDS }).collect();
     let own_width = if quick { 0.4 } else { 0.5 };
@@ -674,19 +695,28 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
         }
         (fine, coarse)
     };
-    let graded_scene = |fine: &bending::BendingScene, coarse: &bending::BendingScene, w: f64| {
+    let graded_scene = |fine: &bending::BendingScene,
+                        coarse: &bending::BendingScene,
+                        (w, seam_bond_gap): (f64, Option<f64>)| {
         let mut s = fine.clone();
         s.graded = Some(Graded {
             band_width_over_depth: w,
             coarse_radius_min_m: coarse.packing.radius_min_m,
             coarse_radius_max_m: coarse.packing.radius_max_m,
+            seam_bond_gap,
         });
         s.validate().map(|_| s).map_err(|e| e.to_string())
     };
     // Settings, in the order of the table: the uniform fine reference, the graded beams that
     // share its band, the graded beam generated on its own, the uniform coarse beam.
     let mut settings: Vec<(String, f64)> = vec![("uniform_fine".into(), 0.0)];
-    settings.extend(widths.iter().map(|&w| (format!("graded_w{w}"), w)));
+    settings.extend(widths.iter().map(|&(w, gap)| {
+        let label = match gap {
+            Some(g) => format!("graded_w{w}_gap{g}"),
+            None => format!("graded_w{w}"),
+        };
+        (label, w)
+    }));
     settings.push((format!("graded_own_w{own_width}"), own_width));
     settings.push(("uniform_coarse".into(), 0.0));
     // Per specimen: the uniform fine packing, then one graded packing per width cut from it
@@ -756,7 +786,7 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
         // The graded packing as a user makes it, and the uniform coarse beam, with their own
         // packings (generated inside the run: their wall time includes the generation).
         let k = widths.len() + 1;
-        let own = graded_scene(&fine, &coarse, own_width)?;
+        let own = graded_scene(&fine, &coarse, (own_width, None))?;
         jobs.push((seed, k, paper::Job::new(name(k), own)));
         jobs.push((seed, k + 1, paper::Job::new(name(k + 1), coarse)));
         gen_s.extend([f64::NAN, f64::NAN]);
@@ -879,6 +909,10 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
              `graded_wW`: the reference packing's disks with centres in a band W·D wide centred \
              on mid-span, the rest of the beam refilled with coarse disks (the same fine disks \
              carry the crack, so the error is the coarse far field's and its interface's alone). \
+             `graded_wW_gapG`: the same, with the pairs across the band's edges also bonded \
+             where their gap is below G times the smaller radius (`graded.seam_bond_gap`: the \
+             edges, where the coarse disks were packed against the band as against a rough \
+             wall, are seams with fewer contacts). \
              `graded_own_wW`: a graded packing generated on its own, with its own fine band (its \
              error includes the packing scatter). `uniform_coarse`: coarse disks everywhere \
              (packing scatter too). Wall times are the runs' (bonds, relaxation, loading), means \
