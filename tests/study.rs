@@ -132,6 +132,12 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
         (narrow - wide).abs() < 0.05 * wide,
         "band width: {narrow} N against {wide} N"
     );
+    // The same narrow band with its seams bonded across gaps (graded.seam_bond_gap).
+    let bonded = peak("graded_w0.4_gap1.2");
+    assert!(
+        (bonded - wide).abs() < 0.05 * wide,
+        "seams bonded: {bonded} N against {wide} N"
+    );
     assert!(find("graded_w0.4").1 < 0.15, "graded vs uniform fine");
     assert!(find("graded_w0.4").3.unwrap() < 0.4 * find("uniform_fine").3.unwrap());
 }

@@ -663,7 +663,12 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
     // The bands: width / D, and `Graded::seam_bond_gap` where the seams are bonded across gaps.
     type Band = (f64, Option<f64>);
     let (d, r_fine, r_coarse, widths): (f64, f64, f64, &[Band]) = if quick {
-        (0.05, 1.0e-3, 2.0e-3, &[(0.4, None), (3.9, None)])
+        (
+            0.05,
+            1.0e-3,
+            2.0e-3,
+            &[(0.4, None), (0.4, Some(1.2)), (3.9, None)],
+        )
     } else {
         (
             0.1,
