@@ -273,6 +273,17 @@ fn study_options(
     if !(g.is_finite() && g >= 1.0) {
         return Err(format!("--graded-coarsening must be at least 1, got {g}"));
     }
+    let max_gap = dembond::driver::bending::MAX_SEAM_BOND_GAP;
+    if let Some(gap) = opts.seam_bond_gap {
+        if !(0.0..=max_gap).contains(&gap) {
+            return Err(format!(
+                "--seam-bond-gap must be within 0 and {max_gap} (smaller radii), got {gap}"
+            ));
+        }
+        if opts.graded.is_none() {
+            return Err("--seam-bond-gap needs --graded (it bonds the fine band's edges)".into());
+        }
+    }
     let coarsen = opts.coarsen;
     if !(coarsen.is_finite() && coarsen > 0.0) {
         return Err(format!("--coarsen must be positive, got {coarsen}"));

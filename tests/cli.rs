@@ -127,4 +127,20 @@ fn bad_input_names_the_key() {
     );
     let out = dembond(&["contact", "--angle", "120"]);
     assert!(!out.status.success());
+    // A study option out of range is refused before anything runs, naming the option.
+    for (args, flag) in [
+        (
+            &["--graded", "0.5", "--seam-bond-gap", "3"][..],
+            "--seam-bond-gap must be",
+        ),
+        (&["--seam-bond-gap", "1"][..], "needs --graded"),
+    ] {
+        let out_dir = std::env::temp_dir().join("dembond_cli_refused");
+        let mut all = vec!["paper", "size-effect", "--out", out_dir.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let out = dembond(&all);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(flag), "{err}");
+    }
 }

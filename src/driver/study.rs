@@ -16,7 +16,8 @@
 //!   parameters): the K_IC error against the finest radius, against wall time.
 //! - `graded`: fine particles only in a band around the ligament, coarse ones elsewhere: the
 //!   peak-load error against the uniform fine beam whose band the graded beams share, against
-//!   wall time; band widths, the graded packing generated on its own, and uniform coarse beams.
+//!   wall time; band widths, with and without the seams bonded (`graded.seam_bond_gap`), the
+//!   graded packing generated on its own, and uniform coarse beams.
 
 use super::bending::BendingResult;
 use super::output;
