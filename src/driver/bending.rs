@@ -428,6 +428,13 @@ pub const REJECTED: &str = "rejected specimen";
 /// legitimately less dense (0.80 of the band for a 0.3 D strip of 2 mm disks at D = 50 mm).
 pub const GRADED_MIN_SOLID_RATIO: f64 = 0.5;
 
+/// Whether the segment between the centres `xp` and `xq` crosses the mid-span plane x = `mid`
+/// below the notch's tip at height `a` (m): such a pair is left unbonded, which makes the notch.
+fn crosses_notch(xp: [f64; 2], xq: [f64; 2], mid: f64, a: f64) -> bool {
+    // Height where the centre-to-centre segment crosses the mid-span plane.
+    (xp[0] < mid) != (xq[0] < mid) && xp[1] + (mid - xp[0]) / (xq[0] - xp[0]) * (xq[1] - xp[1]) < a
+}
+
 /// Largest `graded.seam_bond_gap`: two smaller radii, beyond which a bond would span a disk.
 pub const MAX_SEAM_BOND_GAP: f64 = 2.0;
 
@@ -453,6 +460,7 @@ pub fn bond_seam(
     let touching = super::tension::BOND_GAP_FRACTION * scene.packing.radius_min_m;
     let r_max = particles.r.iter().copied().fold(0.0, f64::max);
     let inside = |x: f64| (x0..x1).contains(&x);
+    let (mid, a) = (0.5 * scene.length(), scene.notch());
     // Cells as wide as the farthest pair looked at, so that the neighbour search sees it.
     let reach = (2.0 + g) * r_max;
     let mut grid = packing::Grid::new([scene.length(), scene.specimen.depth_m], reach);
@@ -462,9 +470,7 @@ pub fn bond_seam(
         let gap = (xq[0] - xp[0]).hypot(xq[1] - xp[1]) - particles.r[p] - particles.r[q];
         let smaller = particles.r[p].min(particles.r[q]);
         // Never across the notch (a band narrower than a few disks).
-        let (mid, a) = (0.5 * scene.length(), scene.notch());
-        let notch = (xp[0] < mid) != (xq[0] < mid)
-            && xp[1] + (mid - xp[0]) / (xq[0] - xp[0]) * (xq[1] - xp[1]) < a;
+        let notch = crosses_notch(xp, xq, mid, a);
         if inside(xp[0]) != inside(xq[0]) && gap >= touching && gap < g * smaller && !notch {
             bonds
                 .add(particles, p, q, scene.bond.thickness_m)
@@ -503,14 +509,9 @@ pub fn assemble(
         &mut grid,
         super::tension::BOND_GAP_FRACTION * spec.radius_min,
     ) {
-        let (xp, xq) = (particles.x[p], particles.x[q]);
-        if (xp[0] < mid) != (xq[0] < mid) {
-            // Height where the centre-to-centre segment crosses the mid-span plane.
-            let s = (mid - xp[0]) / (xq[0] - xp[0]);
-            if xp[1] + s * (xq[1] - xp[1]) < a {
-                removed += 1;
-                continue;
-            }
+        if crosses_notch(particles.x[p], particles.x[q], mid, a) {
+            removed += 1;
+            continue;
         }
         bonds
             .add(&particles, p, q, b.thickness_m)
