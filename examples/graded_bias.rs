@@ -57,15 +57,8 @@ fn main() {
         .par_iter()
         .with_max_len(1)
         .map(|&seed| {
-            let common::Pair {
-                uniform,
-                graded,
-                fine: (fine, report),
-                graded_packing: (p, graded_report),
-            } = common::pair(band, r, seed, coarse);
-            let quiet = &mut |_: &str| {};
-            let u = kic(&uniform, bending::assemble(&uniform, fine, report, quiet));
-            let g = kic(&graded, bending::assemble(&graded, p, graded_report, quiet));
+            let [(uniform, u), (graded, g)] = common::pair(band, r, seed, coarse).assemble();
+            let (u, g) = (kic(&uniform, u), kic(&graded, g));
             eprintln!("seed {seed}: uniform {u:?}, graded {g:?}");
             (seed, u, g)
         })

@@ -166,19 +166,8 @@ fn main() {
         .par_iter()
         .with_max_len(1)
         .map(|&seed| {
-            let common::Pair {
-                uniform,
-                graded,
-                fine: (fine, report),
-                graded_packing: (p, gr),
-            } = common::pair(band, r, seed, None);
-            let quiet = &mut |_: &str| {};
-            let u = proxy(
-                &uniform,
-                bending::assemble(&uniform, fine, report, quiet),
-                defl,
-            );
-            let g = proxy(&graded, bending::assemble(&graded, p, gr, quiet), defl);
+            let [(uniform, u), (graded, g)] = common::pair(band, r, seed, None).assemble();
+            let (u, g) = (proxy(&uniform, u, defl), proxy(&graded, g, defl));
             (seed, u, g)
         })
         .collect();

@@ -56,3 +56,16 @@ pub fn pair(band: f64, r: f64, seed: u64, coarse: Option<f64>) -> Pair {
         graded_packing,
     }
 }
+
+impl Pair {
+    /// Both beams bonded and relaxed, uniform first: (scene, beam or why it was rejected).
+    #[allow(dead_code)] // each example compiles `common` on its own; not all of them assemble
+    pub fn assemble(self) -> [(BendingScene, Result<bending::Beam2d, String>); 2] {
+        let quiet = &mut |_: &str| {};
+        let (fine, report) = self.fine;
+        let (p, graded_report) = self.graded_packing;
+        let u = bending::assemble(&self.uniform, fine, report, quiet);
+        let g = bending::assemble(&self.graded, p, graded_report, quiet);
+        [(self.uniform, u), (self.graded, g)]
+    }
+}
