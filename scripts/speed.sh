@@ -8,9 +8,15 @@
 #   4. LAMMPS with the dembond plugin (hosts/lammps/bench/throughput.py; same integrator).
 # Prints figures; no assertions. The machine is shared: compare figures of one run only, and read
 # the load average printed with them. About 3 minutes.
-#   bash scripts/speed.sh
+#   bash scripts/speed.sh [--out DIR]   # DIR/speed.txt and DIR/report.md as well
 set -euo pipefail
 cd "$(dirname "$0")/.."
+out=""
+if [ "${1:-}" = "--out" ]; then
+  out="${2:?--out needs a folder}"
+fi
+
+measure() {
 echo "# side-by-side speed, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
 echo "## 1. bundled driver (cargo bench --bench driver)"
@@ -29,3 +35,39 @@ mkdir -p "$work"
 "$PY" hosts/lammps/bench/throughput.py "$work"
 echo
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+}
+
+if [ -z "$out" ]; then
+  measure
+  exit 0
+fi
+# --out DIR: also DIR/speed.txt (the output above) and DIR/report.md (a table of it, with the
+# machine, the command and the date), which `dembond report --out PARENT` inlines.
+mkdir -p "$out"
+started="$(date -u '+%Y-%m-%d %H:%M UTC')"
+measure | tee "$out/speed.txt"
+{
+  echo "# Speed: the side-by-side scene against YADE and LAMMPS"
+  echo
+  echo "\`bash scripts/speed.sh --out $out\` started $started, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) logical cores (shared: compare figures of this run only; the load average is in [speed.txt](speed.txt)). A hexagonal layer of 10,000 disks (spheres in YADE) with 29,601 bonds pulled in tension for 2,000 steps; particle-steps per second (M)."
+  echo
+  awk '
+    /^1 thread /                      { d1 = $(NF-1) / 1e6 }
+    /^2 threads, parallel bond pass / { d2 = $(NF-1) / 1e6 }
+    /^2 threads, default/             { dd = $(NF-1) / 1e6 }
+    /^cpm +-j1/      { c1 = $3 }   /^cpm +-j2/      { c2 = $3 }
+    /^cohfrict +-j1/ { f1 = $3 }   /^cohfrict +-j2/ { f2 = $3 }
+    /^dembond +1 /    { l1 = $3 }  /^dembond +2 /    { l2 = $3 }
+    /^bpm\/spring +1 / { b1 = $3 } /^bpm\/spring +2 / { b2 = $3 }
+    END {
+      print "| code | 1 thread / rank | 2 threads / ranks |"
+      print "| --- | ---: | ---: |"
+      printf "| bundled driver, exponential softening (2 threads: parallel bond pass / default) | %.2f | %.2f / %.2f |\n", d1, d2, dd
+      printf "| YADE 2023.02a CPM | %s | %s |\n", c1, c2
+      printf "| YADE 2023.02a CohFrict | %s | %s |\n", f1, f2
+      printf "| LAMMPS 22Jul2025, bond_style dembond (our plugin) | %s | %s |\n", l1, l2
+      printf "| LAMMPS 22Jul2025, bpm/spring | %s | %s |\n", b1, b2
+      if (c1 > 0) printf "\nThe driver on one thread is %.1f times YADE CPM on one thread (issue 6 asks for 10).\n", d1 / c1
+    }' "$out/speed.txt"
+} > "$out/report.md"
+echo "wrote $out/report.md"

@@ -173,6 +173,17 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// Write DIR/report.md, the one report of everything under DIR: the paper's cases (one entry
+    /// each, from its summary.json, linking its report), then the studies' and the speed
+    /// comparison's reports inlined (DIR/studies/, DIR/speed/ from `scripts/speed.sh --out`).
+    Report {
+        /// The folder of results (`dembond paper all --out DIR` writes this report itself).
+        #[arg(long)]
+        out: PathBuf,
+        /// A Markdown file to put at the top (which runs are the current figures, say).
+        #[arg(long)]
+        preamble: Option<PathBuf>,
+    },
     /// Single-contact explorer (section 3.1): impose displacement along the direction whose
     /// resultant force lies at angle α until the force falls below 1e-4 of its peak.
     /// Defaults are the paper's section 3.1 case. Prints the path as CSV, or a summary with --json.
@@ -342,6 +353,16 @@ fn run(cli: Cli) -> Result<(), String> {
             run_scene(&text, flags)
         }
         Command::Study { name, out, quick } => dembond::driver::study::run(name.key(), &out, quick),
+        Command::Report { out, preamble } => {
+            let preamble = match preamble {
+                Some(p) => std::fs::read_to_string(&p)
+                    .map_err(|e| format!("--preamble {}: {e}", p.display()))?,
+                None => String::new(),
+            };
+            let path = dembond::driver::report::write(&out, &preamble)?;
+            eprintln!("dembond: wrote {}", path.display());
+            Ok(())
+        }
         Command::Paper {
             case: PaperCase::Tension,
             quick,

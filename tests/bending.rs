@@ -225,6 +225,25 @@ fn quick_studies_show_the_papers_qualitative_claims() {
         );
         assert!(m.ucs_mpa > m.ft_mpa, "{law}");
     }
+
+    // The one report over the folder links each case, with its headline figures.
+    let report = dembond::driver::report::write(&base(), "").unwrap();
+    let report = std::fs::read_to_string(report).unwrap();
+    for case in [
+        "quick_size_dependency",
+        "quick_size_effect",
+        "quick_calibration",
+    ] {
+        assert!(
+            report.contains(&format!("[{case}]({case}/report.md)")),
+            "{case}"
+        );
+    }
+    let headline = format!(
+        "exponential softening {:.1} (paper 7.9)",
+        err["exponential_softening"]
+    );
+    assert!(report.contains(&headline), "{headline}");
 }
 
 /// The D = 50 mm beam with R̄ = 1 mm in a band 0.4 D wide and R̄ = 2 mm elsewhere.

@@ -144,3 +144,45 @@ fn bad_input_names_the_key() {
         assert!(err.contains(flag), "{err}");
     }
 }
+
+#[test]
+fn report_gathers_a_folder_and_names_a_missing_preamble() {
+    let dir = common::target_dir().join("test_out").join("report_cli");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("studies/newton")).unwrap();
+    std::fs::write(
+        dir.join("studies/report.md"),
+        "# Accuracy against cost\n\n![chart](newton/pareto.svg)\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("note.md"), "Which runs are current.\n").unwrap();
+    let dir_s = dir.to_str().unwrap();
+    let note = dir.join("note.md");
+    let out = dembond(&[
+        "report",
+        "--out",
+        dir_s,
+        "--preamble",
+        note.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.starts_with("# dembond: results\n\nWhich runs are current.\n"));
+    assert!(report.contains("None found (no sub-folder with a `summary.json`)"));
+    assert!(report.contains("## Accuracy against cost"));
+    assert!(report.contains("](studies/newton/pareto.svg)"));
+
+    let out = dembond(&[
+        "report",
+        "--out",
+        dir_s,
+        "--preamble",
+        "/nonexistent/note.md",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--preamble /nonexistent/note.md"));
+}

@@ -10,6 +10,7 @@
 //! - [`lattice`](crate::driver::lattice): the hexagonal side-by-side speed scene;
 //! - [`paper`](crate::driver::paper): the studies of sections 3.3–4, spread over the cores, and their reports;
 //! - [`study`](crate::driver::study): accuracy against cost (Pareto charts) of the driver's and the laws' settings;
+//! - [`report`](crate::driver::report): the one report that gathers every result of a folder;
 //! - [`checkpoint`](crate::driver::checkpoint), [`export`](crate::driver::export), [`output`](crate::driver::output): restart files, model export, charts.
 
 pub mod bending;
@@ -21,6 +22,7 @@ pub mod model;
 pub mod output;
 pub mod packing;
 pub mod paper;
+pub mod report;
 pub mod scene;
 pub mod study;
 pub mod tension;

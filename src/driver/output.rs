@@ -115,3 +115,48 @@ pub fn crack_picture(path: &Path, model: &Model, title: &str) -> Result<(), Stri
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
 }
+
+/// Where and when a study ran (for the report).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Provenance {
+    /// The command line.
+    pub command: String,
+    /// UTC date and time.
+    pub date: String,
+    /// CPU model and logical cores.
+    pub machine: String,
+    /// Worker threads.
+    pub threads: usize,
+    /// Wall-clock time of the whole study (s).
+    pub wall_s: f64,
+}
+
+impl Provenance {
+    /// This process's command line, the date now, the machine, and the wall time since `start`.
+    pub fn since(start: std::time::Instant) -> Provenance {
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|t| {
+                t.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|s| s.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown CPU".into());
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let date = std::process::Command::new("date")
+            .args(["-u", "+%Y-%m-%d %H:%M UTC"])
+            .output()
+            .ok()
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+            .map(|s| s.trim().to_string())
+            .unwrap_or_default();
+        Provenance {
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+            date,
+            machine: format!("{cpu}, {cores} logical cores"),
+            threads: rayon::current_num_threads(),
+            wall_s: start.elapsed().as_secs_f64(),
+        }
+    }
+}

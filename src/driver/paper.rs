@@ -447,46 +447,10 @@ fn shared_packings(
         .collect()
 }
 
-/// Where and when a study ran (for the report).
-#[derive(Clone, Debug, Serialize)]
-pub struct Provenance {
-    /// The command line.
-    pub command: String,
-    /// UTC date and time.
-    pub date: String,
-    /// CPU model and logical cores.
-    pub machine: String,
-    /// Worker threads.
-    pub threads: usize,
-    /// Wall-clock time of the whole study (s).
-    pub wall_s: f64,
-}
+pub use super::output::Provenance;
 
 fn provenance(start: Instant) -> Provenance {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|s| s.trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let date = std::process::Command::new("date")
-        .args(["-u", "+%Y-%m-%d %H:%M UTC"])
-        .output()
-        .ok()
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_string())
-        .unwrap_or_default();
-    Provenance {
-        command: std::env::args().collect::<Vec<_>>().join(" "),
-        date,
-        machine: format!("{cpu}, {cores} logical cores"),
-        threads: rayon::current_num_threads(),
-        wall_s: start.elapsed().as_secs_f64(),
-    }
+    Provenance::since(start)
 }
 
 fn write_json(path: &Path, value: &impl Serialize) -> Result<(), String> {
@@ -1597,7 +1561,8 @@ fn size_effect_report(s: &SizeEffect) -> String {
 // Everything
 
 /// Run every case into sub-folders of `opts.out` (`tension/`, `size_dependency/`,
-/// `size_effect/`) and write `report.md` linking their reports. `tension` runs the tension case
+/// `calibration/`, `size_effect/`) and write the one report, `report.md`, over everything in
+/// `opts.out` ([`super::report`]). `tension` runs the tension case
 /// into the folder it is given (the caller owns the scene choice).
 pub fn all(
     opts: &StudyOptions,
@@ -1623,47 +1588,22 @@ pub fn all(
     say("size effect (sections 4.2-4.4)");
     let se = size_effect(&sub("size_effect"))?;
     let p = provenance(start);
-    let mut out = format!(
-        "# dembond: the paper's cases{}\n\n`{}` on {}, {}; wall time {:.0} s ({:.1} min).\n\n\
-         - [Uniaxial tension, section 3.2](tension/report.md)\n\
-         - [Particle-size dependency, section 3.3](size_dependency/report.md): exponential \
-         K_IC spread {:.1} % over R̄, mean {:.3} MPa√m (paper 0.777); contact bond α = {:.2} \
-         (paper 2.12)\n\
-         - [Calibration, section 4.1](calibration/report.md): exponential E {} GPa, f_t {:.2}          MPa (paper 15.21, 3.44)\n\
-         - [Size effect, sections 4.2–4.4](size_effect/report.md): average error (N)",
-        if opts.quick { " (quick variant)" } else { "" },
+    let preamble = format!(
+        "`{}` on {}, {}{}: wall time {:.0} s ({:.1} min) for the four cases. This run: \
+         exponential K_IC spread {:.1} % over R̄ (mean {:.3} MPa√m, paper 0.777); exponential \
+         f_t {:.2} MPa with Table 3's parameters (Table 2: 3.44); size-effect average error {:.1} N (paper 7.9).",
         p.command,
         p.date,
         p.machine,
+        if opts.quick { " (quick variant)" } else { "" },
         p.wall_s,
         p.wall_s / 60.0,
         100.0 * sd.exponential_kic_spread_rel,
         mean(&sd.kic_mpa_sqrt_m["exponential_softening"]),
-        sd.contact_bond_alpha,
-        cal.dembond["exponential_softening"]
-            .e_gpa
-            .map_or("–".into(), |e| format!("{e:.2}")),
         cal.dembond["exponential_softening"].ft_mpa,
+        se.average_error_n["exponential_softening"],
     );
-    for law in ["contact_bond", "linear_softening", "exponential_softening"] {
-        out.push_str(&format!(
-            " {} {:.1} (paper {}),",
-            law_label(law),
-            se.average_error_n[law],
-            se.paper_average_error_n
-                .get(law)
-                .map_or("–".into(), |v| format!("{v}"))
-        ));
-    }
-    out.pop();
-    let holds = |b: bool| if b { "holds" } else { "does not hold" };
-    out.push_str(&format!(
-        "; contact bond < experiment < linear softening {}; contact bond < exponential < linear \
-         {}\n",
-        holds(se.experiment_bracketed),
-        holds(se.ordering_holds)
-    ));
-    write_text(&opts.out.join("report.md"), &out)
+    super::report::write(&opts.out, &preamble).map(|_| ())
 }
 
 // ---------------------------------------------------------------------------------------------

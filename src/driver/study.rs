@@ -159,6 +159,12 @@ pub fn write(dir: &Path, study: &Study) -> Result<String, String> {
         ],
     )?;
     let mut md = format!("## {}\n\n", study.title);
+    let run = output::Provenance::since(Instant::now());
+    let _ = writeln!(
+        md,
+        "Run on {}, {}: `{}`.\n",
+        run.date, run.machine, run.command
+    );
     for n in &study.notes {
         let _ = writeln!(md, "{n}");
     }

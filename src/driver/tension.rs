@@ -197,6 +197,8 @@ impl Run {
 pub struct Summary {
     /// Case name.
     pub case: String,
+    /// Where and when it ran (its wall time is the loading's, as `wall_s`).
+    pub provenance: output::Provenance,
     /// Law key.
     pub law: String,
     /// External work W of the grips (J per thickness t).
@@ -485,6 +487,7 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
         completed,
         packing: packing_report,
         paper: PaperTension::default(),
+        provenance: output::Provenance::since(start),
     };
     write_outputs(&opts.out, &run, &summary)?;
     for w in &summary.warnings {
@@ -566,10 +569,20 @@ fn report(s: &Summary) -> String {
         ),
     ];
     let mut out = format!(
-        "# Uniaxial tension (paper section 3.2): {}\n\n{} particles, {} bonds, grips at {} m/s, \
-         {} steps of {:.3e} s, loading wall time {:.1} s, completed: {}.\n\n\
-         | quantity | paper | dembond |\n| --- | ---: | ---: |\n",
-        s.law, s.n_particles, s.n_bonds, s.velocity_m_per_s, s.steps, s.dt_s, s.wall_s, s.completed
+        "# Uniaxial tension (paper section 3.2): {}\n\n`{}` on {}, {}.\n\n{} particles, {} \
+         bonds, grips at {} m/s, {} steps of {:.3e} s, loading wall time {:.1} s, completed: \
+         {}.\n\n| quantity | paper | dembond |\n| --- | ---: | ---: |\n",
+        s.law,
+        s.provenance.command,
+        s.provenance.date,
+        s.provenance.machine,
+        s.n_particles,
+        s.n_bonds,
+        s.velocity_m_per_s,
+        s.steps,
+        s.dt_s,
+        s.wall_s,
+        s.completed
     );
     for (q, a, b) in rows {
         out.push_str(&format!("| {q} | {a} | {b} |\n"));
