@@ -1,0 +1,616 @@
+//! The size effect (sections 4.2–4.4, Table 4, Figs. 14–16): the peak loads of geometrically
+//! similar beams of four heights for the three laws, beside the experiment.
+
+use super::*;
+
+/// Result of the size-effect study (`summary.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct SizeEffect {
+    /// Heights D (m).
+    pub heights_m: Vec<f64>,
+    /// The beams' supports (`punch` or `hinge`).
+    pub supports: String,
+    /// Graded packings: the fine band's width / D (`None`: uniform packings).
+    pub graded_band_over_depth: Option<f64>,
+    /// How much coarser the coarse part of a graded beam is.
+    pub graded_coarsening: f64,
+    /// The strengths calibrated to Table 2's f_t, per law (`None`: Table 3's).
+    pub strength_calibration: Option<BTreeMap<String, StrengthCalibration>>,
+    /// Seeds (specimens) per height.
+    pub seeds: Vec<u64>,
+    /// Peak loads (N, t = 13 mm) per law: heights × seeds.
+    pub peak_loads_n: BTreeMap<String, Vec<Vec<f64>>>,
+    /// The paper's average error of Table 4 (N) per law.
+    pub average_error_n: BTreeMap<String, f64>,
+    /// K_IC (MPa·√m) from each peak load, Eq. (19): heights × seeds.
+    pub kic_mpa_sqrt_m: BTreeMap<String, Vec<Vec<f64>>>,
+    /// Nominal strength σ_N = F_max/(D t) (MPa): heights × seeds.
+    pub nominal_strength_mpa: BTreeMap<String, Vec<Vec<f64>>>,
+    /// L_c/D at the peak (seed means per height).
+    pub crack_over_depth: BTreeMap<String, Vec<f64>>,
+    /// L_p/D at the peak (seed means per height).
+    pub process_zone_over_depth: BTreeMap<String, Vec<f64>>,
+    /// Mean radius per law and height (m).
+    pub mean_radius_m: BTreeMap<String, Vec<f64>>,
+    /// Whether the paper's ordering of the laws holds at every height (mean peaks): contact bond
+    /// < exponential < linear.
+    pub ordering_holds: bool,
+    /// Whether the paper's laws bracket the experiment at every height (mean peaks): contact bond
+    /// below it, linear softening above it (Table 4: 237.6 < 405.7 < 459.1 N at 101.6 mm).
+    pub experiment_bracketed: bool,
+    /// The paper's Table 4.
+    pub paper_peak_loads_n: BTreeMap<String, Vec<Vec<f64>>>,
+    /// The paper's average errors.
+    pub paper_average_error_n: BTreeMap<String, f64>,
+    /// Where and when.
+    pub provenance: Provenance,
+    /// Every run.
+    pub runs: Vec<BendingResult>,
+}
+
+/// The strengths of one law calibrated to Table 2's tensile strength on our packing.
+#[derive(Clone, Debug, Serialize)]
+pub struct StrengthCalibration {
+    /// Factor on Table 3's σ_t and σ_s (their ratio kept; K_n, K_s, g_f unchanged).
+    pub factor: f64,
+    /// Secant rounds (Brazilian runs after the one with Table 3's strengths).
+    pub rounds: usize,
+    /// Brazilian f_t with Table 3's strengths (MPa).
+    pub ft_table3_mpa: f64,
+    /// Brazilian f_t with the calibrated strengths (MPa).
+    pub ft_calibrated_mpa: f64,
+    /// Table 2's f_t (MPa), the target.
+    pub ft_paper_mpa: f64,
+}
+
+/// Relative tolerance on f_t of the strength calibration.
+pub const CALIBRATION_TOLERANCE: f64 = 0.02;
+
+/// Most secant rounds of the strength calibration by default.
+pub const CALIBRATION_ROUNDS: usize = 4;
+
+/// Scale each law's σ_t and σ_s so that the Brazilian f_t of our packing matches Table 2
+/// within [`CALIBRATION_TOLERANCE`] (secant iterations from Table 3; the calibrated f_t is the
+/// last one measured). The paper calibrated Table 3 on its own
+/// packing, which splits 30–44 % stronger than ours with the same micro parameters.
+fn calibrate_strengths(
+    opts: &StudyOptions,
+    table3: &dyn Fn(LawKind) -> Micro,
+    table2: &toml::Value,
+) -> Result<BTreeMap<String, StrengthCalibration>, String> {
+    use crate::driver::calibration as cal;
+    let size = if opts.quick { 0.025 } else { 0.05 };
+    let brazilian = |law: LawKind, factor: f64| {
+        let m = table3(law);
+        let micro = [factor * m.tensile, factor * m.shear, m.fracture_energy];
+        cal::table2_specs(law, micro, size, 0.5e-3).remove(1)
+    };
+    let run = |specs: Vec<cal::Spec>| -> Result<Vec<f64>, String> {
+        specs
+            .par_iter()
+            .with_max_len(1)
+            .map(|s| cal::run(s).map(|o| o.strength_pa * 1e-6))
+            .collect()
+    };
+    let laws = LawKind::all();
+    if !opts.quiet {
+        eprintln!("dembond: calibrating the strengths to Table 2's f_t (Brazilian disks)");
+    }
+    let before = run(laws.iter().map(|&l| brazilian(l, 1.0)).collect())?;
+    let target: Vec<f64> = laws
+        .iter()
+        .map(|l| table2[l.key()]["ft_mpa"].as_float().unwrap_or(3.45))
+        .collect();
+    // Secant iterations on f_t(factor), from (0, 0) and (1, f_t of Table 3), until within
+    // CALIBRATION_TOLERANCE (the softening laws' f_t grows less than in proportion: with g_f
+    // fixed, a stronger bond is less ductile).
+    let mut points: Vec<[(f64, f64); 2]> = before.iter().map(|&b| [(0.0, 0.0), (1.0, b)]).collect();
+    let mut rounds = 0;
+    let mut rounds_of = vec![0usize; laws.len()];
+    loop {
+        let open: Vec<usize> = (0..laws.len())
+            .filter(|&k| (points[k][1].1 - target[k]).abs() > CALIBRATION_TOLERANCE * target[k])
+            .collect();
+        if open.is_empty() || rounds == opts.calibration_rounds {
+            break;
+        }
+        let next: Vec<f64> = open
+            .iter()
+            .map(|&k| {
+                let [(f0, t0), (f1, t1)] = points[k];
+                f1 + (target[k] - t1) * (f1 - f0) / (t1 - t0)
+            })
+            .collect();
+        let got = run(open
+            .iter()
+            .zip(&next)
+            .map(|(&k, &f)| brazilian(laws[k], f))
+            .collect())?;
+        for ((&k, &f), &t) in open.iter().zip(&next).zip(&got) {
+            points[k] = [points[k][1], (f, t)];
+            rounds_of[k] += 1;
+        }
+        rounds += 1;
+    }
+    let factors: Vec<f64> = points.iter().map(|p| p[1].0).collect();
+    let after: Vec<f64> = points.iter().map(|p| p[1].1).collect();
+    Ok(laws
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            (
+                l.key().to_string(),
+                StrengthCalibration {
+                    factor: factors[k],
+                    rounds: rounds_of[k],
+                    ft_table3_mpa: before[k],
+                    ft_calibrated_mpa: after[k],
+                    ft_paper_mpa: target[k],
+                },
+            )
+        })
+        .collect())
+}
+
+/// Sections 4.2–4.4: the three laws with the Table 3 parameters on four heights.
+pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
+    let start = Instant::now();
+    let data = paper();
+    let se = &data["size_effect"];
+    let t3 = &data["limestone"]["table3"];
+    let all_heights = floats(&se["heights_m"]);
+    let (heights, mut seeds, r_over_d): (Vec<f64>, Vec<u64>, f64) = if opts.quick {
+        (all_heights[..3].to_vec(), vec![1], 1.0 / 50.0)
+    } else {
+        (all_heights.clone(), vec![1, 2, 3], opts.coarsen / 150.0)
+    };
+    if let Some(n) = opts.seeds {
+        seeds = (1..=n.max(1) as u64).collect();
+    }
+    let r_contact = se["mean_radius_contact_bond_m"]
+        .as_float()
+        .unwrap_or(0.5e-3);
+    let laws = LawKind::all();
+    let table3 = |law: LawKind| {
+        let t = &t3[law.key()];
+        Micro {
+            tensile: t["sigma_t_pa"].as_float().unwrap_or(0.0),
+            shear: t["sigma_s_pa"].as_float().unwrap_or(0.0),
+            fracture_energy: t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
+        }
+    };
+    let calibration = if opts.calibrate_strengths {
+        Some(calibrate_strengths(
+            opts,
+            &table3,
+            &data["limestone"]["table2"],
+        )?)
+    } else {
+        None
+    };
+    let micro = |law: LawKind| {
+        let m = table3(law);
+        let c = calibration
+            .as_ref()
+            .and_then(|c| c.get(law.key()))
+            .map_or(1.0, |c| c.factor);
+        Micro {
+            tensile: c * m.tensile,
+            shear: c * m.shear,
+            ..m
+        }
+    };
+    // Softening laws: R̄ = D/150 at every height, so one packing per seed at the largest height,
+    // scaled to the others (geometrically similar specimens, as in Bažant's tests).
+    let d_max = heights.iter().fold(0.0f64, |a, &b| a.max(b));
+    let base: Vec<BendingScene> = seeds
+        .iter()
+        .map(|&seed| {
+            let mut s = beam_scene(
+                LawKind::ExponentialSoftening,
+                d_max,
+                r_over_d * d_max,
+                seed,
+                micro(LawKind::ExponentialSoftening),
+                opts.stop_fraction,
+            );
+            graded_per(opts, &mut s);
+            s
+        })
+        .collect();
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let packings = shared_packings(&base, opts);
+    let mut jobs = vec![];
+    for law in laws {
+        for &d in &heights {
+            for (si, &seed) in seeds.iter().enumerate() {
+                let soft = law.softens();
+                let r = if soft { r_over_d * d } else { r_contact };
+                let mut scene = beam_scene(law, d, r, seed, micro(law), opts.stop_fraction);
+                graded_per(opts, &mut scene);
+                jobs.push(Job {
+                    name: format!("{}_D{:.1}mm_s{}", law.key(), d * 1e3, seed),
+                    scene,
+                    packing: soft.then_some((si, d / d_max)),
+                    picture: si == 0,
+                });
+            }
+        }
+    }
+    let runs = run_jobs(jobs, &packings, opts)?;
+    let (nh, ns) = (heights.len(), seeds.len());
+    let experiment = table2d(&se["experiment"]);
+    let mut s = SizeEffect {
+        heights_m: heights.clone(),
+        supports: opts.supports.clone().unwrap_or_else(|| "punch".into()),
+        graded_band_over_depth: opts.graded,
+        graded_coarsening: opts.graded_coarsening,
+        strength_calibration: calibration.clone(),
+        seeds: seeds.clone(),
+        peak_loads_n: BTreeMap::new(),
+        average_error_n: BTreeMap::new(),
+        kic_mpa_sqrt_m: BTreeMap::new(),
+        nominal_strength_mpa: BTreeMap::new(),
+        crack_over_depth: BTreeMap::new(),
+        process_zone_over_depth: BTreeMap::new(),
+        mean_radius_m: BTreeMap::new(),
+        ordering_holds: true,
+        experiment_bracketed: true,
+        paper_peak_loads_n: BTreeMap::new(),
+        paper_average_error_n: BTreeMap::new(),
+        provenance: provenance(start),
+        runs: vec![],
+    };
+    for (li, law) in laws.iter().enumerate() {
+        let key = law.key().to_string();
+        let grid = |f: &dyn Fn(&BendingResult) -> f64| -> Vec<Vec<f64>> {
+            (0..nh)
+                .map(|h| (0..ns).map(|k| f(&runs[(li * nh + h) * ns + k])).collect())
+                .collect()
+        };
+        let peaks = grid(&|r| r.peak_load_n);
+        s.average_error_n.insert(
+            key.clone(),
+            fracture::average_peak_error(&peaks, &experiment[..nh]),
+        );
+        s.peak_loads_n.insert(key.clone(), peaks);
+        s.kic_mpa_sqrt_m
+            .insert(key.clone(), grid(&|r| r.kic_mpa_sqrt_m));
+        s.nominal_strength_mpa
+            .insert(key.clone(), grid(&|r| r.nominal_strength_mpa));
+        s.crack_over_depth.insert(
+            key.clone(),
+            grid(&|r| r.at_peak.crack_over_depth)
+                .iter()
+                .map(|v| mean(v))
+                .collect(),
+        );
+        s.process_zone_over_depth.insert(
+            key.clone(),
+            grid(&|r| r.at_peak.process_zone_over_depth)
+                .iter()
+                .map(|v| mean(v))
+                .collect(),
+        );
+        s.mean_radius_m.insert(
+            key.clone(),
+            (0..nh)
+                .map(|h| runs[(li * nh + h) * ns].mean_radius_m)
+                .collect(),
+        );
+        s.paper_peak_loads_n
+            .insert(key.clone(), table2d(&se[key.as_str()])[..nh].to_vec());
+        if let Some(e) = se["average_error_n"]
+            .get(key.as_str())
+            .and_then(|v| v.as_float())
+        {
+            s.paper_average_error_n.insert(key, e);
+        }
+    }
+    s.paper_peak_loads_n
+        .insert("experiment".into(), experiment[..nh].to_vec());
+    for h in 0..nh {
+        let o = s.ordering_at(h);
+        s.experiment_bracketed &= o.bracketed;
+        s.ordering_holds &= o.laws_ordered;
+    }
+    s.runs = runs;
+    s.provenance = provenance(start);
+    write_size_effect(&opts.out, &s, se)?;
+    Ok(s)
+}
+
+/// The mean peaks (N) of one height and the paper's two orderings of them.
+struct HeightOrdering {
+    experiment: f64,
+    contact: f64,
+    linear: f64,
+    exponential: f64,
+    /// Contact bond < experiment < linear softening.
+    bracketed: bool,
+    /// Contact bond < exponential < linear softening.
+    laws_ordered: bool,
+}
+
+impl SizeEffect {
+    /// The mean peaks of height `h` and the paper's orderings of them.
+    fn ordering_at(&self, h: usize) -> HeightOrdering {
+        let m = |law: &str| mean(&self.peak_loads_n[law][h]);
+        let (contact, linear, exponential) = (
+            m("contact_bond"),
+            m("linear_softening"),
+            m("exponential_softening"),
+        );
+        let experiment = mean(&self.paper_peak_loads_n["experiment"][h]);
+        HeightOrdering {
+            experiment,
+            contact,
+            linear,
+            exponential,
+            bracketed: contact < experiment && experiment < linear,
+            laws_ordered: contact < exponential && exponential < linear,
+        }
+    }
+}
+
+fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(), String> {
+    let (nh, ns) = (s.heights_m.len(), s.seeds.len());
+    let laws = ["contact_bond", "linear_softening", "exponential_softening"];
+    // Table 4 as CSV.
+    let mut csv = String::from("height_mm,seed,experiment_n");
+    for law in laws {
+        csv.push_str(&format!(",paper_{law}_n,dembond_{law}_n"));
+    }
+    csv.push('\n');
+    for h in 0..nh {
+        for k in 0..ns {
+            let exp = s.paper_peak_loads_n["experiment"][h].get(k).copied();
+            csv.push_str(&format!(
+                "{:.1},{},{}",
+                s.heights_m[h] * 1e3,
+                s.seeds[k],
+                exp.map_or("".into(), |v| format!("{v}"))
+            ));
+            for law in laws {
+                let p = s.paper_peak_loads_n[law][h].get(k).copied();
+                csv.push_str(&format!(
+                    ",{},{:.2}",
+                    p.map_or("".into(), |v| format!("{v}")),
+                    s.peak_loads_n[law][h][k]
+                ));
+            }
+            csv.push('\n');
+        }
+    }
+    write_text(&dir.join("table4_peak_loads.csv"), &csv)?;
+    // Fig. 14: CMOD–load curves of the first seed, one panel per law.
+    let panels: Vec<Panel> = laws
+        .iter()
+        .enumerate()
+        .map(|(li, law)| Panel {
+            title: format!("Fig. 14({}): {}", ["a", "b", "c"][li], law_label(law)),
+            x_label: "CMOD (mm)".into(),
+            y_label: "load F (N, t = 13 mm)".into(),
+            series: (0..nh)
+                .map(|h| {
+                    let r = &s.runs[(li * nh + h) * ns];
+                    cmod_series(r, format!("D = {:.1} mm", r.depth_m * 1e3))
+                })
+                .collect(),
+        })
+        .collect();
+    svg(&dir.join("fig14_cmod_load.svg"), &panels)?;
+    // Fig. 15: log σ_N against log D, with Bažant's law at the experiment's fit.
+    let b = se["bazant_b"].as_float().unwrap_or(0.156);
+    let d0 = se["bazant_d0_m"].as_float().unwrap_or(0.0516);
+    let ft = 3.45e6;
+    let t = se["thickness_m"].as_float().unwrap_or(0.013);
+    let (dlo, dhi) = (0.8 * s.heights_m[0], 1.25 * s.heights_m[nh - 1]);
+    let law_curve: Vec<(f64, f64)> = (0..=40)
+        .map(|k| {
+            let d = dlo * (dhi / dlo).powf(k as f64 / 40.0);
+            (
+                (d * 1e3).log10(),
+                (1e-6 * fracture::bazant_nominal_strength(b, ft, d, d0)).log10(),
+            )
+        })
+        .collect();
+    let points = |loads: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
+        (0..nh)
+            .flat_map(|h| {
+                let d = s.heights_m[h];
+                loads[h]
+                    .iter()
+                    .map(move |&f| {
+                        (
+                            (d * 1e3).log10(),
+                            (1e-6 * fracture::nominal_strength(f, d, t)).log10(),
+                        )
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    };
+    let mut series = vec![
+        Series::line(
+            format!("Bažant, B = {b}, D0 = {:.1} mm", d0 * 1e3),
+            law_curve,
+        ),
+        Series::markers("experiment", points(&s.paper_peak_loads_n["experiment"])),
+    ];
+    for law in laws {
+        series.push(Series::markers(
+            format!("{} (dembond)", law_label(law)),
+            points(&s.peak_loads_n[law]),
+        ));
+    }
+    svg(
+        &dir.join("fig15_size_effect.svg"),
+        &[Panel {
+            title: "Fig. 15: nominal strength against height".into(),
+            x_label: "log10 D (mm)".into(),
+            y_label: "log10 σ_N (MPa)".into(),
+            series,
+        }],
+    )?;
+    write_json(&dir.join("summary.json"), s)?;
+    write_text(&dir.join("report.md"), &size_effect_report(s))
+}
+
+fn size_effect_report(s: &SizeEffect) -> String {
+    let (nh, ns) = (s.heights_m.len(), s.seeds.len());
+    let laws = ["contact_bond", "linear_softening", "exponential_softening"];
+    let p = &s.provenance;
+    let mut out = format!(
+        "# Size effect of mode I fracture (paper sections 4.2–4.4, Table 4, Figs. 14–16)\n\n\
+         Three-point bending with the Table 3 parameters; R̄ = D/{:.0} for the softening laws (one \
+         packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
+         for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
+         **wall time {:.0} s ({:.1} min)** for {} runs (their own times, reused runs \
+         included, sum to {:.2} core-hours). Supports: {}. Packings: {}.\n\n",
+        s.heights_m[0] / s.mean_radius_m["exponential_softening"][0],
+        p.command,
+        p.date,
+        p.threads,
+        p.machine,
+        p.wall_s,
+        p.wall_s / 60.0,
+        s.runs.len(),
+        s.runs.iter().map(|r| r.wall_s).sum::<f64>() / 3600.0,
+        s.supports,
+        match s.graded_band_over_depth {
+            Some(w) => format!(
+                "graded, fine in a band {w} D wide around mid-span, {} times \
+                 coarser elsewhere where that is at most D/50 (uniform otherwise)",
+                s.graded_coarsening
+            ),
+            None => "uniform".into(),
+        }
+    );
+    if let Some(c) = &s.strength_calibration {
+        out.push_str(
+            "Strengths calibrated to Table 2's tensile strength on our packing (Brazilian disk, \
+             50 mm, R̄ = 0.5 mm; σ_t and σ_s of Table 3 scaled by one factor per law, secant \
+             rounds until f_t is within 2 %):\n\n\
+             | law | factor | rounds | f_t with Table 3 (MPa) | f_t calibrated (MPa) | Table 2 (MPa) |\n\
+             | --- | ---: | ---: | ---: | ---: | ---: |\n",
+        );
+        for (law, k) in c {
+            out.push_str(&format!(
+                "| {law} | {:.3} | {} | {:.2} | {:.2} | {:.2} |\n",
+                k.factor, k.rounds, k.ft_table3_mpa, k.ft_calibrated_mpa, k.ft_paper_mpa
+            ));
+        }
+        out.push('\n');
+    }
+    out.push_str(
+        "## Table 4: peak loads (N), paper / dembond\n\n\
+         | D (mm) | specimen | experiment | contact bond | linear softening | exponential softening |\n\
+         | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+    );
+    for h in 0..nh {
+        for k in 0..ns {
+            let exp = s.paper_peak_loads_n["experiment"][h]
+                .get(k)
+                .map_or("–".into(), |v| format!("{v}"));
+            out.push_str(&format!(
+                "| {:.1} | {} | {exp} |",
+                s.heights_m[h] * 1e3,
+                k + 1
+            ));
+            for law in laws {
+                let paper = s.paper_peak_loads_n[law][h]
+                    .get(k)
+                    .map_or("–".into(), |v| format!("{v}"));
+                out.push_str(&format!(
+                    " {paper} / **{:.1}** |",
+                    s.peak_loads_n[law][h][k]
+                ));
+            }
+            out.push('\n');
+        }
+    }
+    out.push_str("| average error | | 0.0 |");
+    for law in laws {
+        out.push_str(&format!(
+            " {} / **{:.1}** |",
+            s.paper_average_error_n
+                .get(law)
+                .map_or("–".into(), |v| format!("{v}")),
+            s.average_error_n[law]
+        ));
+    }
+    let holds = |b: bool| if b { "holds" } else { "does not hold" };
+    out.push_str(&format!(
+        "\n\nAverage error: the mean over the heights of |mean simulated − mean experimental \
+         peak|{}.\n\n\
+         Mean peaks (N) and the paper's ordering at each height:\n\n\
+         | D (mm) | experiment | contact bond | linear softening | exponential softening | \
+         contact bond < experiment < linear | contact bond < exponential < linear |\n\
+         | ---: | ---: | ---: | ---: | ---: | --- | --- |\n",
+        if nh < 4 {
+            " (over the quick variant's heights only)"
+        } else {
+            ""
+        },
+    ));
+    for h in 0..nh {
+        let o = s.ordering_at(h);
+        let yes = |b: bool| if b { "yes" } else { "**no**" };
+        out.push_str(&format!(
+            "| {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} |\n",
+            s.heights_m[h] * 1e3,
+            o.experiment,
+            o.contact,
+            o.linear,
+            o.exponential,
+            yes(o.bracketed),
+            yes(o.laws_ordered)
+        ));
+    }
+    out.push_str(&format!(
+        "\nAt every height: contact bond below the experiment and linear softening above it \
+         **{}**; contact bond < exponential < linear softening **{}**.\n\n",
+        holds(s.experiment_bracketed),
+        holds(s.ordering_holds)
+    ));
+    out.push_str(
+        "## K_IC (Eq. 19) and the fracture process zone at the peak (Fig. 16)\n\n\
+         | D (mm) | law | R̄ (mm) | mean K_IC (MPa√m) | mean σ_N (MPa) | L_c/D | L_p/D |\n\
+         | ---: | --- | ---: | ---: | ---: | ---: | ---: |\n",
+    );
+    for h in 0..nh {
+        for law in laws {
+            out.push_str(&format!(
+                "| {:.1} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |\n",
+                s.heights_m[h] * 1e3,
+                law_label(law),
+                s.mean_radius_m[law][h] * 1e3,
+                mean(&s.kic_mpa_sqrt_m[law][h]),
+                mean(&s.nominal_strength_mpa[law][h]),
+                s.crack_over_depth[law][h],
+                s.process_zone_over_depth[law][h],
+            ));
+        }
+    }
+    out.push_str(
+        "\nL_c: broken crack above the notch tip; L_p: band of softened, unbroken bonds beyond \
+         it (both within D/4 of mid-span).\n\n\
+         ![Fig. 14](fig14_cmod_load.svg)\n\n![Fig. 15](fig15_size_effect.svg)\n\n### Fig. 16: \
+         cracks at the peak (first specimen of each height)\n\n",
+    );
+    for law in laws {
+        for h in 0..nh {
+            let r = &s.runs[(laws.iter().position(|l| *l == law).unwrap_or(0) * nh + h) * ns];
+            out.push_str(&format!(
+                "- {} D = {:.1} mm: [cracks_at_peak.svg](runs/{}_D{:.1}mm_s{}/cracks_at_peak.svg)\n",
+                law_label(law),
+                r.depth_m * 1e3,
+                law,
+                r.depth_m * 1e3,
+                r.seed
+            ));
+        }
+    }
+    out
+}
