@@ -101,17 +101,18 @@ fn headline(case: Case, s: &Value) -> String {
                         .collect()
                 })
                 .unwrap_or_default();
+            let specimens = match &s["seeds"] {
+                Value::Array(a) => a.len(),
+                Value::Number(n) => n.as_u64().unwrap_or(1) as usize,
+                _ => 1,
+            };
             format!(
-                "exponential K_IC {} MPa√m at R̄ = {} mm ({} specimens per radius): spread {} % \
-                 (target ≤ 5 %), mean {} MPa√m, {} % on the paper's {}; contact bond α = {} \
-                 (paper {})",
+                "exponential K_IC {} MPa√m at R̄ = {} mm ({specimens} specimen{} per radius): \
+                 spread {} % (target ≤ 5 %), mean {} MPa√m, {} % on the paper's {}; contact \
+                 bond α = {} (paper {})",
                 per_radius.join(" / "),
                 radii.join(" / "),
-                match &s["seeds"] {
-                    Value::Array(a) => a.len().to_string(),
-                    Value::Number(n) => n.to_string(),
-                    _ => "1".into(),
-                },
+                if specimens == 1 { "" } else { "s" },
                 fmt(
                     num(s, &["exponential_kic_spread_rel"]).map(|x| 100.0 * x),
                     1
