@@ -88,7 +88,7 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
         mean_radius_m: r,
         dembond,
         paper: data["limestone"]["table2"].clone(),
-        provenance: provenance(start),
+        provenance: Provenance::since(start),
         runs,
     };
     let mut csv =

@@ -462,10 +462,6 @@ fn shared_packings(
 
 pub use super::output::Provenance;
 
-fn provenance(start: Instant) -> Provenance {
-    Provenance::since(start)
-}
-
 fn write_json(path: &Path, value: &impl Serialize) -> Result<(), String> {
     let json = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
     output::write_atomic(path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
@@ -525,7 +521,7 @@ pub fn all(
     let cal = calibration(&sub("calibration"))?;
     say("size effect (sections 4.2-4.4)");
     let se = size_effect(&sub("size_effect"))?;
-    let p = provenance(start);
+    let p = Provenance::since(start);
     let preamble = format!(
         "`{}` on {}, {}{}: wall time {:.0} s ({:.1} min) for the four cases. This run: \
          exponential K_IC spread {:.1} % over R̄ (mean {:.3} MPa√m, paper 0.777); exponential \

@@ -219,7 +219,7 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
         paper_kic_exponential_mpa_sqrt_m: paper_kic,
         paper_contact_bond_alpha: sd["kic_contact_bond_alpha"].as_float().unwrap_or(2.12),
         rejected_specimens: rejected,
-        provenance: provenance(start),
+        provenance: Provenance::since(start),
         // Job order (law, radius, seed), the rejected specimens' runs left out.
         runs: all
             .into_iter()

@@ -258,7 +258,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         experiment_bracketed: true,
         paper_peak_loads_n: BTreeMap::new(),
         paper_average_error_n: BTreeMap::new(),
-        provenance: provenance(start),
+        provenance: Provenance::since(start),
         runs: vec![],
     };
     for (li, law) in laws.iter().enumerate() {
@@ -315,7 +315,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         s.ordering_holds &= o.laws_ordered;
     }
     s.runs = runs;
-    s.provenance = provenance(start);
+    s.provenance = Provenance::since(start);
     write_size_effect(&opts.out, &s, se)?;
     Ok(s)
 }
