@@ -10,11 +10,12 @@
 # the load average printed with them. About 3 minutes.
 #   bash scripts/speed.sh [--out DIR]   # DIR/speed.txt and DIR/report.md as well
 set -euo pipefail
-cd "$(dirname "$0")/.."
 out=""
 if [ "${1:-}" = "--out" ]; then
-  out="${2:?--out needs a folder}"
+  out_arg="${2:?--out needs a folder}"
+  out="$(realpath -m "$out_arg")"   # relative to where it was called from
 fi
+cd "$(dirname "$0")/.."
 
 measure() {
 echo "# side-by-side speed, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -49,7 +50,7 @@ measure | tee "$out/speed.txt"
 {
   echo "# Speed: the side-by-side scene against YADE and LAMMPS"
   echo
-  echo "\`bash scripts/speed.sh --out $out\` started $started, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) logical cores (shared: compare figures of this run only; the load average is in [speed.txt](speed.txt)). A hexagonal layer of 10,000 disks (spheres in YADE) with 29,601 bonds pulled in tension for 2,000 steps; particle-steps per second (M)."
+  echo "\`bash scripts/speed.sh --out $out_arg\` started $started, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) logical cores (shared: compare figures of this run only; the load average is in [speed.txt](speed.txt)). A hexagonal layer of 10,000 disks (spheres in YADE) with 29,601 bonds pulled in tension for 2,000 steps; particle-steps per second (M)."
   echo
   awk '
     /^1 thread /                      { d1 = $(NF-1) / 1e6 }
