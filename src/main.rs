@@ -173,9 +173,10 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
-    /// Write DIR/report.md, the one report of everything under DIR: the paper's cases (one entry
-    /// each, from its summary.json, linking its report), then the studies' and the speed
-    /// comparison's reports inlined (DIR/studies/, DIR/speed/ from `scripts/speed.sh --out`).
+    /// Write DIR/report.md, the one report of everything under DIR: an index of the paper's cases
+    /// (each sub-folder with a summary.json) with their headline figures, each case's report, then
+    /// the studies' and the speed comparison's reports (DIR/studies/, DIR/speed/ from
+    /// `scripts/speed.sh --out`).
     Report {
         /// The folder of results (`dembond paper all --out DIR` writes this report itself).
         #[arg(long)]
