@@ -163,12 +163,13 @@ static void motion(Model *md) {
             md->y[q] += md->vy[q] * dt;
             continue;
         }
-        const double m = md->m[q];
-        md->vx[q] = md->vx[q] + (md->fx[q] + damped(md->fx[q], md->vx[q], alpha)) / m * dt;
+        /* dt/m once per disk, as the bundled driver does (the same bits). */
+        const double step_per_mass = dt / md->m[q];
+        md->vx[q] = md->vx[q] + (md->fx[q] + damped(md->fx[q], md->vx[q], alpha)) * step_per_mass;
         md->x[q] += md->vx[q] * dt;
-        md->vy[q] = md->vy[q] + (md->fy[q] + damped(md->fy[q], md->vy[q], alpha)) / m * dt;
+        md->vy[q] = md->vy[q] + (md->fy[q] + damped(md->fy[q], md->vy[q], alpha)) * step_per_mass;
         md->y[q] += md->vy[q] * dt;
-        md->w[q] = md->w[q] + (md->torque[q] + damped(md->torque[q], md->w[q], alpha)) / md->inertia[q] * dt;
+        md->w[q] = md->w[q] + (md->torque[q] + damped(md->torque[q], md->w[q], alpha)) * (dt / md->inertia[q]);
     }
 }
 

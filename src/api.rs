@@ -475,18 +475,10 @@ pub fn create(params: &LawParams, geometry: &Geometry) -> Result<[f64; STATE_LEN
     Ok(*laws::create(&law, &strength, geometry.overlap).as_array())
 }
 
-/// Check a state block against the law; returns the typed view.
-///
-/// The common case costs a few compares: the tag, the ranges of D_f and of the broken flag, the
-/// signs of the strengths and of the fracture work, combined without branches, and one sum that
-/// is finite when every force, displacement, strength and energy is (a NaN or an infinity
-/// propagates). Only when that fails is each value checked to name the fault.
+/// Whether a state block passes every check of [`checked_state`]: as one expression of
+/// non-short-circuit tests, so that a valid block costs no branch.
 #[inline(always)]
-fn checked_state<'a>(
-    law: &laws::Law,
-    block: &'a mut [f64; STATE_LEN],
-) -> Result<&'a mut BondState> {
-    let st = BondState::from_slice_mut(block);
+fn state_ok(law: &laws::Law, st: &BondState) -> bool {
     let work_ok = if law.kind.softens() {
         st.fracture_work > 0.0
     } else {
@@ -505,14 +497,29 @@ fn checked_state<'a>(
         + st.strength_normal
         + st.strength_shear
         + st.fracture_work;
-    let ok = (st.tag == law.kind.state_tag())
+    (st.tag == law.kind.state_tag())
         & (st.damage >= 0.0)
         & (st.damage <= 1.0)
         & ((st.broken == 0.0) | (st.broken == 1.0))
         & (st.strength_normal > 0.0)
         & (st.strength_shear > 0.0)
         & work_ok
-        & sum.is_finite();
+        & sum.is_finite()
+}
+
+/// Check a state block against the law; returns the typed view.
+///
+/// The common case costs a few compares: the tag, the ranges of D_f and of the broken flag, the
+/// signs of the strengths and of the fracture work, combined without branches, and one sum that
+/// is finite when every force, displacement, strength and energy is (a NaN or an infinity
+/// propagates). Only when that fails is each value checked to name the fault.
+#[inline(always)]
+fn checked_state<'a>(
+    law: &laws::Law,
+    block: &'a mut [f64; STATE_LEN],
+) -> Result<&'a mut BondState> {
+    let st = BondState::from_slice_mut(block);
+    let ok = state_ok(law, st);
     if ok {
         return Ok(st);
     }
@@ -598,6 +605,52 @@ pub fn update_validated(
 ) -> Result<Response> {
     let step = step_validated(law, block, du_n, du_s)?;
     Ok(response(law, BondState::from_slice(block), step))
+}
+
+/// The common case of [`step_validated`] by itself: an intact, undamaged bond whose trial
+/// forces stay inside the initial surface, with finite inputs and a valid state. Does the whole
+/// update in place and returns true, or returns false with the state untouched, and the caller
+/// takes the general path (which repeats the checks and says what failed). The batch entry runs
+/// it in an inner loop with no call in it, so that the law's values stay in registers: the loop
+/// it replaced kept them on the stack around the call to the general path, and its speed hung on
+/// where the thread's stack lay (the side-by-side layer in a rayon worker up to 1.7× slower than
+/// on the main thread, the same data; `examples/thread_placement.rs`).
+#[inline(always)]
+fn try_elastic_step(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> bool {
+    let st = BondState::from_slice_mut(block);
+    let inputs_ok =
+        du_n.is_finite() & du_s[0].is_finite() & du_s[1].is_finite() & du_s[2].is_finite();
+    if !(inputs_ok & state_ok(law, st)) {
+        return false;
+    }
+    let Some((f_n, f_s)) = laws::try_elastic(law, st, du_n, du_s) else {
+        return false;
+    };
+    let approach = st.approach + du_n;
+    let f2 = f_n * f_n + f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
+    if !(f2 + approach).is_finite() {
+        return false;
+    }
+    st.approach = approach;
+    st.force_normal = f_n;
+    st.force_shear = f_s;
+    true
+}
+
+/// [`step_validated`] out of line, for the batch loop's uncommon bonds.
+#[inline(never)]
+fn step_out_of_line(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    step_validated(law, block, du_n, du_s)
 }
 
 /// One update with a validated law, without building the response. The state is untouched on
@@ -721,7 +774,7 @@ pub fn update_batch<const DIM: usize>(
     states: &mut [[f64; STATE_LEN]],
     du_n: &[f64],
     du_s: &[f64],
-    mut out: Option<&mut [Response]>,
+    out: Option<&mut [Response]>,
 ) -> std::result::Result<(), (usize, Error)> {
     let law = params.validate().map_err(|e| (0, e))?;
     let n = states.len();
@@ -734,19 +787,32 @@ pub fn update_batch<const DIM: usize>(
         ));
     }
     let mut first: Option<(usize, Error)> = None;
-    for (i, block) in states.iter_mut().enumerate() {
-        // The components past DIM as constants, so that a 2D batch leaves their arithmetic out.
-        let s = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
-        match step_validated(&law, block, du_n[i], s) {
-            Ok(step) => {
-                if let Some(o) = out.as_deref_mut() {
-                    o[i] = response(&law, BondState::from_slice(block), step);
+    // The components past DIM as constants, so that a 2D batch leaves their arithmetic out.
+    let increment = |i: usize| -> [f64; 3] {
+        std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 })
+    };
+    if let Some(o) = out {
+        for (i, block) in states.iter_mut().enumerate() {
+            match step_validated(&law, block, du_n[i], increment(i)) {
+                Ok(step) => o[i] = response(&law, BondState::from_slice(block), step),
+                Err(e) => {
+                    first.get_or_insert((i, e));
                 }
             }
-            Err(e) => {
-                if first.is_none() {
-                    first = Some((i, e));
+        }
+    } else {
+        // Runs of elastic steps in an inner loop with no call in it, so that the law's values
+        // stay in registers; each other bond is one call out of line.
+        let mut i = 0;
+        while i < n {
+            while i < n && try_elastic_step(&law, &mut states[i], du_n[i], increment(i)) {
+                i += 1;
+            }
+            if i < n {
+                if let Err(e) = step_out_of_line(&law, &mut states[i], du_n[i], increment(i)) {
+                    first.get_or_insert((i, e));
                 }
+                i += 1;
             }
         }
     }

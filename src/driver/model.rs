@@ -575,6 +575,9 @@ impl Model {
                         x[k][1] += v[k][1] * dt;
                         continue;
                     }
+                    // Δt/m once per disk, not a division per axis: the divider is the busiest
+                    // unit of this loop.
+                    let step_per_mass = dt / mass[q];
                     for d in 0..2 {
                         if fix.prescribes(d) {
                             x[k][d] += v[k][d] * dt;
@@ -582,14 +585,14 @@ impl Model {
                         }
                         let (f, vel) = (force[q][d], v[k][d]);
                         let fd = -alpha * f.abs() * vel.signum() * (vel != 0.0) as u8 as f64;
-                        let v_new = vel + (f + fd) / mass[q] * dt;
+                        let v_new = vel + (f + fd) * step_per_mass;
                         work -= fd * 0.5 * (vel + v_new) * dt;
                         v[k][d] = v_new;
                         x[k][d] += v_new * dt;
                     }
                     let (t, om) = (torque[q], w[k]);
                     let td = -alpha * t.abs() * om.signum() * (om != 0.0) as u8 as f64;
-                    let w_new = om + (t + td) / inertia[q] * dt;
+                    let w_new = om + (t + td) * (dt / inertia[q]);
                     work -= td * 0.5 * (om + w_new) * dt;
                     w[k] = w_new;
                     th[k] += w_new * dt;

@@ -67,10 +67,11 @@ void FixDembondCD::initial_integrate(int /*vflag*/)
       continue;
     }
     const double m = rmass[i];
+    const double step_per_mass = dt / m;   // as the bundled driver: the same arithmetic
     for (int d = 0; d < 2; d++) {
       const double fd_ = f[i][d], vel = v[i][d];
       const double fd = -alpha * std::fabs(fd_) * std::copysign(1.0, vel) * (double) (vel != 0.0);
-      const double v_new = vel + (fd_ + fd) / m * dt;
+      const double v_new = vel + (fd_ + fd) * step_per_mass;
       work -= fd * 0.5 * (vel + v_new) * dt;
       v[i][d] = v_new;
       x[i][d] += v_new * dt;
@@ -78,7 +79,7 @@ void FixDembondCD::initial_integrate(int /*vflag*/)
     const double inertia = inertia_factor * m * radius[i] * radius[i];
     const double t = torque[i][2], om = omega[i][2];
     const double td = -alpha * std::fabs(t) * std::copysign(1.0, om) * (double) (om != 0.0);
-    const double w_new = om + (t + td) / inertia * dt;
+    const double w_new = om + (t + td) * (dt / inertia);
     work -= td * 0.5 * (om + w_new) * dt;
     omega[i][2] = w_new;
   }
