@@ -607,30 +607,26 @@ pub fn update_validated(
     Ok(response(law, BondState::from_slice(block), step))
 }
 
-/// The common case of [`step_validated`] by itself: an intact, undamaged bond whose trial
-/// forces stay inside the initial surface, with finite inputs and a valid state. Does the whole
-/// update in place and returns true, or returns false with the state untouched, and the caller
-/// takes the general path (which repeats the checks and says what failed). The batch entry runs
-/// it in an inner loop with no call in it, so that the law's values stay in registers: the loop
-/// it replaced kept them on the stack around the call to the general path, and its speed hung on
-/// where the thread's stack lay (the side-by-side layer in a rayon worker up to 1.7× slower than
-/// on the main thread, the same data; `examples/thread_placement.rs`).
+/// Whether the increments are finite (m): no branch.
 #[inline(always)]
-fn try_elastic_step(
-    law: &laws::Law,
-    block: &mut [f64; STATE_LEN],
-    du_n: f64,
-    du_s: [f64; 3],
-) -> bool {
+fn increments_finite(du_n: f64, du_s: [f64; 3]) -> bool {
+    du_n.is_finite() & du_s[0].is_finite() & du_s[1].is_finite() & du_s[2].is_finite()
+}
+
+/// The common case of [`step_checked`] by itself: an intact, undamaged bond whose trial forces
+/// stay inside the initial surface. Does the whole update in place and returns true, or returns
+/// false with the state untouched. The caller has checked the state and the increments. The
+/// batch entry runs it in an inner loop with no call in it, so that the law's values stay in
+/// registers: the loop it replaced kept them on the stack around the inlined general path, and
+/// its speed hung on where the thread's stack lay (the side-by-side layer in a rayon worker up to
+/// 1.7× slower than on the main thread, the same data; `examples/thread_placement.rs`).
+#[inline(always)]
+fn elastic_step(law: &laws::Law, block: &mut [f64; STATE_LEN], du_n: f64, du_s: [f64; 3]) -> bool {
     let st = BondState::from_slice_mut(block);
-    let inputs_ok =
-        du_n.is_finite() & du_s[0].is_finite() & du_s[1].is_finite() & du_s[2].is_finite();
-    if !(inputs_ok & state_ok(law, st)) {
-        return false;
-    }
     let Some((f_n, f_s)) = laws::try_elastic(law, st, du_n, du_s) else {
         return false;
     };
+    // Written only when finite (an elastic step changes no energy account).
     let approach = st.approach + du_n;
     let f2 = f_n * f_n + f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
     if !(f2 + approach).is_finite() {
@@ -642,7 +638,18 @@ fn try_elastic_step(
     true
 }
 
-/// [`step_validated`] out of line, for the batch loop's uncommon bonds.
+/// [`step_checked`] out of line, for the batch loop's valid bonds that are not elastic.
+#[inline(never)]
+fn step_checked_out_of_line(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    step_checked(law, block, du_n, du_s)
+}
+
+/// [`step_validated`] out of line, for the batch loop's bonds that fail a check (it names it).
 #[inline(never)]
 fn step_out_of_line(
     law: &laws::Law,
@@ -668,21 +675,26 @@ fn step_validated(
             format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
         ));
     }
-    let st = checked_state(law, block)?;
-    // The common case, with nothing to restore: the new forces and approach are written only
-    // when finite (an elastic step changes no energy account).
-    if let Some((f_n, f_s)) = laws::try_elastic(law, st, du_n, du_s) {
-        let approach = st.approach + du_n;
-        let f2 = f_n * f_n + f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
-        if (f2 + approach).is_finite() {
-            st.approach = approach;
-            st.force_normal = f_n;
-            st.force_shear = f_s;
-            return Ok(Step::default());
-        }
+    checked_state(law, block)?;
+    step_checked(law, block, du_n, du_s)
+}
+
+/// [`step_validated`] after its checks: on a state that [`checked_state`] accepted, with finite
+/// increments. The state is untouched on error.
+#[inline(always)]
+fn step_checked(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    // The common case, with nothing to restore.
+    if elastic_step(law, block, du_n, du_s) {
+        return Ok(Step::default());
     }
     // A damaged bond in tension (softening, or elastic inside its current yield surface),
     // likewise stored only when finite.
+    let st = BondState::from_slice_mut(block);
     if let Some((values, step)) = laws::try_tension(law, st, du_n, du_s) {
         if values.is_finite() {
             values.store(st);
@@ -801,15 +813,29 @@ pub fn update_batch<const DIM: usize>(
             }
         }
     } else {
-        // Runs of elastic steps in an inner loop with no call in it, so that the law's values
-        // stay in registers; each other bond is one call out of line.
+        // Runs of valid, elastic steps in an inner loop with no call in it, so that the law's
+        // values stay in registers; each other bond is one call out of line, which does not
+        // repeat the checks that passed.
         let mut i = 0;
         while i < n {
-            while i < n && try_elastic_step(&law, &mut states[i], du_n[i], increment(i)) {
+            let mut valid = false;
+            while i < n {
+                let s = increment(i);
+                valid = increments_finite(du_n[i], s)
+                    & state_ok(&law, BondState::from_slice(&states[i]));
+                if !(valid && elastic_step(&law, &mut states[i], du_n[i], s)) {
+                    break;
+                }
                 i += 1;
             }
             if i < n {
-                if let Err(e) = step_out_of_line(&law, &mut states[i], du_n[i], increment(i)) {
+                let (block, s) = (&mut states[i], increment(i));
+                let result = if valid {
+                    step_checked_out_of_line(&law, block, du_n[i], s)
+                } else {
+                    step_out_of_line(&law, block, du_n[i], s)
+                };
+                if let Err(e) = result {
                     first.get_or_insert((i, e));
                 }
                 i += 1;
