@@ -638,28 +638,6 @@ fn elastic_step(law: &laws::Law, block: &mut [f64; STATE_LEN], du_n: f64, du_s: 
     true
 }
 
-/// [`step_checked`] out of line, for the batch loop's valid bonds that are not elastic.
-#[inline(never)]
-fn step_checked_out_of_line(
-    law: &laws::Law,
-    block: &mut [f64; STATE_LEN],
-    du_n: f64,
-    du_s: [f64; 3],
-) -> Result<Step> {
-    step_checked(law, block, du_n, du_s)
-}
-
-/// [`step_validated`] out of line, for the batch loop's bonds that fail a check (it names it).
-#[inline(never)]
-fn step_out_of_line(
-    law: &laws::Law,
-    block: &mut [f64; STATE_LEN],
-    du_n: f64,
-    du_s: [f64; 3],
-) -> Result<Step> {
-    step_validated(law, block, du_n, du_s)
-}
-
 /// One update with a validated law, without building the response. The state is untouched on
 /// error.
 #[inline(always)]
@@ -814,14 +792,13 @@ pub fn update_batch<const DIM: usize>(
         }
     } else {
         // Runs of valid, elastic steps in an inner loop with no call in it, so that the law's
-        // values stay in registers; each other bond is one call out of line, which does not
-        // repeat the checks that passed.
+        // values stay in registers; at the first other bond, one call out of line takes the
+        // bonds from there up to and including the next elastic one.
         let mut i = 0;
         while i < n {
-            let mut valid = false;
             while i < n {
                 let s = increment(i);
-                valid = increments_finite(du_n[i], s)
+                let valid = increments_finite(du_n[i], s)
                     & state_ok(&law, BondState::from_slice(&states[i]));
                 if !(valid && elastic_step(&law, &mut states[i], du_n[i], s)) {
                     break;
@@ -829,20 +806,44 @@ pub fn update_batch<const DIM: usize>(
                 i += 1;
             }
             if i < n {
-                let (block, s) = (&mut states[i], increment(i));
-                let result = if valid {
-                    step_checked_out_of_line(&law, block, du_n[i], s)
-                } else {
-                    step_out_of_line(&law, block, du_n[i], s)
-                };
-                if let Err(e) = result {
-                    first.get_or_insert((i, e));
-                }
-                i += 1;
+                i = batch_run_out_of_line::<DIM>(&law, states, du_n, du_s, i, &mut first);
             }
         }
     }
     first.map_or(Ok(()), Err)
+}
+
+/// The batch loop's bonds from `start` on that are not elastic, out of line: each valid one takes
+/// the rest of the update ([`step_checked`], its checks passed here), each other one
+/// [`step_validated`], which names the check that fails; up to a valid elastic bond, which is
+/// updated too. Returns the index after the last bond done. A batch of softening bonds makes one
+/// call, not one per bond. Errors go to `first` (the first one kept).
+#[inline(never)]
+fn batch_run_out_of_line<const DIM: usize>(
+    law: &laws::Law,
+    states: &mut [[f64; STATE_LEN]],
+    du_n: &[f64],
+    du_s: &[f64],
+    start: usize,
+    first: &mut Option<(usize, Error)>,
+) -> usize {
+    for i in start..states.len() {
+        let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+        let (block, dn) = (&mut states[i], du_n[i]);
+        let valid = increments_finite(dn, s) & state_ok(law, BondState::from_slice(block));
+        if valid && elastic_step(law, block, dn, s) {
+            return i + 1;
+        }
+        let result = if valid {
+            step_checked(law, block, dn, s)
+        } else {
+            step_validated(law, block, dn, s)
+        };
+        if let Err(e) = result {
+            first.get_or_insert((i, e));
+        }
+    }
+    states.len()
 }
 
 /// The current forces and energies of a bond, without changing it.
