@@ -621,8 +621,7 @@ fn increments_finite(du_n: f64, du_s: [f64; 3]) -> bool {
 /// its speed hung on where the thread's stack lay (the side-by-side layer in a rayon worker up to
 /// 1.7× slower than on the main thread, the same data; `examples/thread_placement.rs`).
 #[inline(always)]
-fn elastic_step(law: &laws::Law, block: &mut [f64; STATE_LEN], du_n: f64, du_s: [f64; 3]) -> bool {
-    let st = BondState::from_slice_mut(block);
+fn elastic_step(law: &laws::Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> bool {
     let Some((f_n, f_s)) = laws::try_elastic(law, st, du_n, du_s) else {
         return false;
     };
@@ -653,8 +652,29 @@ fn step_validated(
             format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
         ));
     }
-    checked_state(law, block)?;
-    step_checked(law, block, du_n, du_s)
+    let st = checked_state(law, block)?;
+    if let Some(step) = fast_paths(law, st, du_n, du_s) {
+        return Ok(step);
+    }
+    step_general(law, block, du_n, du_s)
+}
+
+/// The updates that need no backup of the state, on a state whose checks passed: the elastic step
+/// of an intact bond ([`elastic_step`]), then a damaged bond in tension (softening, or elastic
+/// inside its current yield surface), each stored only when finite. None for every other case,
+/// with the state untouched.
+#[inline(always)]
+fn fast_paths(law: &laws::Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Option<Step> {
+    if elastic_step(law, st, du_n, du_s) {
+        return Some(Step::default());
+    }
+    if let Some((values, step)) = laws::try_tension(law, st, du_n, du_s) {
+        if values.is_finite() {
+            values.store(st);
+            return Some(step);
+        }
+    }
+    None
 }
 
 /// [`step_validated`] after its checks: on a state that [`checked_state`] accepted, with finite
@@ -666,18 +686,8 @@ fn step_checked(
     du_n: f64,
     du_s: [f64; 3],
 ) -> Result<Step> {
-    // The common case, with nothing to restore.
-    if elastic_step(law, block, du_n, du_s) {
-        return Ok(Step::default());
-    }
-    // A damaged bond in tension (softening, or elastic inside its current yield surface),
-    // likewise stored only when finite.
-    let st = BondState::from_slice_mut(block);
-    if let Some((values, step)) = laws::try_tension(law, st, du_n, du_s) {
-        if values.is_finite() {
-            values.store(st);
-            return Ok(step);
-        }
+    if let Some(step) = fast_paths(law, BondState::from_slice_mut(block), du_n, du_s) {
+        return Ok(step);
     }
     step_general(law, block, du_n, du_s)
 }
@@ -800,7 +810,9 @@ pub fn update_batch<const DIM: usize>(
                 let s = increment(i);
                 let valid = increments_finite(du_n[i], s)
                     & state_ok(&law, BondState::from_slice(&states[i]));
-                if !(valid && elastic_step(&law, &mut states[i], du_n[i], s)) {
+                if !(valid
+                    && elastic_step(&law, BondState::from_slice_mut(&mut states[i]), du_n[i], s))
+                {
                     break;
                 }
                 i += 1;
@@ -831,7 +843,7 @@ fn batch_run_out_of_line<const DIM: usize>(
         let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
         let (block, dn) = (&mut states[i], du_n[i]);
         let valid = increments_finite(dn, s) & state_ok(law, BondState::from_slice(block));
-        if valid && elastic_step(law, block, dn, s) {
+        if valid && elastic_step(law, BondState::from_slice_mut(block), dn, s) {
             return i + 1;
         }
         let result = if valid {
