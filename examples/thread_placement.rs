@@ -6,10 +6,11 @@
 //! cargo run --release --example thread_placement
 //! ```
 //!
-//! Before 2026-12-16 the batch entry's loop kept its values on the stack around a call to the
-//! general path; in a rayon worker it ran at ~110 ns per particle-step against ~64 on the main
-//! thread, and from 65 to 114 ns over the stack offsets. The elastic step now runs in a loop with
-//! no call in it, and the spread is that of the machine's noise.
+//! Before 2026-12-16 the batch entry's loop had the general path inlined and kept the law's values
+//! on the stack; in a rayon worker it ran at ~110 ns per particle-step against ~64 on the main
+//! thread, and from 65 to 131 ns over the stack offsets. The elastic step now runs in a loop with
+//! no call in it: the worker and the main thread agree, and most of the spread left over the
+//! offsets is the shared machine's noise (slow windows of a second or two).
 use dembond::driver::lattice::HexLayer;
 use dembond::driver::model::Model;
 use dembond::driver::scene::Scene;
