@@ -484,19 +484,16 @@ fn state_ok(law: &laws::Law, st: &BondState) -> bool {
     } else {
         st.fracture_work == 0.0
     };
-    let sum = st.force_normal
-        + st.force_shear[0]
-        + st.force_shear[1]
-        + st.force_shear[2]
-        + st.approach
-        + st.approach_reference
-        + st.approach_plastic
-        + st.dissipated_normal
-        + st.dissipated_shear
-        + st.friction_work
-        + st.strength_normal
-        + st.strength_shear
-        + st.fracture_work;
+    // The sum of every value in the block, in two lanes (packed adds): finite when each value
+    // is. The tag, D_f and the broken flag are in it as well; they are finite when the compares
+    // below pass.
+    let block = st.as_array();
+    let mut lanes = [block[0], block[1]];
+    for pair in block[2..].chunks_exact(2) {
+        lanes[0] += pair[0];
+        lanes[1] += pair[1];
+    }
+    let sum = lanes[0] + lanes[1];
     (st.tag == law.kind.state_tag())
         & (st.damage >= 0.0)
         & (st.damage <= 1.0)
@@ -613,7 +610,7 @@ fn increments_finite(du_n: f64, du_s: [f64; 3]) -> bool {
     du_n.is_finite() & du_s[0].is_finite() & du_s[1].is_finite() & du_s[2].is_finite()
 }
 
-/// The common case of [`step_checked`] by itself: an intact, undamaged bond whose trial forces
+/// The common case of [`fast_paths`] by itself: an intact, undamaged bond whose trial forces
 /// stay inside the initial surface. Does the whole update in place and returns true, or returns
 /// false with the state untouched. The caller has checked the state and the increments. The
 /// batch entry runs it in an inner loop with no call in it, so that the law's values stay in
@@ -652,7 +649,7 @@ fn step_validated(
             format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
         ));
     }
-    // Not `step_checked(law, block, …)`: on the view that checked_state returns, the compiler
+    // Not a `step_checked(law, block, …)` taking the block: on the view that checked_state returns, the compiler
     // keeps the stored forces for the caller's response (the single Rust entry 15 ns, not 35).
     let st = checked_state(law, block)?;
     if let Some(step) = fast_paths(law, st, du_n, du_s) {
@@ -670,25 +667,35 @@ fn fast_paths(law: &laws::Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) ->
     if elastic_step(law, st, du_n, du_s) {
         return Some(Step::default());
     }
-    if let Some((values, step)) = laws::try_tension(law, st, du_n, du_s) {
-        if values.is_finite() {
-            values.store(st);
-            return Some(step);
-        }
-    }
-    None
+    tension_fast_path(law, st, du_n, du_s)
 }
 
-/// [`step_validated`] after its checks: on a state that [`checked_state`] accepted, with finite
-/// increments. The state is untouched on error.
+/// The second of [`fast_paths`]: a damaged bond in tension, stored only when finite.
 #[inline(always)]
-fn step_checked(
+fn tension_fast_path(
+    law: &laws::Law,
+    st: &mut BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Option<Step> {
+    let (values, step) = laws::try_tension(law, st, du_n, du_s)?;
+    if !values.is_finite() {
+        return None;
+    }
+    values.store(st);
+    Some(step)
+}
+
+/// [`step_validated`] after its checks and after [`elastic_step`] has declined the bond: on a
+/// state that [`checked_state`] accepted, with finite increments. The state is untouched on error.
+#[inline(always)]
+fn step_checked_not_elastic(
     law: &laws::Law,
     block: &mut [f64; STATE_LEN],
     du_n: f64,
     du_s: [f64; 3],
 ) -> Result<Step> {
-    if let Some(step) = fast_paths(law, BondState::from_slice_mut(block), du_n, du_s) {
+    if let Some(step) = tension_fast_path(law, BondState::from_slice_mut(block), du_n, du_s) {
         return Ok(step);
     }
     step_general(law, block, du_n, du_s)
@@ -828,7 +835,7 @@ pub fn update_batch<const DIM: usize>(
 }
 
 /// The batch loop's bonds from `start` on that are not elastic, out of line: each valid one takes
-/// the rest of the update ([`step_checked`], its checks passed here), each other one
+/// the rest of the update ([`step_checked_not_elastic`], its checks passed here), each other one
 /// [`step_validated`], which names the check that fails; up to a valid elastic bond, which is
 /// updated too. Returns the index after the last bond done. A batch of softening bonds makes one
 /// call, not one per bond. Errors go to `first` (the first one kept).
@@ -849,7 +856,7 @@ fn batch_run_out_of_line<const DIM: usize>(
             return i + 1;
         }
         let result = if valid {
-            step_checked(law, block, dn, s)
+            step_checked_not_elastic(law, block, dn, s)
         } else {
             step_validated(law, block, dn, s)
         };

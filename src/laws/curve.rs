@@ -35,17 +35,24 @@ pub struct Spring {
     pub compliance: f64,
     /// Fracture work A·g_f (J).
     pub work: f64,
+    /// 1/(2·work/S² − 1/K) (N/m), the slope of the straight softening branch of the same fracture
+    /// work: the exponential curve's 1/(u_f − u_e) is 2·this/S by Eq. (14). It is positive where
+    /// the curve has no snap-back, and an update computes it beside the square roots of the
+    /// resultant, before S is known.
+    pub softening_stiffness: f64,
 }
 
 impl Spring {
     /// The spring of strength `s` (N), stiffness `k` (N/m) and fracture work `work` (J).
     pub fn new(s: f64, k: f64, work: f64) -> Self {
+        let (inv_s, compliance) = (1.0 / s, 1.0 / k);
         Spring {
             s,
-            inv_s: 1.0 / s,
+            inv_s,
             k,
-            compliance: 1.0 / k,
+            compliance,
             work,
+            softening_stiffness: 1.0 / (2.0 * work * inv_s * inv_s - compliance),
         }
     }
 }
@@ -114,11 +121,25 @@ pub trait SofteningCurve {
         self.is_exhausted(kappa)
     }
 
-    /// True when [`SofteningCurve::kappa_from_damage_from`] with the paper's iteration started at
-    /// `kappa` (m) returns `kappa` itself after one iteration, for [`Self::RETURNS_EXACT_GUESS`]
-    /// curves; false by default.
-    fn is_root(&self, _damage: f64, _kappa: f64, _newton: &Newton) -> bool {
-        false
+    /// For [`Self::RETURNS_EXACT_GUESS`] curves: whether the paper's iteration started at `kappa`
+    /// (m) stops there after one iteration (`kappa` is the root to round-off), and that
+    /// iteration's evaluation, which [`Self::kappa_after_check`] takes up where it is not the
+    /// root. (false, NaN) by default.
+    fn root_check(&self, _damage: f64, _kappa: f64, _newton: &Newton) -> (bool, f64) {
+        (false, f64::NAN)
+    }
+
+    /// [`SofteningCurve::kappa_from_damage_from`] from `guess` (m), whose first iteration
+    /// [`Self::root_check`] evaluated as `check` at the same damage: the same result, without
+    /// evaluating it again.
+    fn kappa_after_check(
+        &self,
+        damage: f64,
+        newton: &Newton,
+        guess: f64,
+        _check: f64,
+    ) -> Inversion {
+        self.kappa_from_damage_from(damage, newton, guess)
     }
 
     /// [`SofteningCurve::kappa_from_damage`] with a starting guess κ (m; ignored by default).

@@ -64,37 +64,44 @@ impl ForceSquares {
         self.normal + self.shear
     }
 
-    /// The spring in this force's direction, for a force of magnitude `resultant` = F_α > 0 (and
-    /// `inv_resultant` = 1/F_α, which the caller needs as well): K_α of
+    /// The spring in this force's direction, for a force of magnitude `resultant` = F_α > 0: K_α of
     /// Eq. (6) = F_α² / (F_n²/K_n + |F_s|²/K_s) from the compliances 1/K_n, 1/K_s (m/N), and
     /// S_α of Eq. (8) = F_α / √(F_n²/S_n² + |F_s|²/S_s²) from the strengths `sn`, `ss` (N), with
-    /// their reciprocals; and the share of the resultant's elastic energy held by the normal
+    /// their reciprocals; the share of the resultant's elastic energy held by the normal
     /// spring, K_α cos²α/K_n = (F_n²/K_n)/(F_n²/K_n + |F_s|²/K_s) (the shear spring holds the
     /// rest; on the paper's single-contact path this is also g_n/g_α of Table 1, because the
-    /// plastic displacement follows the elastic one).
+    /// plastic displacement follows the elastic one); and 1/F_α, which the caller needs as well.
     ///
-    /// Two divisions, neither waiting for the other: 1/(F_α²/K_α) and F_α/√(…); the reciprocals
-    /// 1/S² depend on the bond only.
+    /// Every division takes the squares, not a square root: 1/F_α², 1/(F_α²/K_α), 1/(F_α²/S_α²)
+    /// and the softening stiffness run beside the square roots, and what follows them is
+    /// multiplications only (the reciprocals 1/S² depend on the bond only).
     #[inline(always)]
     pub fn spring(
         &self,
-        (resultant, inv_resultant): (f64, f64),
+        resultant: f64,
         (compliance_n, compliance_s): (f64, f64),
         (sn, ss): (f64, f64),
         work: f64,
-    ) -> (Spring, f64) {
+    ) -> (Spring, f64, f64) {
+        let resultant2 = self.resultant2();
+        let inv_resultant2 = 1.0 / resultant2;
         let normal_weight = self.normal * compliance_n;
         let weight = normal_weight + self.shear * compliance_s; // F_α²/K_α
         let inv_weight = 1.0 / weight;
         let (inv_sn2, inv_ss2) = (1.0 / (sn * sn), 1.0 / (ss * ss));
-        let root = (self.normal * inv_sn2 + self.shear * inv_ss2).sqrt(); // F_α/S_α
+        let root2 = self.normal * inv_sn2 + self.shear * inv_ss2; // F_α²/S_α²
+        let inv_root2 = 1.0 / root2;
+        let root = root2.sqrt(); // F_α/S_α
+        let inv_resultant = resultant * inv_resultant2;
         let spring = Spring {
-            s: resultant / root,
+            s: resultant * root * inv_root2,
             inv_s: root * inv_resultant,
-            k: self.resultant2() * inv_weight,
-            compliance: weight * inv_resultant * inv_resultant,
+            k: resultant2 * inv_weight,
+            compliance: weight * inv_resultant2,
             work,
+            // 1/(2W/S_α² − 1/K_α) = F_α²/(2W·F_α²/S_α² − F_α²/K_α).
+            softening_stiffness: resultant2 / (2.0 * work * root2 - weight),
         };
-        (spring, normal_weight * inv_weight)
+        (spring, normal_weight * inv_weight, inv_resultant)
     }
 }

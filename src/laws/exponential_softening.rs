@@ -11,7 +11,7 @@
 //!   iterations for every D_f < 1. Both are exact inverses; the fallback is flagged.
 
 use super::curve::{Inversion, SofteningCurve, Spring};
-use super::{InversionMethod, Newton};
+use super::{elementary, InversionMethod, Newton};
 
 /// The bond is treated as broken once its softened strength falls below this fraction of S.
 /// The energy of the exponential tail left unworked is then below 1e-6 of A·g_f.
@@ -49,7 +49,7 @@ impl ExponentialCurve {
         Self::from_spring(&Spring::new(s, k, work))
     }
 
-    /// The curve of a spring whose reciprocals are known: one division, for 1/(u_f − u_e).
+    /// The curve of a spring whose reciprocals are known: no division.
     #[inline(always)]
     pub fn from_spring(spring: &Spring) -> Self {
         let Spring {
@@ -58,9 +58,9 @@ impl ExponentialCurve {
             k,
             compliance,
             work,
+            softening_stiffness,
         } = *spring;
         let u_e = s * compliance;
-        let two_k = 2.0 * k;
         ExponentialCurve {
             s,
             inv_s,
@@ -68,8 +68,8 @@ impl ExponentialCurve {
             u_e,
             inv_u_e: k * inv_s,
             delta: work * inv_s - 0.5 * u_e, // u_f − u_e, u_f = S/(2K) + A·g_f/S by Eq. (14)
-            // 1/(u_f − u_e) = 2KS/(2K·A g_f − S²) by Eq. (14): it waits for S only.
-            inv_delta: two_k * s / (two_k * work - s * s),
+            // 1/(u_f − u_e) = (2/S)/(2A g_f/S² − 1/K) by Eq. (14).
+            inv_delta: 2.0 * inv_s * softening_stiffness,
         }
     }
 
@@ -90,17 +90,30 @@ impl ExponentialCurve {
     /// the Newton step (D_f(u) − D_f)/(dD_f/dκ) is ((1 − D_f)/a − 1)·uδ/(u + δ), evaluated so: 1/a
     /// = (u/u_e)e^x needs no division, and uδ/(u + δ) depends on u alone, so no division waits
     /// for the exponential. (It also keeps the digits that 1 − a − D_f loses as D_f → 1.)
-    pub fn newton_paper_from(&self, mut u: f64, damage: f64, newton: &Newton) -> (f64, u32, bool) {
+    pub fn newton_paper_from(&self, u: f64, damage: f64, newton: &Newton) -> (f64, u32, bool) {
+        let first = self.newton_ratio_libm(u, (1.0 - damage) * self.inv_u_e);
+        self.newton_paper_after(u, first, damage, newton)
+    }
+
+    /// [`Self::newton_paper_from`] whose first iteration's ratio at `u` (`first`, of
+    /// [`Self::newton_ratio`]) is known: the check of the from-force start has evaluated it.
+    fn newton_paper_after(
+        &self,
+        mut u: f64,
+        first: f64,
+        damage: f64,
+        newton: &Newton,
+    ) -> (f64, u32, bool) {
         let (u_e, delta) = (self.u_e, self.delta);
+        if newton.max_iterations >= 1 && self.ratio_is_root(first, u) {
+            // The start is the root to round-off (the force guess of a bond that stays on its
+            // yield surface): it is returned unchanged, so that work begun from it while the
+            // iteration checked it stands (`softening::keep_softening`).
+            return (u, 1, true);
+        }
         let remaining_per_u_e = (1.0 - damage) * self.inv_u_e; // (1 − D_f)/u_e
+        let mut ratio = first;
         for it in 1..=newton.max_iterations {
-            let ratio = self.newton_ratio(u, remaining_per_u_e);
-            if it == 1 && self.ratio_is_root(ratio, u) {
-                // The start is the root to round-off (the force guess of a bond that stays on its
-                // yield surface): it is returned unchanged, so that work begun from it while the
-                // iteration checked it stands (`softening::keep_softening`).
-                return (u, it, true);
-            }
             let step = ratio * (u * delta / (u + delta));
             if !step.is_finite() {
                 return (u, it, false);
@@ -112,14 +125,27 @@ impl ExponentialCurve {
             if converged {
                 return (u, it, true);
             }
+            ratio = self.newton_ratio_libm(u, remaining_per_u_e);
         }
         (u, newton.max_iterations, false)
     }
 
     /// (1 − D_f)/a − 1 at κ = `u`, with a = 1 − D_f(u) (Eq. (9)) and `remaining_per_u_e` =
     /// (1 − D_f)/u_e: the Newton step of [`Self::newton_paper_from`] is this times uδ/(u + δ).
+    /// With e^x inlined, for the check of a start ([`SofteningCurve::root_check`]): the update's
+    /// one e^x, where a call to libm costs more than its arithmetic
+    /// ([`elementary`](super::elementary)).
     #[inline(always)]
     fn newton_ratio(&self, u: f64, remaining_per_u_e: f64) -> f64 {
+        let growth = elementary::exp((u - self.u_e) * self.inv_delta); // e^x = (u_e/u)/a
+        remaining_per_u_e * u * growth - 1.0
+    }
+
+    /// [`Self::newton_ratio`] with libm's e^x, for the iterations: on their chain of dependent
+    /// steps its latency (fused multiply-adds, chosen at run time) beats the inlined one, and
+    /// the inlined one measured 5 % slower on the paper's iteration from u_e.
+    #[inline(always)]
+    fn newton_ratio_libm(&self, u: f64, remaining_per_u_e: f64) -> f64 {
         let growth = ((u - self.u_e) * self.inv_delta).exp(); // e^x = (u_e/u)/a
         remaining_per_u_e * u * growth - 1.0
     }
@@ -129,6 +155,30 @@ impl ExponentialCurve {
     #[inline(always)]
     fn ratio_is_root(&self, ratio: f64, u: f64) -> bool {
         ratio.abs() * self.delta <= START_IS_ROOT * (u + self.delta)
+    }
+
+    /// The inversion's result: the iteration's κ where it converged, else the log-form Newton's
+    /// (flagged as the fallback).
+    fn converged_or_fallback(
+        &self,
+        damage: f64,
+        kappa: f64,
+        iterations: u32,
+        converged: bool,
+    ) -> Inversion {
+        if converged {
+            return Inversion {
+                kappa,
+                iterations,
+                fallback: false,
+            };
+        }
+        let (kappa, extra) = self.newton_log(damage);
+        Inversion {
+            kappa,
+            iterations: iterations + extra,
+            fallback: true,
+        }
     }
 
     /// Exact inverse in log form: with y = κ/δ and c = u_e/δ, Eq. (9) reads
@@ -160,35 +210,6 @@ impl ExponentialCurve {
     pub fn kappa_lambert_w(&self, damage: f64) -> f64 {
         self.delta * lambert_w0_of_exp(self.log_target(damage))
     }
-}
-
-/// Below this |x| the softening step's e^x − 1 is a polynomial: a step of an explicit DEM
-/// moves κ by a small fraction of the decay length δ, and libm's `exp_m1` is the slowest link of
-/// the update (about twice `exp`).
-const EXP_M1_POLYNOMIAL_RANGE: f64 = 1.0 / 64.0;
-
-/// e^x − 1 for x ≤ 0: for |x| ≤ 1/64 the Taylor polynomial of degree 7 (the first term left out,
-/// x⁸/8!, is below 1.2e-17 of the result), evaluated by Estrin's scheme (no fused multiply-add on
-/// the baseline x86-64 target), within 2 ulps of `exp_m1`; `exp_m1` beyond.
-#[inline(always)]
-pub fn exp_m1_nonpositive(x: f64) -> f64 {
-    if x < -EXP_M1_POLYNOMIAL_RANGE {
-        return x.exp_m1();
-    }
-    const C: [f64; 8] = [
-        1.0,
-        1.0 / 2.0,
-        1.0 / 6.0,
-        1.0 / 24.0,
-        1.0 / 120.0,
-        1.0 / 720.0,
-        1.0 / 5040.0,
-        1.0 / 40320.0,
-    ];
-    let (x2, x4) = (x * x, x * x * (x * x));
-    let (a, b) = (C[0] + C[1] * x, C[2] + C[3] * x);
-    let (c, d) = (C[4] + C[5] * x, C[6] + C[7] * x);
-    x * ((a + b * x2) + (c + d * x2) * x4)
 }
 
 /// W₀(e^t) for any finite t: the y > 0 with y + ln y = t.
@@ -243,10 +264,12 @@ impl SofteningCurve for ExponentialCurve {
 
     /// S_sof(κ_new) = S_sof(κ_old)·e^(−Δx) with Δx = (κ_new − κ_old)/δ, and from G(κ) of
     /// [`SofteningCurve::dissipated`] in e = S_sof/S: G_new − G_old = (e_old − e_new)·S·(u_e(e_old +
-    /// e_new)/2 + δ). One e^x − 1 ([`exp_m1_nonpositive`]), exact to round-off for small steps.
+    /// e_new)/2 + δ). One e^x − 1 ([`elementary::exp_m1_nonpositive`]), exact to round-off for
+    /// small steps.
     #[inline(always)]
     fn advance(&self, _kappa_old: f64, strength_old: f64, increment: f64) -> (f64, f64) {
-        let m = exp_m1_nonpositive(-increment * self.inv_delta); // e_new/e_old − 1 ∈ (−1, 0]
+        // e_new/e_old − 1 ∈ (−1, 0]
+        let m = elementary::exp_m1_nonpositive(-increment * self.inv_delta);
         let strength_new = strength_old * (1.0 + m);
         let e_old = strength_old * self.inv_s;
         let g = -m * strength_old * (0.5 * self.u_e * e_old * (2.0 + m) + self.delta);
@@ -257,15 +280,30 @@ impl SofteningCurve for ExponentialCurve {
         strength <= BREAK_STRENGTH_RATIO * self.s
     }
 
+    /// The first iteration's ratio ((1 − D_f)/a − 1 of [`Self::newton_paper_from`]) with e^x
+    /// inlined ([`elementary::exp`], within 2 ulps of libm's, which the iteration itself uses):
+    /// at the 16ε threshold the two can disagree, and either answer is the root to round-off.
     #[inline(always)]
-    fn is_root(&self, damage: f64, kappa: f64, newton: &Newton) -> bool {
-        damage > 0.0
+    fn root_check(&self, damage: f64, kappa: f64, newton: &Newton) -> (bool, f64) {
+        let ratio = self.newton_ratio(kappa, (1.0 - damage) * self.inv_u_e);
+        let root = damage > 0.0
             && kappa >= self.u_e
             && newton.max_iterations >= 1
-            && self.ratio_is_root(
-                self.newton_ratio(kappa, (1.0 - damage) * self.inv_u_e),
-                kappa,
-            )
+            && self.ratio_is_root(ratio, kappa);
+        (root, ratio)
+    }
+
+    fn kappa_after_check(&self, damage: f64, newton: &Newton, guess: f64, check: f64) -> Inversion {
+        // The check's ratio is the first iteration's where the iteration starts at the guess.
+        let resumes = newton.method == InversionMethod::PaperFromForce
+            && damage > 0.0
+            && guess.is_finite()
+            && guess >= self.u_e;
+        if !resumes {
+            return self.kappa_from_damage_from(damage, newton, guess);
+        }
+        let (kappa, iterations, converged) = self.newton_paper_after(guess, check, damage, newton);
+        self.converged_or_fallback(damage, kappa, iterations, converged)
     }
 
     fn kappa_from_damage_from(&self, damage: f64, newton: &Newton, guess: f64) -> Inversion {
@@ -299,19 +337,7 @@ impl SofteningCurve for ExponentialCurve {
                 self.newton_paper_from(start, damage, newton)
             }
         };
-        if converged {
-            return Inversion {
-                kappa,
-                iterations,
-                fallback: false,
-            };
-        }
-        let (kappa, extra) = self.newton_log(damage);
-        Inversion {
-            kappa,
-            iterations: iterations + extra,
-            fallback: true,
-        }
+        self.converged_or_fallback(damage, kappa, iterations, converged)
     }
 
     /// G(κ) = (S u_e/2)(1 − e²) + S δ (1 − e), e = exp(−(κ − u_e)/δ); G(∞) = S(u_f − u_e/2) = A g_f.
@@ -394,21 +420,6 @@ mod tests {
                     inv.kappa
                 );
             }
-        }
-    }
-
-    #[test]
-    fn the_polynomial_exp_m1_is_within_two_ulps() {
-        for i in 0..=20_000 {
-            let x = -(i as f64 / 20_000.0) * EXP_M1_POLYNOMIAL_RANGE * 1.01;
-            let (ours, libm) = (exp_m1_nonpositive(x), x.exp_m1());
-            assert!(
-                (ours - libm).abs() <= 2.0 * f64::EPSILON * libm.abs(),
-                "x = {x}: {ours} vs {libm}"
-            );
-        }
-        for x in [-1e-300, -1e-20, -1e-10, -5e-324, 0.0] {
-            assert_eq!(exp_m1_nonpositive(x), x.exp_m1(), "x = {x}");
         }
     }
 

@@ -12,6 +12,7 @@
 pub mod contact_bond;
 pub mod curve;
 pub mod direction;
+pub mod elementary;
 pub mod exponential_softening;
 pub mod frictional_contact;
 pub mod linear_softening;

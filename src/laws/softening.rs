@@ -230,14 +230,14 @@ impl<C: FromBond> Trial<C> {
         };
         // Eq. (1); a plain square root (hypot's overflow guard is the caller's: a non-finite
         // result is refused and the state restored).
-        let resultant = squares.resultant2().sqrt();
+        let resultant2 = squares.resultant2();
+        let resultant = resultant2.sqrt();
         if resultant == 0.0 {
             return None;
         }
-        let inv_resultant = 1.0 / resultant;
         // Eq. (6) and (8): K_α, S_α and their reciprocals, divisions side by side.
-        let (spring, share_n) = squares.spring(
-            (resultant, inv_resultant),
+        let (spring, share_n, inv_resultant) = squares.spring(
+            resultant,
             (law.compliance_normal, law.compliance_shear),
             (st.strength_normal, st.strength_shear),
             st.fracture_work,
@@ -327,16 +327,32 @@ fn tension_update<C: FromBond>(
     trial: &Trial<C>,
     approach: f64,
 ) -> TensionUpdate {
+    let mut check = None;
     if C::RETURNS_EXACT_GUESS && law.newton.method == InversionMethod::PaperFromForce {
-        if let Some((kappa, advanced)) = keep_softening(law, st.damage, trial) {
-            let step = Step {
-                iterations: 1,
-                fallback: false,
-            };
-            return softened(law, st, trial, approach, kappa, advanced, step);
+        match keep_softening(law, st.damage, trial) {
+            FromForce::Kept(kappa, advanced) => {
+                let step = Step {
+                    iterations: 1,
+                    fallback: false,
+                };
+                return softened(law, st, trial, approach, kappa, advanced, step);
+            }
+            FromForce::Checked(ratio) => check = Some(ratio),
+            FromForce::NotSoftening => {}
         }
     }
-    tension_update_general(law, st, trial, approach)
+    tension_update_general(law, st, trial, approach, check)
+}
+
+/// What [`keep_softening`] found.
+enum FromForce {
+    /// The guess is the root and the bond softens: the new κ (m) and (S_sof(κ), energy
+    /// dissipated on the way).
+    Kept(f64, (f64, f64)),
+    /// The guess is not the root; [`SofteningCurve::root_check`]'s evaluation at it.
+    Checked(f64),
+    /// Not a softening step from the guess (the check was not made).
+    NotSoftening,
 }
 
 /// The common softening step of [`InversionMethod::PaperFromForce`]: a bond that keeps softening
@@ -344,14 +360,10 @@ fn tension_update<C: FromBond>(
 /// is taken from that guess at once, while the paper's Newton–Raphson (its first iteration) checks
 /// that the guess is the root; so the exponential of the check runs beside the step's instead of
 /// before it. Returns the new κ (m) and (S_sof(κ), energy dissipated on the way), the values that
-/// [`tension_update_general`] computes from the same root, bit for bit; None where the guess is not
-/// the root or the step is not a softening one, and the general update decides.
+/// [`tension_update_general`] computes from the same root, bit for bit; otherwise what the general
+/// update needs to decide (the check's evaluation, which its inversion takes up).
 #[inline(always)]
-fn keep_softening<C: FromBond>(
-    law: &Law,
-    damage: f64,
-    trial: &Trial<C>,
-) -> Option<(f64, (f64, f64))> {
+fn keep_softening<C: FromBond>(law: &Law, damage: f64, trial: &Trial<C>) -> FromForce {
     let (spring, curve, guess) = (&trial.spring, &trial.curve, trial.guess);
     let strength_old = (1.0 - damage) * spring.k * guess; // as in `SofteningCurve::at_damage`
     let increment = (trial.resultant - strength_old) * spring.compliance; // Eq. (16), as below
@@ -359,13 +371,14 @@ fn keep_softening<C: FromBond>(
         && trial.resultant > strength_old * ON_SURFACE
         && guess + increment > guess;
     if !softens {
-        return None;
+        return FromForce::NotSoftening;
     }
     let advanced = curve.advance(guess, strength_old, increment);
-    if !curve.is_root(damage, guess, &law.newton) {
-        return None; // Eq. (15) from the guess needs more than its first iteration
+    let (root, check) = curve.root_check(damage, guess, &law.newton);
+    if !root {
+        return FromForce::Checked(check); // Eq. (15) from the guess needs more iterations
     }
-    Some((guess + increment, advanced))
+    FromForce::Kept(guess + increment, advanced)
 }
 
 /// Every tension-side update but [`keep_softening`]'s.
@@ -375,9 +388,17 @@ fn tension_update_general<C: FromBond>(
     st: &BondState,
     trial: &Trial<C>,
     approach: f64,
+    check: Option<f64>,
 ) -> TensionUpdate {
     let (spring, curve) = (&trial.spring, &trial.curve);
-    let (old, strength_old) = curve.at_damage(st.damage, &law.newton, || trial.guess); // Eq. (15)
+    // Eq. (15), taking up the check of keep_softening where it was made.
+    let (old, strength_old) = match check {
+        Some(check) => {
+            let inv = curve.kappa_after_check(st.damage, &law.newton, trial.guess, check);
+            (inv, (1.0 - st.damage) * spring.k * inv.kappa) // as in at_damage
+        }
+        None => curve.at_damage(st.damage, &law.newton, || trial.guess),
+    };
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
@@ -443,12 +464,14 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
     let shear = norm3(f_s);
     let friction = law.friction * f_n;
     let excess = shear - friction; // F_s − μF_n, the ordinate of Fig. 5 in shear
+    let inv_s = 1.0 / st.strength_shear;
     let curve = C::from_spring(&Spring {
         s: st.strength_shear,
-        inv_s: 1.0 / st.strength_shear,
+        inv_s,
         k: law.ks,
         compliance: law.compliance_shear,
         work: st.fracture_work,
+        softening_stiffness: 1.0 / (2.0 * st.fracture_work * inv_s * inv_s - law.compliance_shear),
     });
     let guess = || {
         let stored = norm3(st.force_shear) - law.friction * st.force_normal.max(0.0);
