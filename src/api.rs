@@ -613,25 +613,93 @@ fn increments_finite(du_n: f64, du_s: [f64; 3]) -> bool {
 /// The common case of [`fast_paths`] by itself: an intact, undamaged bond whose trial forces
 /// stay inside the initial surface. Does the whole update in place and returns true, or returns
 /// false with the state untouched. The caller has checked the state and the increments. The
-/// batch entry runs it in an inner loop with no call in it, so that the law's values stay in
-/// registers: the loop it replaced kept them on the stack around the inlined general path, and
-/// its speed hung on where the thread's stack lay (the side-by-side layer in a rayon worker up to
-/// 1.7× slower than on the main thread, the same data; `examples/thread_placement.rs`).
+/// batch entry runs its parts ([`intact_and_valid`], [`elastic_store`]) in an inner loop with no
+/// call in it, so that the law's values stay in registers: the loop it replaced kept them on the
+/// stack around the inlined general path, and its speed hung on where the thread's stack lay
+/// (the side-by-side layer in a rayon worker up to 1.7× slower than on the main thread, the same
+/// data; `examples/thread_placement.rs`).
 #[inline(always)]
-fn elastic_step(law: &laws::Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> bool {
-    let Some((f_n, f_s)) = laws::try_elastic(law, st, du_n, du_s) else {
-        return false;
+fn elastic_step<const DIM: usize>(
+    law: &laws::Law,
+    st: &mut BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> bool {
+    !st.is_broken() && st.damage == 0.0 && elastic_store::<DIM>(law, st, du_n, du_s)
+}
+
+/// The batch loop's test of a bond before [`elastic_store`]: its state passes every check of
+/// [`state_ok`], it is intact and undamaged, and the increments are finite; as one expression
+/// with one sum (of the block and the increments) that is finite when each value is. D_f = 0
+/// and the broken flag 0 make the range checks of [`state_ok`] needless. False does not name a
+/// fault: the caller takes the out-of-line path, which checks each value.
+#[inline(always)]
+fn intact_and_valid<const DIM: usize>(
+    law: &laws::Law,
+    st: &BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> bool {
+    let work_ok = if law.kind.softens() {
+        st.fracture_work > 0.0
+    } else {
+        st.fracture_work == 0.0
     };
-    // Written only when finite (an elastic step changes no energy account).
-    let approach = st.approach + du_n;
-    let f2 = f_n * f_n + f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
-    if !(f2 + approach).is_finite() {
-        return false;
+    let block = st.as_array();
+    let mut lanes = [block[0] + du_n, block[1]];
+    for pair in block[2..].chunks_exact(2) {
+        lanes[0] += pair[0];
+        lanes[1] += pair[1];
     }
-    st.approach = approach;
-    st.force_normal = f_n;
-    st.force_shear = f_s;
-    true
+    for (k, d) in du_s.iter().enumerate().take(DIM) {
+        lanes[(k + 1) % 2] += d;
+    }
+    (st.tag == law.kind.state_tag())
+        & (st.damage == 0.0)
+        & (st.broken == 0.0)
+        & (st.strength_normal > 0.0)
+        & (st.strength_shear > 0.0)
+        & work_ok
+        & (lanes[0] + lanes[1]).is_finite()
+}
+
+/// The elastic step of an intact, undamaged bond (the caller has checked that, the state and the
+/// increments): when the trial forces stay inside the initial strength and the results are
+/// finite, stores them and returns true; else returns false with the state untouched.
+#[inline(always)]
+fn elastic_store<const DIM: usize>(
+    law: &laws::Law,
+    st: &mut BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> bool {
+    let f_n = st.force_normal + law.kn * du_n;
+    let approach = st.approach + du_n;
+    if DIM == 1 && st.force_shear[1].to_bits() == 0 && st.force_shear[2].to_bits() == 0 {
+        // A 2D batch's bond whose shear lies on the first axis (+0.0 on the others, as
+        // `create` leaves them): the trial forces of `laws::try_elastic` with those components
+        // as constants (+0.0 + K_s·(+0.0) is +0.0 for the validated K_s), which leaves their
+        // arithmetic and their stores out.
+        let f_s = [st.force_shear[0] + law.ks * du_s[0], 0.0, 0.0];
+        // Written only when finite (an elastic step changes no energy account).
+        let ok = laws::inside_initial_strength(law, st, f_n, f_s)
+            && (f_n * f_n + f_s[0] * f_s[0] + approach).is_finite();
+        if ok {
+            st.approach = approach;
+            st.force_normal = f_n;
+            st.force_shear[0] = f_s[0];
+        }
+        return ok;
+    }
+    let f_s: [f64; 3] = std::array::from_fn(|k| st.force_shear[k] + law.ks * du_s[k]);
+    let f2 = f_n * f_n + f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2];
+    let ok = laws::inside_initial_strength(law, st, f_n, f_s) && (f2 + approach).is_finite();
+    if ok {
+        st.approach = approach;
+        st.force_normal = f_n;
+        st.force_shear = f_s;
+    }
+    ok
 }
 
 /// One update with a validated law, without building the response. The state is untouched on
@@ -664,7 +732,7 @@ fn step_validated(
 /// with the state untouched.
 #[inline(always)]
 fn fast_paths(law: &laws::Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Option<Step> {
-    if elastic_step(law, st, du_n, du_s) {
+    if elastic_step::<3>(law, st, du_n, du_s) {
         return Some(Step::default());
     }
     tension_fast_path(law, st, du_n, du_s)
@@ -810,28 +878,56 @@ pub fn update_batch<const DIM: usize>(
             }
         }
     } else {
-        // Runs of valid, elastic steps in an inner loop with no call in it, so that the law's
-        // values stay in registers; at the first other bond, one call out of line takes the
-        // bonds from there up to and including the next elastic one.
-        let mut i = 0;
-        while i < n {
-            while i < n {
-                let s = increment(i);
-                let valid = increments_finite(du_n[i], s)
-                    & state_ok(&law, BondState::from_slice(&states[i]));
-                if !(valid
-                    && elastic_step(&law, BondState::from_slice_mut(&mut states[i]), du_n[i], s))
-                {
-                    break;
-                }
-                i += 1;
+        // One copy of the loop per law, in which the law's kind is a constant: its branches on
+        // the kind (the state's tag, the fracture work's sign, the elastic test) fold away.
+        let with = |kind| laws::Law { kind, ..law };
+        let f = &mut first;
+        match law.kind {
+            LawKind::ContactBond => {
+                batch_loop::<DIM>(&with(LawKind::ContactBond), states, du_n, du_s, f)
             }
-            if i < n {
-                i = batch_run_out_of_line::<DIM>(&law, states, du_n, du_s, i, &mut first);
+            LawKind::LinearSoftening => {
+                batch_loop::<DIM>(&with(LawKind::LinearSoftening), states, du_n, du_s, f)
+            }
+            LawKind::ExponentialSoftening => {
+                batch_loop::<DIM>(&with(LawKind::ExponentialSoftening), states, du_n, du_s, f)
             }
         }
     }
     first.map_or(Ok(()), Err)
+}
+
+/// The batch without responses: runs of valid, elastic steps in an inner loop with no call in
+/// it, so that the law's values stay in registers; at the first other bond, one call out of line
+/// takes the bonds from there up to and including the next elastic one.
+#[inline(always)]
+fn batch_loop<const DIM: usize>(
+    law: &laws::Law,
+    states: &mut [[f64; STATE_LEN]],
+    du_n: &[f64],
+    du_s: &[f64],
+    first: &mut Option<(usize, Error)>,
+) {
+    let n = states.len();
+    // Slices of the checked lengths, so that the loop needs no bounds checks.
+    let (du_n, du_s) = (&du_n[..n], &du_s[..n * DIM]);
+    let mut i = 0;
+    while i < n {
+        while i < n {
+            let s: [f64; 3] =
+                std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+            let st = BondState::from_slice_mut(&mut states[i]);
+            if !(intact_and_valid::<DIM>(law, st, du_n[i], s)
+                && elastic_store::<DIM>(law, st, du_n[i], s))
+            {
+                break;
+            }
+            i += 1;
+        }
+        if i < n {
+            i = batch_run_out_of_line::<DIM>(law, states, du_n, du_s, i, first);
+        }
+    }
 }
 
 /// The batch loop's bonds from `start` on that are not elastic, out of line: each valid one takes
@@ -852,7 +948,7 @@ fn batch_run_out_of_line<const DIM: usize>(
         let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
         let (block, dn) = (&mut states[i], du_n[i]);
         let valid = increments_finite(dn, s) & state_ok(law, BondState::from_slice(block));
-        if valid && elastic_step(law, BondState::from_slice_mut(block), dn, s) {
+        if valid && elastic_step::<DIM>(law, BondState::from_slice_mut(block), dn, s) {
             return i + 1;
         }
         let result = if valid {

@@ -247,20 +247,32 @@ pub fn try_elastic(
     du_n: f64,
     du_s: [f64; 3],
 ) -> Option<(f64, [f64; 3])> {
-    if st.is_broken() || st.damage != 0.0 {
-        return None;
-    }
     let f_n = st.force_normal + law.kn * du_n;
     let f_s = [
         st.force_shear[0] + law.ks * du_s[0],
         st.force_shear[1] + law.ks * du_s[1],
         st.force_shear[2] + law.ks * du_s[2],
     ];
-    let inside = match law.kind {
+    stays_elastic(law, st, f_n, f_s).then_some((f_n, f_s))
+}
+
+/// [`try_elastic`] for given trial forces `f_n`, `f_s` (N): whether the bond is intact and
+/// undamaged and they stay inside its initial surface, so that storing them is the whole update.
+/// For a caller that builds the trial forces itself (a 2D batch, with constant zeros).
+#[inline(always)]
+pub fn stays_elastic(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
+    !st.is_broken() && st.damage == 0.0 && inside_initial_strength(law, st, f_n, f_s)
+}
+
+/// Whether the trial forces `f_n`, `f_s` (N) stay inside the bond's initial strength: the yield
+/// surface of Eq. (7) for the softening laws, the contact bond's strengths for it. Says nothing
+/// of whether the bond is intact ([`stays_elastic`] does).
+#[inline(always)]
+pub fn inside_initial_strength(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
+    match law.kind {
         LawKind::ContactBond => !contact_bond::fails(law, st, f_n, f_s),
         _ => softening::inside_initial_surface(law, st, f_n, f_s),
-    };
-    inside.then_some((f_n, f_s))
+    }
 }
 
 /// The tension-side update of a damaged softening bond by itself
