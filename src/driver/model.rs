@@ -82,7 +82,7 @@ where
         .chunks_mut(CHUNK)
         .zip(du_n.chunks_mut(CHUNK))
         .zip(du_s.chunks_mut(CHUNK))
-        .zip(contrib.chunks_mut(CHUNK))
+        .zip(contrib.chunks_mut(2 * CHUNK))
         .enumerate()
     {
         chunk(c, st, dn, ds, f)?;
@@ -218,7 +218,8 @@ pub struct Bonds {
     pub states: Vec<[f64; STATE_LEN]>,
     du_n: Vec<f64>,
     du_s: Vec<f64>,
-    /// Force on particle j (x, y) and the shear force, per bond, for the scatter.
+    /// Two per bond, for the gather: the force (x, y) on its first particle and the shear force,
+    /// then the same for its second particle (the force there the opposite one).
     contrib: Vec<[f64; 3]>,
 }
 
@@ -269,7 +270,7 @@ impl Bonds {
         self.states.push(state);
         self.du_n.push(0.0);
         self.du_s.push(0.0);
-        self.contrib.push([0.0; 3]);
+        self.contrib.extend([[0.0; 3]; 2]);
     }
 
     /// Law of these bonds.
@@ -430,6 +431,8 @@ impl Model {
                 &bi[base..base + states.len()],
                 &bj[base..base + states.len()],
             );
+            let (du_n, du_s) = (&mut du_n[..states.len()], &mut du_s[..states.len()]);
+            let contrib = &mut contrib[..2 * states.len()];
             for k in 0..states.len() {
                 let (ka, kq) = (kin[bi[k] as usize], kin[bj[k] as usize]);
                 let [dx, dy] = [kq[0] - ka[0], kq[1] - ka[1]];
@@ -440,7 +443,7 @@ impl Model {
                 let vy = kq[3] - ka[3] - spin * nx;
                 du_n[k] = -(vx * nx + vy * ny) * dt;
                 du_s[k] = (-vx * ny + vy * nx) * dt;
-                contrib[k] = [nx, ny, 0.0];
+                contrib[2 * k][..2].copy_from_slice(&[nx, ny]); // the normal, for below
             }
             if advance {
                 api::update_batch::<1>(params, states, du_n, du_s, None).map_err(|(_, e)| e)?;
@@ -448,9 +451,11 @@ impl Model {
             for k in 0..states.len() {
                 let st = BondState::from_slice(&states[k]);
                 let (f_n, f_s) = (st.force_normal, st.force_shear[0]);
-                let [nx, ny, _] = contrib[k];
+                let [nx, ny, _] = contrib[2 * k];
                 // Force on j: F_n n − F_s t, t = (−n_y, n_x); compression positive pushes apart.
-                contrib[k] = [f_n * nx + f_s * ny, f_n * ny - f_s * nx, f_s];
+                let [fx, fy] = [f_n * nx + f_s * ny, f_n * ny - f_s * nx];
+                contrib[2 * k] = [-fx, -fy, f_s];
+                contrib[2 * k + 1] = [fx, fy, f_s];
             }
             Ok(())
         };
@@ -459,7 +464,7 @@ impl Model {
                 .par_chunks_mut(CHUNK)
                 .zip(b.du_n.par_chunks_mut(CHUNK))
                 .zip(b.du_s.par_chunks_mut(CHUNK))
-                .zip(b.contrib.par_chunks_mut(CHUNK))
+                .zip(b.contrib.par_chunks_mut(2 * CHUNK))
                 .enumerate()
                 .try_for_each(|(c, (((st, dn), ds), f))| chunk(c, st, dn, ds, f))?;
         } else {
@@ -516,12 +521,10 @@ impl Model {
                 let q = c * PARTICLE_CHUNK + k;
                 let (mut f, mut t) = ([0.0f64; 2], 0.0f64);
                 for &e in &adjacency[start[q] as usize..start[q + 1] as usize] {
-                    let [fx, fy, f_s] = contrib[(e >> 1) as usize];
-                    // +1 on the bond's second particle, −1 on its first (no branch to mispredict;
-                    // ±x is exact, so the sums are those of the branching form to the bit).
-                    let sign = (2 * (e & 1) as i32 - 1) as f64;
-                    f[0] += sign * fx;
-                    f[1] += sign * fy;
+                    // Bond e/2's force on this particle, its first (e even) or second one.
+                    let [fx, fy, f_s] = contrib[e as usize];
+                    f[0] += fx;
+                    f[1] += fy;
                     t += r[q] * f_s;
                 }
                 force[k] = f;
