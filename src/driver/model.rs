@@ -408,15 +408,9 @@ impl Model {
         let parallel = self.parallel();
         let p = &self.particles;
         self.kinematics.clear();
-        self.kinematics.extend((0..p.len()).map(|q| {
-            [
-                p.x[q][0],
-                p.x[q][1],
-                p.v[q][0],
-                p.v[q][1],
-                p.omega[q] * p.r[q],
-            ]
-        }));
+        let per_particle = p.x.iter().zip(&p.v).zip(&p.omega).zip(&p.r);
+        self.kinematics
+            .extend(per_particle.map(|(((x, v), omega), r)| [x[0], x[1], v[0], v[1], omega * r]));
         let kin = &self.kinematics;
         let b = &mut self.bonds;
         let (bi, bj, params) = (&b.i, &b.j, &b.params);
@@ -517,15 +511,18 @@ impl Model {
         } = &mut self.particles;
         let r = &*r;
         let chunk = |c: usize, force: &mut [[f64; 2]], torque: &mut [f64]| {
-            for k in 0..force.len() {
-                let q = c * PARTICLE_CHUNK + k;
+            // This chunk's particles, in slices of its length (fewer bounds checks below).
+            let (base, n) = (c * PARTICLE_CHUNK, force.len());
+            let torque = &mut torque[..n];
+            let (start, r) = (&start[base..base + n + 1], &r[base..base + n]);
+            for k in 0..n {
                 let (mut f, mut t) = ([0.0f64; 2], 0.0f64);
-                for &e in &adjacency[start[q] as usize..start[q + 1] as usize] {
+                for &e in &adjacency[start[k] as usize..start[k + 1] as usize] {
                     // Bond e/2's force on this particle, its first (e even) or second one.
                     let [fx, fy, f_s] = contrib[e as usize];
                     f[0] += fx;
                     f[1] += fy;
-                    t += r[q] * f_s;
+                    t += r[k] * f_s;
                 }
                 force[k] = f;
                 torque[k] = t;
@@ -570,9 +567,14 @@ impl Model {
         let chunk =
             |c: usize, x: &mut [[f64; 2]], v: &mut [[f64; 2]], w: &mut [f64], th: &mut [f64]| {
                 let mut work = 0.0;
-                for k in 0..x.len() {
-                    let q = c * PARTICLE_CHUNK + k;
-                    let fix = fixity[q];
+                // This chunk's particles, in slices of its length (no bounds checks below).
+                let (base, n) = (c * PARTICLE_CHUNK, x.len());
+                let (v, w, th) = (&mut v[..n], &mut w[..n], &mut th[..n]);
+                let (mass, inertia) = (&mass[base..base + n], &inertia[base..base + n]);
+                let (force, torque) = (&force[base..base + n], &torque[base..base + n]);
+                let fixity = &fixity[base..base + n];
+                for k in 0..n {
+                    let fix = fixity[k];
                     if fix == Fixity::Driven {
                         x[k][0] += v[k][0] * dt;
                         x[k][1] += v[k][1] * dt;
@@ -580,22 +582,22 @@ impl Model {
                     }
                     // Δt/m once per disk, not a division per axis: the divider is the busiest
                     // unit of this loop.
-                    let step_per_mass = dt / mass[q];
+                    let step_per_mass = dt / mass[k];
                     for d in 0..2 {
                         if fix.prescribes(d) {
                             x[k][d] += v[k][d] * dt;
                             continue;
                         }
-                        let (f, vel) = (force[q][d], v[k][d]);
+                        let (f, vel) = (force[k][d], v[k][d]);
                         let fd = -alpha * f.abs() * vel.signum() * (vel != 0.0) as u8 as f64;
                         let v_new = vel + (f + fd) * step_per_mass;
                         work -= fd * 0.5 * (vel + v_new) * dt;
                         v[k][d] = v_new;
                         x[k][d] += v_new * dt;
                     }
-                    let (t, om) = (torque[q], w[k]);
+                    let (t, om) = (torque[k], w[k]);
                     let td = -alpha * t.abs() * om.signum() * (om != 0.0) as u8 as f64;
-                    let w_new = om + (t + td) * (dt / inertia[q]);
+                    let w_new = om + (t + td) * (dt / inertia[k]);
                     work -= td * 0.5 * (om + w_new) * dt;
                     w[k] = w_new;
                     th[k] += w_new * dt;
