@@ -61,6 +61,14 @@ const PARTICLE_CHUNK: usize = 2048;
 /// 19.5 M on two, 2026-12-14).
 const PARALLEL_MIN_BONDS: usize = 8 * CHUNK;
 
+/// Local non-viscous damping (PFC) of one degree of freedom: −α|F| sign(v), zero where v = 0.
+/// `copysign(1, v)` is `signum(v)` for every v but a NaN (for which the velocity update is a NaN
+/// either way), without its NaN handling: the same bits in fewer instructions.
+#[inline(always)]
+fn damping_force(alpha: f64, force: f64, velocity: f64) -> f64 {
+    -alpha * force.abs() * 1.0f64.copysign(velocity) * (velocity != 0.0) as u8 as f64
+}
+
 /// Run `chunk` serially over all bonds, CHUNK at a time (the same items as the parallel path).
 fn chunk_all<F>(
     states: &mut [[f64; STATE_LEN]],
@@ -589,14 +597,14 @@ impl Model {
                             continue;
                         }
                         let (f, vel) = (force[k][d], v[k][d]);
-                        let fd = -alpha * f.abs() * vel.signum() * (vel != 0.0) as u8 as f64;
+                        let fd = damping_force(alpha, f, vel);
                         let v_new = vel + (f + fd) * step_per_mass;
                         work -= fd * 0.5 * (vel + v_new) * dt;
                         v[k][d] = v_new;
                         x[k][d] += v_new * dt;
                     }
                     let (t, om) = (torque[k], w[k]);
-                    let td = -alpha * t.abs() * om.signum() * (om != 0.0) as u8 as f64;
+                    let td = damping_force(alpha, t, om);
                     let w_new = om + (t + td) * (dt / inertia[k]);
                     work -= td * 0.5 * (om + w_new) * dt;
                     w[k] = w_new;
