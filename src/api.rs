@@ -878,36 +878,44 @@ pub fn update_batch<const DIM: usize>(
             }
         }
     } else {
-        // One copy of the loop per law, in which the law's kind is a constant: its branches on
-        // the kind (the state's tag, the fracture work's sign, the elastic test) fold away.
-        let with = |kind| laws::Law { kind, ..law };
+        // One copy of the loop per law, in which the law's kind is a constant ([`with_kind`]).
         let f = &mut first;
         match law.kind {
-            LawKind::ContactBond => {
-                batch_loop::<DIM>(&with(LawKind::ContactBond), states, du_n, du_s, f)
-            }
-            LawKind::LinearSoftening => {
-                batch_loop::<DIM>(&with(LawKind::LinearSoftening), states, du_n, du_s, f)
-            }
-            LawKind::ExponentialSoftening => {
-                batch_loop::<DIM>(&with(LawKind::ExponentialSoftening), states, du_n, du_s, f)
-            }
+            LawKind::ContactBond => batch_loop::<DIM, 0>(&law, states, du_n, du_s, f),
+            LawKind::LinearSoftening => batch_loop::<DIM, 1>(&law, states, du_n, du_s, f),
+            LawKind::ExponentialSoftening => batch_loop::<DIM, 2>(&law, states, du_n, du_s, f),
         }
     }
     first.map_or(Ok(()), Err)
+}
+
+/// `law` with its kind the constant `KIND` (0 contact bond, 1 linear softening, 2 exponential
+/// softening; the caller has matched on it): in a function instantiated for one kind, the law's
+/// branches on the kind (the state's tag, the fracture work's sign, the elastic test, the curve)
+/// fold away.
+#[inline(always)]
+fn with_kind<const KIND: u8>(law: &laws::Law) -> laws::Law {
+    let kind = match KIND {
+        0 => LawKind::ContactBond,
+        1 => LawKind::LinearSoftening,
+        _ => LawKind::ExponentialSoftening,
+    };
+    debug_assert_eq!(kind, law.kind);
+    laws::Law { kind, ..*law }
 }
 
 /// The batch without responses: runs of valid, elastic steps in an inner loop with no call in
 /// it, so that the law's values stay in registers; at the first other bond, one call out of line
 /// takes the bonds from there up to and including the next elastic one.
 #[inline(always)]
-fn batch_loop<const DIM: usize>(
+fn batch_loop<const DIM: usize, const KIND: u8>(
     law: &laws::Law,
     states: &mut [[f64; STATE_LEN]],
     du_n: &[f64],
     du_s: &[f64],
     first: &mut Option<(usize, Error)>,
 ) {
+    let law = &with_kind::<KIND>(law);
     let n = states.len();
     // Slices of the checked lengths, so that the loop needs no bounds checks.
     let (du_n, du_s) = (&du_n[..n], &du_s[..n * DIM]);
@@ -925,7 +933,7 @@ fn batch_loop<const DIM: usize>(
             i += 1;
         }
         if i < n {
-            i = batch_run_out_of_line::<DIM>(law, states, du_n, du_s, i, first);
+            i = batch_run_out_of_line::<DIM, KIND>(law, states, du_n, du_s, i, first);
         }
     }
 }
@@ -936,7 +944,7 @@ fn batch_loop<const DIM: usize>(
 /// updated too. Returns the index after the last bond done. A batch of softening bonds makes one
 /// call, not one per bond. Errors go to `first` (the first one kept).
 #[inline(never)]
-fn batch_run_out_of_line<const DIM: usize>(
+fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
     law: &laws::Law,
     states: &mut [[f64; STATE_LEN]],
     du_n: &[f64],
@@ -944,6 +952,7 @@ fn batch_run_out_of_line<const DIM: usize>(
     start: usize,
     first: &mut Option<(usize, Error)>,
 ) -> usize {
+    let law = &with_kind::<KIND>(law);
     for i in start..states.len() {
         let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
         let (block, dn) = (&mut states[i], du_n[i]);
