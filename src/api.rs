@@ -484,16 +484,8 @@ fn state_ok(law: &laws::Law, st: &BondState) -> bool {
     } else {
         st.fracture_work == 0.0
     };
-    // The sum of every value in the block, in two lanes (packed adds): finite when each value
-    // is. The tag, D_f and the broken flag are in it as well; they are finite when the compares
-    // below pass.
-    let block = st.as_array();
-    let mut lanes = [block[0], block[1]];
-    for pair in block[2..].chunks_exact(2) {
-        lanes[0] += pair[0];
-        lanes[1] += pair[1];
-    }
-    let sum = lanes[0] + lanes[1];
+    let [even, odd] = block_lanes(st);
+    let sum = even + odd;
     (st.tag == law.kind.state_tag())
         & (st.damage >= 0.0)
         & (st.damage <= 1.0)
@@ -502,6 +494,21 @@ fn state_ok(law: &laws::Law, st: &BondState) -> bool {
         & (st.strength_shear > 0.0)
         & work_ok
         & sum.is_finite()
+}
+
+/// The sum of every value in the block, in two lanes (packed adds), for the checks: finite when
+/// each value is (a NaN or an infinity propagates; a sum that only overflowed sends the caller to
+/// the path that checks each value). The tag, D_f and the broken flag are in it as well; they are
+/// finite when their own compares pass.
+#[inline(always)]
+fn block_lanes(st: &BondState) -> [f64; 2] {
+    let block = st.as_array();
+    let mut lanes = [block[0], block[1]];
+    for pair in block[2..].chunks_exact(2) {
+        lanes[0] += pair[0];
+        lanes[1] += pair[1];
+    }
+    lanes
 }
 
 /// Check a state block against the law; returns the typed view.
@@ -630,9 +637,9 @@ fn elastic_step<const DIM: usize>(
 
 /// The batch loop's test of a bond before [`elastic_store`]: its state passes every check of
 /// [`state_ok`], it is intact and undamaged, and the increments are finite; as one expression
-/// with one sum (of the block and the increments) that is finite when each value is. D_f = 0
-/// and the broken flag 0 make the range checks of [`state_ok`] needless. False does not name a
-/// fault: the caller takes the out-of-line path, which checks each value.
+/// with one sum (of the block, [`block_lanes`], and the increments). D_f = 0 and the broken flag
+/// 0 make the range checks of [`state_ok`] needless. False does not name a fault: the caller
+/// takes the out-of-line path, which checks each value.
 #[inline(always)]
 fn intact_and_valid<const DIM: usize>(
     law: &laws::Law,
@@ -645,12 +652,8 @@ fn intact_and_valid<const DIM: usize>(
     } else {
         st.fracture_work == 0.0
     };
-    let block = st.as_array();
-    let mut lanes = [block[0] + du_n, block[1]];
-    for pair in block[2..].chunks_exact(2) {
-        lanes[0] += pair[0];
-        lanes[1] += pair[1];
-    }
+    let mut lanes = block_lanes(st);
+    lanes[0] += du_n;
     for (k, d) in du_s.iter().enumerate().take(DIM) {
         lanes[(k + 1) % 2] += d;
     }
@@ -717,8 +720,9 @@ fn step_validated(
             format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
         ));
     }
-    // Not a `step_checked(law, block, …)` taking the block: on the view that checked_state returns, the compiler
-    // keeps the stored forces for the caller's response (the single Rust entry 15 ns, not 35).
+    // On the view that checked_state returns, not through a helper that takes the block: the
+    // compiler then keeps the stored forces for the caller's response (the single Rust entry
+    // 15 ns, not 35).
     let st = checked_state(law, block)?;
     if let Some(step) = fast_paths(law, st, du_n, du_s) {
         return Ok(step);
