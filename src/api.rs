@@ -479,11 +479,6 @@ pub fn create(params: &LawParams, geometry: &Geometry) -> Result<[f64; STATE_LEN
 /// non-short-circuit tests, so that a valid block costs no branch.
 #[inline(always)]
 fn state_ok(law: &laws::Law, st: &BondState) -> bool {
-    let work_ok = if law.kind.softens() {
-        st.fracture_work > 0.0
-    } else {
-        st.fracture_work == 0.0
-    };
     let [even, odd] = block_lanes(st);
     let sum = even + odd;
     (st.tag == law.kind.state_tag())
@@ -492,8 +487,18 @@ fn state_ok(law: &laws::Law, st: &BondState) -> bool {
         & ((st.broken == 0.0) | (st.broken == 1.0))
         & (st.strength_normal > 0.0)
         & (st.strength_shear > 0.0)
-        & work_ok
+        & work_ok(law, st)
         & sum.is_finite()
+}
+
+/// The fracture work's check: positive for a softening law, zero for the contact bond.
+#[inline(always)]
+fn work_ok(law: &laws::Law, st: &BondState) -> bool {
+    if law.kind.softens() {
+        st.fracture_work > 0.0
+    } else {
+        st.fracture_work == 0.0
+    }
 }
 
 /// The sum of every value in the block, in two lanes (packed adds), for the checks: finite when
@@ -647,11 +652,6 @@ fn intact_and_valid<const DIM: usize>(
     du_n: f64,
     du_s: [f64; 3],
 ) -> bool {
-    let work_ok = if law.kind.softens() {
-        st.fracture_work > 0.0
-    } else {
-        st.fracture_work == 0.0
-    };
     let mut lanes = block_lanes(st);
     lanes[0] += du_n;
     for (k, d) in du_s.iter().enumerate().take(DIM) {
@@ -662,7 +662,7 @@ fn intact_and_valid<const DIM: usize>(
         & (st.broken == 0.0)
         & (st.strength_normal > 0.0)
         & (st.strength_shear > 0.0)
-        & work_ok
+        & work_ok(law, st)
         & (lanes[0] + lanes[1]).is_finite()
 }
 
