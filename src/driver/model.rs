@@ -411,14 +411,20 @@ impl Model {
     /// increments Δu_n = −(v_rel·n)Δt (approach positive) and Δu_s = (v_rel·t)Δt and the bond laws;
     /// then the bond forces, gathered into the particles. Bonds are independent and each particle
     /// sums its bonds in ascending order, so the result does not depend on the number of threads.
+    ///
+    /// In a cycle the law of motion has just written the kinematics records; otherwise
+    /// (`advance` false) they are made here from the particles.
     fn bond_forces(&mut self, advance: bool) -> api::Result<()> {
         let dt = self.dt;
         let parallel = self.parallel();
-        let p = &self.particles;
-        self.kinematics.clear();
-        let per_particle = p.x.iter().zip(&p.v).zip(&p.omega).zip(&p.r);
-        self.kinematics
-            .extend(per_particle.map(|(((x, v), omega), r)| [x[0], x[1], v[0], v[1], omega * r]));
+        if !advance {
+            let p = &self.particles;
+            self.kinematics.clear();
+            let per_particle = p.x.iter().zip(&p.v).zip(&p.omega).zip(&p.r);
+            self.kinematics.extend(
+                per_particle.map(|(((x, v), omega), r)| [x[0], x[1], v[0], v[1], omega * r]),
+            );
+        }
         let kin = &self.kinematics;
         let b = &mut self.bonds;
         let (bi, bj, params) = (&b.i, &b.j, &b.params);
@@ -555,7 +561,8 @@ impl Model {
 
     /// Law of motion for all particles: central differences with local non-viscous damping (PFC),
     /// F_d = −α|F| sign(v) per degree of freedom; driven particles keep their velocity. Returns the
-    /// work of the damping forces, summed per chunk in a fixed order.
+    /// work of the damping forces, summed per chunk in a fixed order. Writes each particle's
+    /// kinematics record for the bond pass that follows (x, y, v_x, v_y, ω·r).
     fn motion(&mut self, parallel: bool) -> f64 {
         let (dt, alpha) = (self.dt, self.damping);
         let Particles {
@@ -563,31 +570,36 @@ impl Model {
             v,
             omega,
             theta,
+            r,
             mass,
             inertia,
             force,
             torque,
             fixity,
-            ..
         } = &mut self.particles;
-        let (mass, inertia, force, torque, fixity) =
-            (&*mass, &*inertia, &*force, &*torque, &*fixity);
-        let chunk =
-            |c: usize, x: &mut [[f64; 2]], v: &mut [[f64; 2]], w: &mut [f64], th: &mut [f64]| {
-                let mut work = 0.0;
-                // This chunk's particles, in slices of its length (no bounds checks below).
-                let (base, n) = (c * PARTICLE_CHUNK, x.len());
-                let (v, w, th) = (&mut v[..n], &mut w[..n], &mut th[..n]);
-                let (mass, inertia) = (&mass[base..base + n], &inertia[base..base + n]);
-                let (force, torque) = (&force[base..base + n], &torque[base..base + n]);
-                let fixity = &fixity[base..base + n];
-                for k in 0..n {
-                    let fix = fixity[k];
-                    if fix == Fixity::Driven {
-                        x[k][0] += v[k][0] * dt;
-                        x[k][1] += v[k][1] * dt;
-                        continue;
-                    }
+        let (r, mass, inertia, force, torque, fixity) =
+            (&*r, &*mass, &*inertia, &*force, &*torque, &*fixity);
+        let kinematics = &mut self.kinematics;
+        kinematics.resize(x.len(), [0.0; 5]);
+        let chunk = |c: usize,
+                     x: &mut [[f64; 2]],
+                     v: &mut [[f64; 2]],
+                     w: &mut [f64],
+                     th: &mut [f64],
+                     kin: &mut [[f64; 5]]| {
+            let mut work = 0.0;
+            // This chunk's particles, in slices of its length (no bounds checks below).
+            let (base, n) = (c * PARTICLE_CHUNK, x.len());
+            let (v, w, th, kin) = (&mut v[..n], &mut w[..n], &mut th[..n], &mut kin[..n]);
+            let (mass, inertia) = (&mass[base..base + n], &inertia[base..base + n]);
+            let (force, torque) = (&force[base..base + n], &torque[base..base + n]);
+            let (fixity, r) = (&fixity[base..base + n], &r[base..base + n]);
+            for k in 0..n {
+                let fix = fixity[k];
+                if fix == Fixity::Driven {
+                    x[k][0] += v[k][0] * dt;
+                    x[k][1] += v[k][1] * dt;
+                } else {
                     // Δt/m once per disk, not a division per axis: the divider is the busiest
                     // unit of this loop.
                     let step_per_mass = dt / mass[k];
@@ -610,23 +622,27 @@ impl Model {
                     w[k] = w_new;
                     th[k] += w_new * dt;
                 }
-                work
-            };
+                kin[k] = [x[k][0], x[k][1], v[k][0], v[k][1], w[k] * r[k]];
+            }
+            work
+        };
         let partial: Vec<f64> = if parallel {
             x.par_chunks_mut(PARTICLE_CHUNK)
                 .zip(v.par_chunks_mut(PARTICLE_CHUNK))
                 .zip(omega.par_chunks_mut(PARTICLE_CHUNK))
                 .zip(theta.par_chunks_mut(PARTICLE_CHUNK))
+                .zip(kinematics.par_chunks_mut(PARTICLE_CHUNK))
                 .enumerate()
-                .map(|(c, (((x, v), w), th))| chunk(c, x, v, w, th))
+                .map(|(c, ((((x, v), w), th), kin))| chunk(c, x, v, w, th, kin))
                 .collect()
         } else {
             x.chunks_mut(PARTICLE_CHUNK)
                 .zip(v.chunks_mut(PARTICLE_CHUNK))
                 .zip(omega.chunks_mut(PARTICLE_CHUNK))
                 .zip(theta.chunks_mut(PARTICLE_CHUNK))
+                .zip(kinematics.chunks_mut(PARTICLE_CHUNK))
                 .enumerate()
-                .map(|(c, (((x, v), w), th))| chunk(c, x, v, w, th))
+                .map(|(c, ((((x, v), w), th), kin))| chunk(c, x, v, w, th, kin))
                 .collect()
         };
         partial.iter().sum()
