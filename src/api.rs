@@ -657,13 +657,27 @@ fn intact_and_valid<const DIM: usize>(
     for (k, d) in du_s.iter().enumerate().take(DIM) {
         lanes[(k + 1) % 2] += d;
     }
-    (st.tag == law.kind.state_tag())
-        & (st.damage == 0.0)
-        & (st.broken == 0.0)
-        & (st.strength_normal > 0.0)
-        & (st.strength_shear > 0.0)
-        & work_ok(law, st)
+    // On the bits, as integer compares: the tag exactly, D_f and the flag +0.0 (a −0.0 takes
+    // the out-of-line path, which is right for it too).
+    let work = if law.kind.softens() {
+        positive_finite(st.fracture_work)
+    } else {
+        st.fracture_work.to_bits() == 0
+    };
+    (st.tag.to_bits() == law.kind.state_tag().to_bits())
+        & ((st.damage.to_bits() | st.broken.to_bits()) == 0)
+        & positive_finite(st.strength_normal)
+        & positive_finite(st.strength_shear)
+        & work
         & (lanes[0] + lanes[1]).is_finite()
+}
+
+/// Whether `x` is positive and finite, from its bits: as an unsigned integer they lie in
+/// [1, bits of `f64::MAX`] exactly then (+0.0 is 0; −0.0 and the negatives have the sign bit;
+/// the infinities and NaNs lie above).
+#[inline(always)]
+fn positive_finite(x: f64) -> bool {
+    x.to_bits().wrapping_sub(1) < f64::MAX.to_bits()
 }
 
 /// The elastic step of an intact, undamaged bond (the caller has checked that, the state and the
@@ -908,6 +922,29 @@ fn with_kind<const KIND: u8>(law: &laws::Law) -> laws::Law {
     laws::Law { kind, ..*law }
 }
 
+/// How many bonds ahead the batch loop asks for a state block (2 KiB): a batch larger than the
+/// L2 cache streams the blocks from memory, and the hardware prefetcher alone left the loop
+/// waiting on them (side-by-side layer, 3.8 MB of states: +4 % particle-steps/s with it).
+const PREFETCH_AHEAD: usize = 16;
+
+/// Ask the cache for a state block, a hint only: the lines of its first byte and of its 65th
+/// (a block that spans three lines ends in the line where the next block starts).
+#[inline(always)]
+fn prefetch_block(block: &[f64; STATE_LEN]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let start = block.as_ptr().cast::<i8>();
+        // SAFETY: a prefetch reads nothing and never faults; both addresses lie in the block.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(start);
+            _mm_prefetch::<_MM_HINT_T0>(start.add(64));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = block;
+}
+
 /// The batch without responses: runs of valid, elastic steps in an inner loop with no call in
 /// it, so that the law's values stay in registers; at the first other bond, one call out of line
 /// takes the bonds from there up to and including the next elastic one.
@@ -928,6 +965,9 @@ fn batch_loop<const DIM: usize, const KIND: u8>(
         while i < n {
             let s: [f64; 3] =
                 std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+            if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
+                prefetch_block(ahead);
+            }
             let st = BondState::from_slice_mut(&mut states[i]);
             if !(intact_and_valid::<DIM>(law, st, du_n[i], s)
                 && elastic_store::<DIM>(law, st, du_n[i], s))
