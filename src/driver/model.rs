@@ -90,7 +90,7 @@ where
         .chunks_mut(CHUNK)
         .zip(du_n.chunks_mut(CHUNK))
         .zip(du_s.chunks_mut(CHUNK))
-        .zip(contrib.chunks_mut(2 * CHUNK))
+        .zip(contrib.chunks_mut(CHUNK))
         .enumerate()
     {
         chunk(c, st, dn, ds, f)?;
@@ -226,8 +226,9 @@ pub struct Bonds {
     pub states: Vec<[f64; STATE_LEN]>,
     du_n: Vec<f64>,
     du_s: Vec<f64>,
-    /// Two per bond, for the gather: the force (x, y) on its first particle and the shear force,
-    /// then the same for its second particle (the force there the opposite one).
+    /// One per bond, for the gather: the force (x, y) on its second particle and the shear force
+    /// (the force on the first is the opposite one). One entry, not one per particle: the
+    /// gather's sign flip costs less than the memory traffic of a second entry.
     contrib: Vec<[f64; 3]>,
 }
 
@@ -278,7 +279,7 @@ impl Bonds {
         self.states.push(state);
         self.du_n.push(0.0);
         self.du_s.push(0.0);
-        self.contrib.extend([[0.0; 3]; 2]);
+        self.contrib.push([0.0; 3]);
     }
 
     /// Law of these bonds.
@@ -440,7 +441,7 @@ impl Model {
                 &bj[base..base + states.len()],
             );
             let (du_n, du_s) = (&mut du_n[..states.len()], &mut du_s[..states.len()]);
-            let contrib = &mut contrib[..2 * states.len()];
+            let contrib = &mut contrib[..states.len()];
             for k in 0..states.len() {
                 let (ka, kq) = (kin[bi[k] as usize], kin[bj[k] as usize]);
                 let [dx, dy] = [kq[0] - ka[0], kq[1] - ka[1]];
@@ -451,7 +452,7 @@ impl Model {
                 let vy = kq[3] - ka[3] - spin * nx;
                 du_n[k] = -(vx * nx + vy * ny) * dt;
                 du_s[k] = (-vx * ny + vy * nx) * dt;
-                contrib[2 * k][..2].copy_from_slice(&[nx, ny]); // the normal, for below
+                contrib[k][..2].copy_from_slice(&[nx, ny]); // the normal, for below
             }
             if advance {
                 api::update_batch::<1>(params, states, du_n, du_s, None).map_err(|(_, e)| e)?;
@@ -459,11 +460,10 @@ impl Model {
             for k in 0..states.len() {
                 let st = BondState::from_slice(&states[k]);
                 let (f_n, f_s) = (st.force_normal, st.force_shear[0]);
-                let [nx, ny, _] = contrib[2 * k];
+                let [nx, ny, _] = contrib[k];
                 // Force on j: F_n n − F_s t, t = (−n_y, n_x); compression positive pushes apart.
                 let [fx, fy] = [f_n * nx + f_s * ny, f_n * ny - f_s * nx];
-                contrib[2 * k] = [-fx, -fy, f_s];
-                contrib[2 * k + 1] = [fx, fy, f_s];
+                contrib[k] = [fx, fy, f_s];
             }
             Ok(())
         };
@@ -472,7 +472,7 @@ impl Model {
                 .par_chunks_mut(CHUNK)
                 .zip(b.du_n.par_chunks_mut(CHUNK))
                 .zip(b.du_s.par_chunks_mut(CHUNK))
-                .zip(b.contrib.par_chunks_mut(2 * CHUNK))
+                .zip(b.contrib.par_chunks_mut(CHUNK))
                 .enumerate()
                 .try_for_each(|(c, (((st, dn), ds), f))| chunk(c, st, dn, ds, f))?;
         } else {
@@ -532,8 +532,11 @@ impl Model {
             for k in 0..n {
                 let (mut f, mut t) = ([0.0f64; 2], 0.0f64);
                 for &e in &adjacency[start[k] as usize..start[k + 1] as usize] {
-                    // Bond e/2's force on this particle, its first (e even) or second one.
-                    let [fx, fy, f_s] = contrib[e as usize];
+                    // Bond e/2's force on this particle, its first (e even) or second one:
+                    // on the first the sign bit flipped (an exact negation).
+                    let [fx, fy, f_s] = contrib[e as usize / 2];
+                    let flip = ((e as u64 & 1) ^ 1) << 63;
+                    let [fx, fy] = [fx, fy].map(|v| f64::from_bits(v.to_bits() ^ flip));
                     f[0] += fx;
                     f[1] += fy;
                     t += r[k] * f_s;
