@@ -922,9 +922,10 @@ fn with_kind<const KIND: u8>(law: &laws::Law) -> laws::Law {
     laws::Law { kind, ..*law }
 }
 
-/// How many bonds ahead the batch loop asks for a state block (2 KiB): a batch larger than the
-/// L2 cache streams the blocks from memory, and the hardware prefetcher alone left the loop
-/// waiting on them (side-by-side layer, 3.8 MB of states: +4 % particle-steps/s with it).
+/// How many bonds ahead the batch loops ask for a state block (2 KiB): a batch larger than the
+/// L2 cache streams the blocks from memory, and the hardware prefetcher alone left the loops
+/// waiting on them (the side-by-side layer, 3.8 MB of states: +4 % particle-steps/s; 1e6
+/// softening bonds: linear 72 → 31 ns per update, exponential from the force 47 → 42).
 const PREFETCH_AHEAD: usize = 16;
 
 /// Ask the cache for a state block, a hint only: the lines of its first byte and of its 65th
@@ -998,6 +999,9 @@ fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
 ) -> usize {
     let law = &with_kind::<KIND>(law);
     for i in start..states.len() {
+        if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
+            prefetch_block(ahead);
+        }
         let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
         let (block, dn) = (&mut states[i], du_n[i]);
         let valid = increments_finite(dn, s) & state_ok(law, BondState::from_slice(block));
