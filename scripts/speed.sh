@@ -4,7 +4,7 @@
 # particle-steps per second on one thread (rank) and on two:
 #   1. the bundled driver (benches/driver.rs, exponential softening, best of 3);
 #   2. YADE 2023.02a CPM (hosts/yade/bench/run.sh);
-#   3. LAMMPS 22Jul2025 bpm/spring and
+#   3. LAMMPS 22Jul2025 bpm/spring and bpm/rotational, and
 #   4. LAMMPS with the dembond plugin (hosts/lammps/bench/throughput.py; same integrator).
 # Prints figures; no assertions. The machine is shared: compare figures of one run only, and read
 # the load average printed with them. About 3 minutes.
@@ -27,7 +27,7 @@ echo "## 2. YADE CPM and CohFrict"
 bash hosts/yade/install.sh >/dev/null
 REPEAT="${REPEAT:-2}" bash hosts/yade/bench/run.sh cpm cohfrict | grep -v '^RESULT'
 echo
-echo "## 3-4. LAMMPS bpm/spring and bond_style dembond"
+echo "## 3-4. LAMMPS bpm/spring, bpm/rotational and bond_style dembond"
 bash hosts/lammps/install.sh >/dev/null
 bash hosts/lammps/build.sh >/dev/null
 source hosts/lammps/env.sh
@@ -60,6 +60,7 @@ measure | tee "$out/speed.txt"
     /^cohfrict +-j1/ { f1 = $3 }   /^cohfrict +-j2/ { f2 = $3 }
     /^dembond +1 /    { l1 = $3 }  /^dembond +2 /    { l2 = $3 }
     /^bpm\/spring +1 / { b1 = $3 } /^bpm\/spring +2 / { b2 = $3 }
+    /^bpm\/rotational +1 / { r1 = $3 } /^bpm\/rotational +2 / { r2 = $3 }
     END {
       print "| code | 1 thread / rank | 2 threads / ranks |"
       print "| --- | ---: | ---: |"
@@ -68,6 +69,7 @@ measure | tee "$out/speed.txt"
       printf "| YADE 2023.02a CohFrict | %s | %s |\n", f1, f2
       printf "| LAMMPS 22Jul2025, bond_style dembond (our plugin) | %s | %s |\n", l1, l2
       printf "| LAMMPS 22Jul2025, bpm/spring | %s | %s |\n", b1, b2
+      printf "| LAMMPS 22Jul2025, bpm/rotational | %s | %s |\n", r1, r2
       if (c1 > 0) printf "\nThe driver on one thread is %.1f times YADE CPM on one thread (issue 6 asks for 10).\n", d1 / c1
     }' "$out/speed.txt"
 } > "$out/report.md"

@@ -1,12 +1,18 @@
-"""Throughput of bond_style dembond and of LAMMPS' bpm/spring on the same scene: a hexagonal layer
-of 10,000 disks (R = 1 mm) with 29,601 bonds, the two outer columns on each side pulled apart at
-0.05 m/s for 2,000 steps, on 1 and 2 MPI ranks. Both use the same integrator (fix dembond/cd,
-local damping 0.7), so the difference is the bond style. Prints particle-steps per second from
-LAMMPS' loop time, and the share of the Bond section.
+"""Throughput of bond_style dembond and of LAMMPS' bpm/spring and bpm/rotational on the same
+scene: a hexagonal layer of 10,000 disks (R = 1 mm) with 29,601 bonds, the two outer columns on
+each side pulled apart at 0.05 m/s for 2,000 steps, on 1 and 2 MPI ranks. All use the same
+integrator (fix dembond/cd, local damping 0.7), so the difference is the bond style. Prints
+particle-steps per second from LAMMPS' loop time, and the share of the Bond section.
 
 dembond: exponential softening, the tension specimen's parameters (K_n = 32 GN/m, K_s = 16 GN/m,
 sigma_t = sigma_s = 2.1 MPa, g_f = 40 N/m). bpm/spring: k = K_n, e_crit = S_n/(K_n r0), gamma = 0,
-smooth no.
+smooth no. bpm/rotational (normal, shear, twisting and bending springs: the BPM bond closest to
+ours): K_r = K_n, K_s, K_t = K_b = K_s R^2, critical forces S_n = S_s, critical torques that
+never bind, no damping. fix dembond/cd does not integrate the atoms' orientations, which
+bpm/rotational reads for its twisting and bending, so its row is a throughput figure, not a
+physical run; 398 of its 29,601 bonds (1.3 %, at the grips) break in the first 500 steps (its
+criterion sums the ratios of the normal and shear forces to theirs), the rest are computed at
+every step.
 """
 import sys
 
@@ -30,9 +36,17 @@ def script(style):
     if style == "dembond":
         bond = ("bond_style dembond\nbond_coeff 1 exponential_softening "
                 f"kn {KN!r} ks {KS!r} tensile {SIG!r} shear {SIG!r} friction 0.5 gf 40 strength stress\n")
-    else:
+    elif style == "bpm/spring":
         s_n = SIG * 2 * R
         bond = f"bond_style bpm/spring smooth no\nbond_coeff 1 {KN!r} {s_n / (KN * 2 * R)!r} 0.0\n"
+    else:
+        # Kr Ks Kt Kb Fcr Fcs Tct Tcb gamma_r gamma_s gamma_t gamma_b: the springs K_n, K_s and
+        # K_s R^2 for twisting and bending, the critical forces S_n = S_s = sigma 2R, critical
+        # torques that never bind (ours carry no moment), no damping.
+        f_c = SIG * 2 * R
+        t_c = 1e6 * f_c * R
+        coeffs = [KN, KS, KS * R * R, KS * R * R, f_c, f_c, t_c, t_c, 0.0, 0.0, 0.0, 0.0]
+        bond = "bond_style bpm/rotational\nbond_coeff 1 " + " ".join(repr(c) for c in coeffs) + "\n"
     return PREAMBLE_2D.format(cutoff=6 * R) + f"""processors * * 1
 plugin load {PLUGIN}
 read_data hex.data
@@ -67,7 +81,7 @@ def main():
     n, nb = hex_layer.write(work / "hex.data", radius=R)
     print(f"hexagonal layer: {n} disks, {nb} bonds, {STEPS} steps")
     print(f"{'bond style':<14}{'ranks':>6}{'M particle-steps/s':>20}{'Bond share':>12}{'loop s':>9}")
-    for style in ("dembond", "bpm/spring"):
+    for style in ("dembond", "bpm/spring", "bpm/rotational"):
         for ranks in (1, 2):
             log, _ = run_lammps(script(style), work, f"{style.replace('/', '_')}_{ranks}", ranks=ranks)
             rate, share, t = parse(log)
