@@ -491,13 +491,15 @@ fn state_ok(law: &laws::Law, st: &BondState) -> bool {
         & sum.is_finite()
 }
 
-/// The fracture work's check: positive for a softening law, zero for the contact bond.
+/// The fracture work's check: positive and finite for a softening law, +0.0 for the contact bond
+/// (as `create` leaves it; a −0.0 fails here, and the diagnosis then accepts it), as integer
+/// compares on the bits.
 #[inline(always)]
 fn work_ok(law: &laws::Law, st: &BondState) -> bool {
     if law.kind.softens() {
-        st.fracture_work > 0.0
+        positive_finite(st.fracture_work)
     } else {
-        st.fracture_work == 0.0
+        st.fracture_work.to_bits() == 0
     }
 }
 
@@ -659,16 +661,11 @@ fn intact_and_valid<const DIM: usize>(
     }
     // On the bits, as integer compares: the tag exactly, D_f and the flag +0.0 (a −0.0 takes
     // the out-of-line path, which is right for it too).
-    let work = if law.kind.softens() {
-        positive_finite(st.fracture_work)
-    } else {
-        st.fracture_work.to_bits() == 0
-    };
     (st.tag.to_bits() == law.kind.state_tag().to_bits())
         & ((st.damage.to_bits() | st.broken.to_bits()) == 0)
         & positive_finite(st.strength_normal)
         & positive_finite(st.strength_shear)
-        & work
+        & work_ok(law, st)
         & (lanes[0] + lanes[1]).is_finite()
 }
 
