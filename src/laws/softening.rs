@@ -244,9 +244,11 @@ impl<C: FromBond> Trial<C> {
         );
         let curve = C::from_spring(&spring);
         // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while
-        // the bond sits on its yield surface (F_α = (1 − D_f)K_α κ).
-        let guess = tension_resultant(st.force_normal, stored_shear) * spring.compliance
-            / (1.0 - st.damage);
+        // the bond sits on its yield surface (F_α = (1 − D_f)K_α κ). The division by 1 − D_f
+        // first: it needs the state only, so it runs beside the trial force's square root instead
+        // of after the spring's divisions (a link fewer on the update's dependent chain).
+        let guess = tension_resultant(st.force_normal, stored_shear) / (1.0 - st.damage)
+            * spring.compliance;
         Some(Trial {
             f_n,
             f_s,
