@@ -121,8 +121,9 @@ pub fn exp(x: f64) -> f64 {
 pub(crate) const EXP_M1_POLYNOMIAL_RANGE: f64 = 1.0 / 64.0;
 
 /// e^x − 1 for x ≤ 0: for |x| ≤ 1/64 the Taylor polynomial of degree 7 (the first term left out,
-/// x⁸/8!, is below 1.2e-17 of the result; degree 5 below |x| = 1/1024), evaluated by Estrin's scheme (no fused multiply-add on
-/// the baseline x86-64 target), within 2 ulps of `exp_m1`; `exp_m1` beyond.
+/// x⁸/8!, is below 1.2e-17 of the result; degree 5 below |x| = 1/1024), evaluated by Estrin's
+/// scheme (no fused multiply-add on the baseline x86-64 target), within 2 ulps of `exp_m1`;
+/// `exp_m1` beyond.
 #[inline(always)]
 pub fn exp_m1_nonpositive(x: f64) -> f64 {
     if x < -EXP_M1_POLYNOMIAL_RANGE {
