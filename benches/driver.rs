@@ -8,13 +8,16 @@
 //!
 //! - The side-by-side scene ([`dembond::driver::lattice`]): 10,000 disks in a hexagonal layer,
 //!   29,601 bonds (the paper's exponential law with the tension scene's parameters), pulled in
-//!   tension for 2,000 steps: the scene the YADE and LAMMPS speed scripts under `hosts/` run.
+//!   tension for 2,000 steps, to about twice the bonds' crack-onset strain (two thirds of them
+//!   soften): the scene the YADE and LAMMPS speed scripts under `hosts/` run. Twice: with the
+//!   paper's Newton–Raphson started at u_e (the default) and started from the force.
 //! - The paper's tension specimen (section 3.2), 5,000 steps.
 
 use dembond::driver::lattice::HexLayer;
-use dembond::driver::model::Model;
+use dembond::driver::model::{BondTotals, Model};
 use dembond::driver::scene::Scene;
 use dembond::driver::tension;
+use dembond::laws::InversionMethod;
 use std::time::Instant;
 
 /// Time `steps` cycles of `model` for each thread configuration; prints one row each.
@@ -28,6 +31,7 @@ fn measure(name: &str, model: &Model, steps: usize) {
         "{:<34} {:>10} {:>18} {:>18}",
         "configuration", "wall (s)", "particle-steps/s", "bond updates/s"
     );
+    let mut end = BondTotals::default();
     for (label, threads, force_parallel) in [
         ("1 thread", 1, false),
         ("2 threads, parallel bond pass", 2, true),
@@ -51,11 +55,16 @@ fn measure(name: &str, model: &Model, steps: usize) {
                 t.elapsed().as_secs_f64()
             });
             best = best.min(wall);
+            end = m.bond_totals();
         }
         let ps = (model.particles.len() * steps) as f64 / best;
         let bs = (model.bonds.len() * steps) as f64 / best;
         println!("{label:<34} {best:>10.3} {ps:>18.4e} {bs:>18.4e}");
     }
+    println!(
+        "after the {steps} steps: {} bonds softened, {} broken",
+        end.softened, end.broken
+    );
 }
 
 fn main() {
@@ -75,7 +84,21 @@ fn main() {
     };
     let params = scene.law_params().expect("law");
     let layer = HexLayer::default().build(&params).expect("layer");
-    measure("side-by-side hexagonal layer", &layer, steps(2000));
+    measure(
+        "side-by-side hexagonal layer, the paper's Newton-Raphson from u_e",
+        &layer,
+        steps(2000),
+    );
+    // The same with the inversion started from the force (InversionMethod::PaperFromForce).
+    let mut from_force = params;
+    from_force.inversion = InversionMethod::PaperFromForce as u32;
+    let layer = HexLayer::default().build(&from_force).expect("layer");
+    println!();
+    measure(
+        "side-by-side hexagonal layer, the Newton-Raphson from the force",
+        &layer,
+        steps(2000),
+    );
     if only_layer {
         return;
     }

@@ -50,12 +50,14 @@ measure | tee "$out/speed.txt"
 {
   echo "# Speed: the side-by-side scene against YADE and LAMMPS"
   echo
-  echo "\`bash scripts/speed.sh --out $out_arg\` started $started, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) logical cores (shared: compare figures of this run only; the load average is in [speed.txt](speed.txt)). A hexagonal layer of 10,000 disks (spheres in YADE) with 29,601 bonds pulled in tension for 2,000 steps; particle-steps per second (M)."
+  echo "\`bash scripts/speed.sh --out $out_arg\` started $started, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) logical cores (shared: compare figures of this run only; the load average is in [speed.txt](speed.txt)). A hexagonal layer of 10,000 disks (spheres in YADE) with 29,601 bonds pulled in tension for 2,000 steps to about twice the bonds' crack-onset strain (in every code; two thirds of the bonds soften); particle-steps per second (M)."
   echo
   awk '
-    /^1 thread /                      { d1 = $(NF-1) / 1e6 }
-    /^2 threads, parallel bond pass / { d2 = $(NF-1) / 1e6 }
-    /^2 threads, default/             { dd = $(NF-1) / 1e6 }
+    /from u_e: /      { blk = "ue" }
+    /from the force: / { blk = "ff" }
+    /^1 thread /                      { if (blk == "ff") e1 = $(NF-1) / 1e6; else d1 = $(NF-1) / 1e6 }
+    /^2 threads, parallel bond pass / { if (blk == "ff") e2 = $(NF-1) / 1e6; else d2 = $(NF-1) / 1e6 }
+    /^2 threads, default/             { if (blk == "ff") ed = $(NF-1) / 1e6; else dd = $(NF-1) / 1e6 }
     /^cpm +-j1/      { c1 = $3 }   /^cpm +-j2/      { c2 = $3 }
     /^cohfrict +-j1/ { f1 = $3 }   /^cohfrict +-j2/ { f2 = $3 }
     /^dembond +1 /    { l1 = $3 }  /^dembond +2 /    { l2 = $3 }
@@ -64,13 +66,14 @@ measure | tee "$out/speed.txt"
     END {
       print "| code | 1 thread / rank | 2 threads / ranks |"
       print "| --- | ---: | ---: |"
-      printf "| bundled driver, exponential softening (2 threads: parallel bond pass / default) | %.2f | %.2f / %.2f |\n", d1, d2, dd
+      printf "| bundled driver, exponential softening, the paper'"'"'s NR from u_e (2 threads: parallel bond pass / default) | %.2f | %.2f / %.2f |\n", d1, d2, dd
+      printf "| bundled driver, exponential softening, NR from the force | %.2f | %.2f / %.2f |\n", e1, e2, ed
       printf "| YADE 2023.02a CPM | %s | %s |\n", c1, c2
       printf "| YADE 2023.02a CohFrict | %s | %s |\n", f1, f2
       printf "| LAMMPS 22Jul2025, bond_style dembond (our plugin) | %s | %s |\n", l1, l2
       printf "| LAMMPS 22Jul2025, bpm/spring | %s | %s |\n", b1, b2
       printf "| LAMMPS 22Jul2025, bpm/rotational | %s | %s |\n", r1, r2
-      if (c1 > 0) printf "\nThe driver on one thread is %.1f times YADE CPM on one thread (issue 6 asks for 10).\n", d1 / c1
+      if (c1 > 0) printf "\nThe driver on one thread is %.1f times YADE CPM on one thread with the paper'"'"'s start, %.1f times with the start from the force (issue 6 asks for 10).\n", d1 / c1, e1 / c1
     }' "$out/speed.txt"
 } > "$out/report.md"
 echo "wrote $out/report.md"
