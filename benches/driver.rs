@@ -8,7 +8,7 @@
 //!
 //! - The side-by-side scene ([`dembond::driver::lattice`]): 10,000 disks in a hexagonal layer,
 //!   29,601 bonds (the paper's exponential law with the tension scene's parameters), pulled in
-//!   tension for 2,000 steps, to about twice the bonds' crack-onset strain (two thirds of them
+//!   tension for 2,000 steps, to about twice the bonds' crack-onset strain (a third of them
 //!   soften): the scene the YADE and LAMMPS speed scripts under `hosts/` run. Twice: with the
 //!   paper's Newton–Raphson started at u_e (the default) and started from the force.
 //! - The paper's tension specimen (section 3.2), 5,000 steps.
@@ -83,22 +83,33 @@ fn main() {
         None => Scene::uniaxial_tension(),
     };
     let params = scene.law_params().expect("law");
-    let layer = HexLayer::default().build(&params).expect("layer");
-    measure(
-        "side-by-side hexagonal layer, the paper's Newton-Raphson from u_e",
-        &layer,
-        steps(2000),
-    );
-    // The same with the inversion started from the force (InversionMethod::PaperFromForce).
-    let mut from_force = params;
-    from_force.inversion = InversionMethod::PaperFromForce as u32;
-    let layer = HexLayer::default().build(&from_force).expect("layer");
-    println!();
-    measure(
-        "side-by-side hexagonal layer, the Newton-Raphson from the force",
-        &layer,
-        steps(2000),
-    );
+    // The layer twice: the paper's start of the inversion (the default) and the start from the
+    // force (InversionMethod::PaperFromForce).
+    for (k, (method, start)) in [
+        (
+            InversionMethod::Paper,
+            "the paper's Newton-Raphson from u_e",
+        ),
+        (
+            InversionMethod::PaperFromForce,
+            "the Newton-Raphson from the force",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut p = params;
+        p.inversion = method as u32;
+        let layer = HexLayer::default().build(&p).expect("layer");
+        if k > 0 {
+            println!();
+        }
+        measure(
+            &format!("side-by-side hexagonal layer, {start}"),
+            &layer,
+            steps(2000),
+        );
+    }
     if only_layer {
         return;
     }

@@ -50,7 +50,7 @@ measure | tee "$out/speed.txt"
 {
   echo "# Speed: the side-by-side scene against YADE and LAMMPS"
   echo
-  echo "\`bash scripts/speed.sh --out $out_arg\` started $started, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) logical cores (shared: compare figures of this run only; the load average is in [speed.txt](speed.txt)). A hexagonal layer of 10,000 disks (spheres in YADE) with 29,601 bonds pulled in tension for 2,000 steps to about twice the bonds' crack-onset strain (in every code; two thirds of the bonds soften); particle-steps per second (M)."
+  echo "\`bash scripts/speed.sh --out $out_arg\` started $started, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) logical cores (shared: compare figures of this run only; the load average is in [speed.txt](speed.txt)). A hexagonal layer of 10,000 disks (spheres in YADE) with 29,601 bonds pulled in tension for 2,000 steps to about twice the bonds' crack-onset strain (in every code; a third of the bonds soften); particle-steps per second (M)."
   echo
   awk '
     /from u_e: /      { blk = "ue" }
