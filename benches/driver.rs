@@ -96,6 +96,14 @@ fn main() {
         ),
     ]
     .into_iter()
+    // DEMBOND_BENCH_START=paper|force keeps one of them (for profilers).
+    .filter(
+        |(method, _)| match std::env::var("DEMBOND_BENCH_START").as_deref() {
+            Ok("paper") => *method == InversionMethod::Paper,
+            Ok("force") => *method == InversionMethod::PaperFromForce,
+            _ => true,
+        },
+    )
     .enumerate()
     {
         let mut p = params;

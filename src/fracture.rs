@@ -27,6 +27,29 @@ pub fn bazant_nominal_strength(b: f64, tensile_strength: f64, depth: f64, d0: f6
     b * tensile_strength / (1.0 + depth / d0).sqrt()
 }
 
+/// Bažant's law fitted to tests: `points` are (D in m, σ_N in Pa), one per specimen. Eq. (20)
+/// squared and inverted is straight in D, 1/σ_N² = (1 + D/D_0)/(B f_t)², so a least-squares line
+/// through (D, 1/σ_N²) gives (B f_t in Pa, D_0 in m) (Bažant's linear regression). B f_t is the
+/// small-size limit of σ_N (strength), and B f_t √D_0 sets σ_N ≈ B f_t √(D_0/D) of large sizes,
+/// the linear-elastic limit (toughness). None for fewer than two heights, or where the line does
+/// not give a positive B f_t and D_0 (no size effect of this law's shape).
+pub fn fit_bazant(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let n = points.len() as f64;
+    let (mean_d, mean_y) = points.iter().fold((0.0, 0.0), |(d, y), &(depth, sigma)| {
+        (d + depth / n, y + 1.0 / (sigma * sigma * n))
+    });
+    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |(xy, xx), &(depth, sigma)| {
+        let (x, y) = (depth - mean_d, 1.0 / (sigma * sigma) - mean_y);
+        (xy + x * y, xx + x * x)
+    });
+    if sxx.is_nan() || sxx <= 0.0 {
+        return None;
+    }
+    let slope = sxy / sxx;
+    let intercept = mean_y - slope * mean_d;
+    (intercept > 0.0 && slope > 0.0).then(|| (1.0 / intercept.sqrt(), intercept / slope))
+}
+
 /// Nominal strength of a test, Eq. (21) with c_n = 1: σ_N = F_max/(D t) (Pa).
 pub fn nominal_strength(peak_load: f64, depth: f64, thickness: f64) -> f64 {
     peak_load / (depth * thickness)

@@ -63,3 +63,42 @@ fn bazant_law_with_the_papers_fit() {
     let law = bazant_nominal_strength(0.156, 3.45e6, 0.0508, 0.0516);
     assert!((measured - law).abs() < 0.05 * law, "{measured} vs {law}");
 }
+
+#[test]
+fn bazant_fit_of_the_experiment_recovers_the_papers_law() {
+    // Table 4's twelve tests (t = 13 mm): the paper gives B = 0.156 (f_t = 3.45 MPa) and
+    // D0 = 51.6 mm for them.
+    let paper = common::paper();
+    let experiment = table(&paper, "experiment");
+    let heights = [0.0127, 0.0254, 0.0508, 0.1016];
+    let points: Vec<(f64, f64)> = heights
+        .iter()
+        .zip(&experiment)
+        .flat_map(|(&d, loads)| {
+            loads
+                .iter()
+                .map(move |&f| (d, nominal_strength(f, d, 0.013)))
+        })
+        .collect();
+    let (b_ft, d0) = fit_bazant(&points).expect("a size effect");
+    println!(
+        "experiment: B f_t = {:.3} MPa, D0 = {:.1} mm",
+        b_ft * 1e-6,
+        d0 * 1e3
+    );
+    assert!((d0 - 0.0516).abs() < 0.01 * 0.0516, "D0 {d0}");
+    assert!(
+        (b_ft / 3.45e6 - 0.156).abs() < 0.05 * 0.156,
+        "B {}",
+        b_ft / 3.45e6
+    );
+    // Exact on points of the law itself; None without a size effect.
+    let law: Vec<(f64, f64)> = heights
+        .iter()
+        .map(|&d| (d, bazant_nominal_strength(0.156, 3.45e6, d, 0.0516)))
+        .collect();
+    let (b_ft, d0) = fit_bazant(&law).unwrap();
+    assert!((b_ft - 0.156 * 3.45e6).abs() < 1e-6 * b_ft && (d0 - 0.0516).abs() < 1e-9);
+    let flat: Vec<(f64, f64)> = heights.iter().map(|&d| (d, 1e6)).collect();
+    assert_eq!(fit_bazant(&flat), None);
+}

@@ -42,11 +42,51 @@ pub struct SizeEffect {
     pub paper_peak_loads_n: BTreeMap<String, Vec<Vec<f64>>>,
     /// The paper's average errors.
     pub paper_average_error_n: BTreeMap<String, f64>,
+    /// Bažant's law fitted to every specimen (Eq. (20)): ours per law, the paper's
+    /// (`paper_<law>`) and the experiment's, where the peaks give a size effect of its shape.
+    pub bazant_fit: BTreeMap<String, BazantFit>,
     /// Where and when.
     pub provenance: Provenance,
     /// Every run.
     pub runs: Vec<BendingResult>,
 }
+
+/// Bažant's law, Eq. (20), fitted to a set of peak loads by [`fracture::fit_bazant`].
+#[derive(Clone, Debug, Serialize)]
+pub struct BazantFit {
+    /// B f_t (MPa), the small-size limit of σ_N.
+    pub b_ft_mpa: f64,
+    /// B with the paper's f_t = 3.45 MPa.
+    pub b: f64,
+    /// D_0 (mm).
+    pub d0_mm: f64,
+    /// B f_t √D_0 (MPa·√m): σ_N ≈ this/√D for D ≫ D_0, the linear-elastic limit.
+    pub large_size_mpa_sqrt_m: f64,
+}
+
+impl BazantFit {
+    /// The fit of peak loads (N, t = `thickness` m), heights × specimens, at `heights` (m).
+    fn of(heights: &[f64], loads: &[Vec<f64>], thickness: f64) -> Option<BazantFit> {
+        let points: Vec<(f64, f64)> = heights
+            .iter()
+            .zip(loads)
+            .flat_map(|(&d, row)| {
+                row.iter()
+                    .map(move |&f| (d, fracture::nominal_strength(f, d, thickness)))
+            })
+            .collect();
+        let (b_ft, d0) = fracture::fit_bazant(&points)?;
+        Some(BazantFit {
+            b_ft_mpa: b_ft * 1e-6,
+            b: b_ft / FT_PAPER_PA,
+            d0_mm: d0 * 1e3,
+            large_size_mpa_sqrt_m: b_ft * d0.sqrt() * 1e-6,
+        })
+    }
+}
+
+/// The limestone's tensile strength with which the paper quotes B (Pa).
+const FT_PAPER_PA: f64 = 3.45e6;
 
 /// The strengths of one law calibrated to Table 2's tensile strength on our packing.
 #[derive(Clone, Debug, Serialize)]
@@ -258,6 +298,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         experiment_bracketed: true,
         paper_peak_loads_n: BTreeMap::new(),
         paper_average_error_n: BTreeMap::new(),
+        bazant_fit: BTreeMap::new(),
         provenance: Provenance::since(start),
         runs: vec![],
     };
@@ -309,6 +350,17 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     }
     s.paper_peak_loads_n
         .insert("experiment".into(), experiment[..nh].to_vec());
+    let thickness = se["thickness_m"].as_float().unwrap_or(0.013);
+    let ours = s.peak_loads_n.iter().map(|(k, v)| (k.clone(), v));
+    let paper = s.paper_peak_loads_n.iter().map(|(k, v)| match k.as_str() {
+        "experiment" => (k.clone(), v),
+        _ => (format!("paper_{k}"), v),
+    });
+    for (key, loads) in ours.chain(paper) {
+        if let Some(fit) = BazantFit::of(&s.heights_m, loads, thickness) {
+            s.bazant_fit.insert(key, fit);
+        }
+    }
     for h in 0..nh {
         let o = s.ordering_at(h);
         s.experiment_bracketed &= o.bracketed;
@@ -574,6 +626,30 @@ fn size_effect_report(s: &SizeEffect) -> String {
         holds(s.experiment_bracketed),
         holds(s.ordering_holds)
     ));
+    out.push_str(
+        "## Bažant's law fitted to each column (Eq. (20))\n\n\
+         A least-squares line through (D, 1/σ_N²) of every specimen (Bažant's regression). B f_t is \
+         the small-size limit of σ_N (a strength), B f_t √D_0 sets σ_N ≈ B f_t √(D_0/D) at large \
+         sizes (a toughness); B with f_t = 3.45 MPa. The paper quotes B = 0.156, D_0 = 51.6 mm \
+         for the experiment.\n\n\
+         | peaks | B f_t (MPa) | B | D_0 (mm) | B f_t √D_0 (MPa√m) |\n\
+         | --- | ---: | ---: | ---: | ---: |\n",
+    );
+    let mut fit_rows = vec![("experiment".to_string(), "experiment".to_string())];
+    for law in laws {
+        fit_rows.push((format!("paper_{law}"), format!("paper, {}", law_label(law))));
+        fit_rows.push((law.to_string(), format!("**dembond, {}**", law_label(law))));
+    }
+    for (key, label) in fit_rows {
+        match s.bazant_fit.get(&key) {
+            Some(f) => out.push_str(&format!(
+                "| {label} | {:.3} | {:.3} | {:.1} | {:.4} |\n",
+                f.b_ft_mpa, f.b, f.d0_mm, f.large_size_mpa_sqrt_m
+            )),
+            None => out.push_str(&format!("| {label} | – | – | – | – |\n")),
+        }
+    }
+    out.push('\n');
     out.push_str(
         "## K_IC (Eq. 19) and the fracture process zone at the peak (Fig. 16)\n\n\
          | D (mm) | law | R̄ (mm) | mean K_IC (MPa√m) | mean σ_N (MPa) | L_c/D | L_p/D |\n\
