@@ -490,6 +490,23 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
         ),
         Series::markers("experiment", points(&s.paper_peak_loads_n["experiment"])),
     ];
+    if let Some(fit) = s.bazant_fit.get("exponential_softening") {
+        // Our exponential beams' own fit, beside the experiment's law.
+        let curve = (0..=40)
+            .map(|k| {
+                let d = dlo * (dhi / dlo).powf(k as f64 / 40.0);
+                let sigma = fit.b_ft_mpa / (1.0 + d * 1e3 / fit.d0_mm).sqrt();
+                ((d * 1e3).log10(), sigma.log10())
+            })
+            .collect();
+        series.push(Series::line(
+            format!(
+                "exponential (dembond) fitted, B = {:.3}, D0 = {:.1} mm",
+                fit.b, fit.d0_mm
+            ),
+            curve,
+        ));
+    }
     for law in laws {
         series.push(Series::markers(
             format!("{} (dembond)", law_label(law)),
