@@ -3,7 +3,8 @@
 //! ```text
 //! cargo bench --bench laws              # full: 1e5 and 1e6 bonds
 //! cargo bench --bench laws -- --quick   # 1e4 and 1e5 bonds, fewer repetitions
-//! DEMBOND_BENCH_FILTER="exponential_softening elastic api::update_batch" cargo bench --bench laws
+//! DEMBOND_BENCH_FILTER="exponential_softening/paper_newton elastic api::update_batch" cargo bench --bench laws
+//! DEMBOND_BENCH_FILTER="memory floor" cargo bench --bench laws
 //! ```
 //!
 //! Part 1, ns per update for each law and each state (elastic; softening, i.e. loading on the
@@ -16,6 +17,11 @@
 //! Rust entry with a pre-validated law (`api::update_validated`). A batched update reads and
 //! writes the 128-byte state and reads 16 bytes of increments: 272 bytes of traffic per bond,
 //! from which the implied bandwidth follows. One thread; the best of three timings.
+//!
+//! After part 1, the memory floor: the same traffic as a batched elastic update (the 128-byte
+//! block and 16 bytes of increments read, the block's first cache line written back, the blocks
+//! prefetched 16 ahead as the batch does) with no law, the least an update can cost where the
+//! states do not fit in the caches.
 //!
 //! Part 2, the inversion of Eq. (15) alone: ns per call and the error in κ of each method
 //! (the paper's Newton–Raphson at several tolerances, from u_e and from the closed-form estimate;
@@ -502,13 +508,66 @@ fn part2(calls: usize) {
     );
 }
 
+/// ns per block of the memory floor over `n` blocks (best of three).
+fn memory_floor(n: usize, reps: usize) -> f64 {
+    const AHEAD: usize = 16; // as the batch's PREFETCH_AHEAD
+    let mut states = vec![[1.0f64; STATE_LEN]; n];
+    let (du_n, du_s) = (vec![1e-12; n], vec![1e-12; n]);
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let t = Instant::now();
+        for _ in 0..reps {
+            for i in 0..n {
+                #[cfg(target_arch = "x86_64")]
+                if let Some(ahead) = states.get(i + AHEAD) {
+                    use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+                    let start = ahead.as_ptr().cast::<i8>();
+                    // SAFETY: a prefetch reads nothing and never faults; both lie in the block.
+                    unsafe {
+                        _mm_prefetch::<_MM_HINT_T0>(start);
+                        _mm_prefetch::<_MM_HINT_T0>(start.add(64));
+                    }
+                }
+                let b = &mut states[i];
+                // The strengths from the block's second line, the forces and the approach of
+                // its first line written (the state's layout, `BondState`).
+                let k = b[8] + b[9];
+                b[1] += du_n[i] * k;
+                b[2] += du_s[i] * k;
+                b[5] += du_n[i];
+            }
+            black_box(&mut states);
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    best * 1e9 / (reps * n) as f64
+}
+
+fn floor_rows(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
+    if let Ok(f) = std::env::var("DEMBOND_BENCH_FILTER") {
+        if !"memory floor".contains(f.as_str()) {
+            return;
+        }
+    }
+    println!(
+        "\n## memory floor: the traffic of a batched elastic update with no law (block and \
+         increments read, the block's first line written back), ns per block"
+    );
+    for &n in sizes {
+        let ns = memory_floor(n, reps_for(n));
+        println!("{n:>9} blocks {ns:>9.2} ns");
+    }
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     if quick {
         part1(&[10_000, 100_000], |n| if n < 50_000 { 40 } else { 4 });
+        floor_rows(&[10_000, 100_000], |n| if n < 50_000 { 40 } else { 4 });
         part2(20_000);
     } else {
         part1(&[100_000, 1_000_000], |n| if n > 200_000 { 6 } else { 20 });
+        floor_rows(&[100_000, 1_000_000], |n| if n > 200_000 { 6 } else { 20 });
         part2(200_000);
     }
 }
