@@ -10,7 +10,9 @@
 //! Part 1, ns per update for each law and each state (elastic; softening, i.e. loading on the
 //! softening branch so that every update inverts Eq. (15), in a fixed direction, where the force
 //! of the last step gives the root at once; softening-turning, the same with the direction
-//! turning a little at every step, as in a packing, where it gives a close start; broken and open;
+//! turning a little at every step, as in a packing, where it gives a close start; mixed, one bond
+//! in three softening-turning among elastic ones at random, the mix of the driver's like-for-like
+//! layer, where the batch goes in and out of line between runs of each; broken and open;
 //! compression-shear on the Mohr–Coulomb branch), through four entries: the batched Rust entry (`api::update_batch`),
 //! the batched C entry (`dembond_bond_update_batch_2d`), the single-bond C entry
 //! (`dembond_bond_update_2d`, which validates the parameters at every call) and the single-bond
@@ -70,6 +72,10 @@ enum Kind {
     /// Softening while the loading direction turns a little at every update, as in a packing:
     /// the increments are 10° off the direction in which the bond was brought to softening.
     SofteningTurning,
+    /// One bond in three softening-turning, the others elastic, at random: the mix of the
+    /// like-for-like layer of the driver bench (a third of its bonds soften), where runs of
+    /// elastic bonds and softening ones alternate.
+    Mixed,
     Broken,
     CompressionShear,
 }
@@ -80,6 +86,7 @@ impl Kind {
             Kind::Elastic => "elastic",
             Kind::Softening => "softening",
             Kind::SofteningTurning => "softening-turning",
+            Kind::Mixed => "mixed-1/3-softening",
             Kind::Broken => "broken",
             Kind::CompressionShear => "compression-shear",
         }
@@ -109,8 +116,29 @@ struct Batch {
 }
 
 fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
-    if matches!(kind, Kind::Softening | Kind::SofteningTurning) && law == LawKind::ContactBond {
+    if matches!(kind, Kind::Softening | Kind::SofteningTurning | Kind::Mixed)
+        && law == LawKind::ContactBond
+    {
         return None;
+    }
+    if kind == Kind::Mixed {
+        let (elastic, softening) = (
+            prepare(law, Kind::Elastic, n)?,
+            prepare(law, Kind::SofteningTurning, n)?,
+        );
+        let mut rng = Lcg(11);
+        let mut mixed = elastic;
+        for i in 0..n {
+            if rng.next() < 1.0 / 3.0 {
+                mixed.states[i] = softening.states[i];
+                mixed.du_n[i] = softening.du_n[i];
+                mixed.du_s[i] = softening.du_s[i];
+            }
+        }
+        // The elastic bonds load on without alternating: 1e-4 u_e per repetition from half the
+        // elastic limit stays elastic over every repetition of a timing.
+        mixed.alternate = false;
+        return Some(mixed);
     }
     let p = params(law);
     let checked = p.validate().expect("valid parameters");
@@ -150,6 +178,7 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
                 go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
                 (-1e-5 * u_e * c, 1e-5 * u_e * s, false)
             }
+            Kind::Mixed => unreachable!("made from the elastic and softening-turning batches"),
             Kind::SofteningTurning => {
                 go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
                 let turned = alpha + 10f64.to_radians();
@@ -183,7 +212,7 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
             }
             Kind::CompressionShear => b.damage == 0.0 && !b.is_broken(),
             Kind::Broken => b.is_broken(),
-            Kind::Softening | Kind::SofteningTurning => false,
+            Kind::Softening | Kind::SofteningTurning | Kind::Mixed => false,
         };
         assert!(ok, "{} {}: state not reached", law.key(), kind.name());
         templates.push((st, dn, ds, alternate));
@@ -314,6 +343,7 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
             Kind::Elastic,
             Kind::Softening,
             Kind::SofteningTurning,
+            Kind::Mixed,
             Kind::Broken,
             Kind::CompressionShear,
         ] {
@@ -321,7 +351,10 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
                 if variant.1 != InversionMethod::Paper
                     && !matches!(
                         kind,
-                        Kind::Softening | Kind::SofteningTurning | Kind::CompressionShear
+                        Kind::Softening
+                            | Kind::SofteningTurning
+                            | Kind::Mixed
+                            | Kind::CompressionShear
                     )
                 {
                     continue; // the inversion only runs on the softening branches
