@@ -455,18 +455,20 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
     // Fig. 15: log σ_N against log D, with Bažant's law at the experiment's fit.
     let b = se["bazant_b"].as_float().unwrap_or(0.156);
     let d0 = se["bazant_d0_m"].as_float().unwrap_or(0.0516);
-    let ft = 3.45e6;
     let t = se["thickness_m"].as_float().unwrap_or(0.013);
     let (dlo, dhi) = (0.8 * s.heights_m[0], 1.25 * s.heights_m[nh - 1]);
-    let law_curve: Vec<(f64, f64)> = (0..=40)
-        .map(|k| {
-            let d = dlo * (dhi / dlo).powf(k as f64 / 40.0);
-            (
-                (d * 1e3).log10(),
-                (1e-6 * fracture::bazant_nominal_strength(b, ft, d, d0)).log10(),
-            )
-        })
-        .collect();
+    // Bažant's law with B (f_t = 3.45 MPa) and D0 (m), as log10 σ_N (MPa) against log10 D (mm).
+    let bazant_curve = |b: f64, d0: f64| -> Vec<(f64, f64)> {
+        (0..=40)
+            .map(|k| {
+                let d = dlo * (dhi / dlo).powf(k as f64 / 40.0);
+                (
+                    (d * 1e3).log10(),
+                    (1e-6 * fracture::bazant_nominal_strength(b, FT_PAPER_PA, d, d0)).log10(),
+                )
+            })
+            .collect()
+    };
     let points = |loads: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
         (0..nh)
             .flat_map(|h| {
@@ -486,19 +488,13 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
     let mut series = vec![
         Series::line(
             format!("Bažant, B = {b}, D0 = {:.1} mm", d0 * 1e3),
-            law_curve,
+            bazant_curve(b, d0),
         ),
         Series::markers("experiment", points(&s.paper_peak_loads_n["experiment"])),
     ];
     if let Some(fit) = s.bazant_fit.get("exponential_softening") {
         // Our exponential beams' own fit, beside the experiment's law.
-        let curve = (0..=40)
-            .map(|k| {
-                let d = dlo * (dhi / dlo).powf(k as f64 / 40.0);
-                let sigma = fit.b_ft_mpa / (1.0 + d * 1e3 / fit.d0_mm).sqrt();
-                ((d * 1e3).log10(), sigma.log10())
-            })
-            .collect();
+        let curve = bazant_curve(fit.b, fit.d0_mm * 1e-3);
         series.push(Series::line(
             format!(
                 "exponential (dembond) fitted, B = {:.3}, D0 = {:.1} mm",
