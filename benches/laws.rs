@@ -543,7 +543,6 @@ fn part2(calls: usize) {
 
 /// ns per block of the memory floor over `n` blocks (best of three).
 fn memory_floor(n: usize, reps: usize) -> f64 {
-    const AHEAD: usize = 16; // as the batch's PREFETCH_AHEAD
     let mut states = vec![[1.0f64; STATE_LEN]; n];
     let (du_n, du_s) = (vec![1e-12; n], vec![1e-12; n]);
     let mut best = f64::INFINITY;
@@ -551,15 +550,8 @@ fn memory_floor(n: usize, reps: usize) -> f64 {
         let t = Instant::now();
         for _ in 0..reps {
             for i in 0..n {
-                #[cfg(target_arch = "x86_64")]
-                if let Some(ahead) = states.get(i + AHEAD) {
-                    use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-                    let start = ahead.as_ptr().cast::<i8>();
-                    // SAFETY: a prefetch reads nothing and never faults; both lie in the block.
-                    unsafe {
-                        _mm_prefetch::<_MM_HINT_T0>(start);
-                        _mm_prefetch::<_MM_HINT_T0>(start.add(64));
-                    }
+                if let Some(ahead) = states.get(i + api::prefetch_ahead()) {
+                    api::prefetch_block(ahead); // as the batch loops do
                 }
                 let b = &mut states[i];
                 // The strengths from the block's second line, the forces and the approach of

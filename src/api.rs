@@ -925,10 +925,20 @@ fn with_kind<const KIND: u8>(law: &laws::Law) -> laws::Law {
 /// softening bonds: linear 72 → 31 ns per update, exponential from the force 47 → 42).
 const PREFETCH_AHEAD: usize = 16;
 
+/// [`PREFETCH_AHEAD`], for the laws bench's memory floor (a function, not a public constant,
+/// which the C header would export).
+#[doc(hidden)]
+#[inline]
+pub fn prefetch_ahead() -> usize {
+    PREFETCH_AHEAD
+}
+
 /// Ask the cache for a state block, a hint only: the lines of its first byte and of its 65th
-/// (a block that spans three lines ends in the line where the next block starts).
+/// (a block that spans three lines ends in the line where the next block starts). Public for the
+/// laws bench's memory floor, which must stream the blocks as the batch does.
+#[doc(hidden)]
 #[inline(always)]
-fn prefetch_block(block: &[f64; STATE_LEN]) {
+pub fn prefetch_block(block: &[f64; STATE_LEN]) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};

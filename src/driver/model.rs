@@ -317,6 +317,13 @@ pub struct BondTotals {
     pub softened: usize,
 }
 
+/// What the bond pass reads of a particle, in one record: x, y, v_x, v_y (m, m/s) and ω·r (m/s),
+/// from its position, velocity, angular velocity (rad/s) and radius (m).
+#[inline(always)]
+fn kinematics_record(x: [f64; 2], v: [f64; 2], omega: f64, r: f64) -> [f64; 5] {
+    [x[0], x[1], v[0], v[1], omega * r]
+}
+
 /// The model: particles, bonds and the cycle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
@@ -423,7 +430,7 @@ impl Model {
             self.kinematics.clear();
             let per_particle = p.x.iter().zip(&p.v).zip(&p.omega).zip(&p.r);
             self.kinematics.extend(
-                per_particle.map(|(((x, v), omega), r)| [x[0], x[1], v[0], v[1], omega * r]),
+                per_particle.map(|(((x, v), omega), r)| kinematics_record(*x, *v, *omega, *r)),
             );
         }
         let kin = &self.kinematics;
@@ -625,7 +632,7 @@ impl Model {
                     w[k] = w_new;
                     th[k] += w_new * dt;
                 }
-                kin[k] = [x[k][0], x[k][1], v[k][0], v[k][1], w[k] * r[k]];
+                kin[k] = kinematics_record(x[k], v[k], w[k], r[k]);
             }
             work
         };
