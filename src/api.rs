@@ -953,9 +953,27 @@ pub fn prefetch_block(block: &[f64; STATE_LEN]) {
     let _ = block;
 }
 
-/// The batch without responses: runs of valid, elastic steps in an inner loop with no call in
-/// it, so that the law's values stay in registers; at the first other bond, one call out of line
-/// takes the bonds from there up to and including the next elastic one.
+/// How many bonds that are not elastic the batch loop collects before it updates them
+/// ([`batch_loop`]): their state blocks are still in the L1 or L2 cache when it does.
+const DEFERRED: usize = 128;
+
+/// After this many bonds in a row that are not elastic, [`batch_loop`] takes the rest of the run
+/// in one call out of line ([`batch_run_out_of_line`]) instead of deferring it: a stretch where
+/// most bonds soften gains nothing from the deferral and would pay its second pass.
+const LONG_RUN: usize = 16;
+
+/// The batch without responses: the valid, elastic steps in a loop with no call in it (the
+/// law's values stay in registers); a bond that is not elastic is left untouched there and its
+/// index kept, and every [`DEFERRED`] such bonds, and at the end, one call out of line updates
+/// them in order ([`batch_deferred`]). After [`LONG_RUN`] of them in a row, the rest of the run
+/// goes in one call ([`batch_run_out_of_line`], up to and including the next elastic bond).
+/// Bonds are independent, so each result is the one bond's update whatever the order, and the
+/// failure kept is the one of least index. The loop before this one (to 2026-12-18) left for its
+/// out-of-line run at every bond that was not elastic and came back after it: among elastic
+/// bonds, as in a packing, the way in and out cost 12–15 ns per softening bond, and softening
+/// updates (each a dependent chain of square roots, divisions and exponentials) could not
+/// overlap. Deferred, the laws bench's `mixed-1/3-softening` rows run 6–12 % faster, the
+/// side-by-side layer 5–9 %, the rows of one state unchanged (docs/results.md, "Speed").
 #[inline(always)]
 fn batch_loop<const DIM: usize, const KIND: u8>(
     law: &laws::Law,
@@ -968,24 +986,65 @@ fn batch_loop<const DIM: usize, const KIND: u8>(
     let n = states.len();
     // Slices of the checked lengths, so that the loop needs no bounds checks.
     let (du_n, du_s) = (&du_n[..n], &du_s[..n * DIM]);
+    let mut deferred = [0usize; DEFERRED];
+    let (mut count, mut run) = (0, 0);
     let mut i = 0;
     while i < n {
-        while i < n {
-            let s: [f64; 3] =
-                std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
-            if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
-                prefetch_block(ahead);
-            }
-            let st = BondState::from_slice_mut(&mut states[i]);
-            if !(intact_and_valid::<DIM>(law, st, du_n[i], s)
-                && elastic_store::<DIM>(law, st, du_n[i], s))
-            {
-                break;
-            }
-            i += 1;
+        let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+        if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
+            prefetch_block(ahead);
         }
-        if i < n {
-            i = batch_run_out_of_line::<DIM, KIND>(law, states, du_n, du_s, i, first);
+        let st = BondState::from_slice_mut(&mut states[i]);
+        if intact_and_valid::<DIM>(law, st, du_n[i], s) && elastic_store::<DIM>(law, st, du_n[i], s)
+        {
+            run = 0;
+            i += 1;
+            continue;
+        }
+        deferred[count] = i;
+        (count, run, i) = (count + 1, run + 1, i + 1);
+        if count == DEFERRED || run == LONG_RUN {
+            batch_deferred::<DIM, KIND>(law, states, du_n, du_s, &deferred[..count], first);
+            if run == LONG_RUN && i < n {
+                i = batch_run_out_of_line::<DIM, KIND>(law, states, du_n, du_s, i, first);
+            }
+            (count, run) = (0, 0);
+        }
+    }
+    if count > 0 {
+        batch_deferred::<DIM, KIND>(law, states, du_n, du_s, &deferred[..count], first);
+    }
+}
+
+/// The bonds of [`batch_loop`] that were not elastic, at the indices `deferred` (ascending),
+/// out of line: each valid one takes the rest of the update ([`step_checked_not_elastic`]; an
+/// intact one first the elastic step, which the first pass may have declined for a −0.0), each
+/// other one [`step_validated`], which names the check that fails. Errors go to `first` (the
+/// first one kept).
+#[inline(never)]
+fn batch_deferred<const DIM: usize, const KIND: u8>(
+    law: &laws::Law,
+    states: &mut [[f64; STATE_LEN]],
+    du_n: &[f64],
+    du_s: &[f64],
+    deferred: &[usize],
+    first: &mut Option<(usize, Error)>,
+) {
+    let law = &with_kind::<KIND>(law);
+    for &i in deferred {
+        let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+        let (block, dn) = (&mut states[i], du_n[i]);
+        let valid = increments_finite(dn, s) & state_ok(law, BondState::from_slice(block));
+        if valid && elastic_step::<DIM>(law, BondState::from_slice_mut(block), dn, s) {
+            continue;
+        }
+        let result = if valid {
+            step_checked_not_elastic(law, block, dn, s)
+        } else {
+            step_validated(law, block, dn, s)
+        };
+        if let Err(e) = result {
+            first.get_or_insert((i, e));
         }
     }
 }

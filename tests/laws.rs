@@ -504,3 +504,105 @@ fn the_batch_straight_path_keeps_the_sign_of_a_zero_shear_component() {
         }
     }
 }
+
+#[test]
+fn a_long_mixed_batch_equals_the_single_updates_to_the_bit() {
+    // The batch defers the bonds that are not elastic and updates them after the elastic ones of
+    // their stretch, or takes a long run of them in one call: over a batch far longer than what it defers at once, of elastic, softening,
+    // unloading, compressed, broken and corrupted bonds with some non-finite increments in random
+    // order, every bond must end as its single update leaves it, and the failure reported must be
+    // the first one.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for kind in [
+        LawKind::ContactBond,
+        LawKind::LinearSoftening,
+        LawKind::ExponentialSoftening,
+    ] {
+        for method in [
+            dembond::laws::InversionMethod::Paper,
+            dembond::laws::InversionMethod::PaperFromForce,
+        ] {
+            let (mut params, geometry) = common::section31(kind);
+            params.inversion = method as u32;
+            let u_e = 35e3 / 33e9;
+            let created = api::create(&params, &geometry).unwrap();
+            let n = 1000;
+            let mut states = vec![created; n];
+            let (mut du_n, mut du_s) = (vec![0.0; n], vec![0.0; n]);
+            let mut faults = vec![];
+            for k in 0..n {
+                // A history of 0 to 3 u_e in tension at a random angle (some bonds break),
+                // or a compressed one; bonds 300 to 419 pulled past their peak, a long run of
+                // damaged bonds (which the batch takes in one call, not deferred).
+                let in_run = (300..420).contains(&k);
+                let pull = if in_run { 1.3 } else { 3.0 * uniform() } * u_e;
+                let angle =
+                    std::f64::consts::PI * (uniform() - 0.5) * if in_run { 0.2 } else { 1.0 };
+                let sign = if uniform() < 0.15 && !in_run {
+                    1.0
+                } else {
+                    -1.0
+                };
+                for _ in 0..20 {
+                    let _ = api::update_2d(
+                        &params,
+                        &mut states[k],
+                        sign * pull / 20.0 * angle.cos(),
+                        pull / 20.0 * angle.sin(),
+                    );
+                }
+                // This step: mostly small (elastic for intact bonds), some loading on, some
+                // unloading, a few non-finite or on a corrupted block.
+                let size = if uniform() < 0.7 { 0.01 } else { 0.2 } * u_e;
+                du_n[k] = size * (2.0 * uniform() - 1.0);
+                du_s[k] = size * (2.0 * uniform() - 1.0);
+                match (uniform() * 200.0) as u32 {
+                    0 => du_n[k] = f64::NAN,
+                    1 => du_s[k] = f64::INFINITY,
+                    2 => states[k][dembond::state::slot::DAMAGE] = 2.0,
+                    3 => states[k][dembond::state::slot::TAG] = 0.0,
+                    4 => states[k][dembond::state::slot::FORCE_SHEAR + 1] = -0.0,
+                    _ => continue,
+                }
+                faults.push(k);
+            }
+            let mut single = states.clone();
+            let mut first_error = None;
+            for k in 0..n {
+                if let Err(e) = api::update_2d(&params, &mut single[k], du_n[k], du_s[k]) {
+                    first_error.get_or_insert((k, e.status));
+                }
+            }
+            let result = api::update_batch::<1>(&params, &mut states, &du_n, &du_s, None);
+            for k in 0..n {
+                assert_eq!(
+                    common::bits(&states[k]),
+                    common::bits(&single[k]),
+                    "{kind:?} {method:?}: bond {k}"
+                );
+            }
+            assert_eq!(
+                result.err().map(|(k, e)| (k, e.status)),
+                first_error,
+                "{kind:?} {method:?}"
+            );
+            let softening = (0..n)
+                .filter(|&k| {
+                    let st = BondState::from_slice(&single[k]);
+                    st.damage > 0.0 && !st.is_broken()
+                })
+                .count();
+            assert!(
+                faults.len() > 5 && (kind == LawKind::ContactBond || softening > 100),
+                "{kind:?}: {} faults, {softening} softening bonds",
+                faults.len()
+            );
+        }
+    }
+}
