@@ -1049,11 +1049,12 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
     }
 }
 
-/// The batch loop's bonds from `start` on that are not elastic, out of line: each valid one takes
-/// the rest of the update ([`step_checked_not_elastic`], its checks passed here), each other one
-/// [`step_validated`], which names the check that fails; up to a valid elastic bond, which is
-/// updated too. Returns the index after the last bond done. A batch of softening bonds makes one
-/// call, not one per bond. Errors go to `first` (the first one kept).
+/// A long run of bonds that are not elastic, from `start` on, out of line ([`batch_loop`] calls
+/// it after [`LONG_RUN`] of them in a row): each valid one takes the rest of the update
+/// ([`step_checked_not_elastic`], its checks passed here), each other one [`step_validated`],
+/// which names the check that fails; up to a valid elastic bond, which is updated too. Returns
+/// the index after the last bond done. A batch of softening bonds makes one call, not one per
+/// bond. Errors go to `first` (the first one kept).
 #[inline(never)]
 fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
     law: &laws::Law,
