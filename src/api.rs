@@ -1017,10 +1017,8 @@ fn batch_loop<const DIM: usize, const KIND: u8>(
 }
 
 /// The bonds of [`batch_loop`] that were not elastic, at the indices `deferred` (ascending),
-/// out of line: each valid one takes the rest of the update ([`step_checked_not_elastic`]; an
-/// intact one first the elastic step, which the first pass may have declined for a −0.0), each
-/// other one [`step_validated`], which names the check that fails. Errors go to `first` (the
-/// first one kept).
+/// out of line, each by [`update_out_of_line`] (an intact one tries the elastic step again, which
+/// the first pass may have declined for a −0.0).
 #[inline(never)]
 fn batch_deferred<const DIM: usize, const KIND: u8>(
     law: &laws::Law,
@@ -1033,28 +1031,42 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
     let law = &with_kind::<KIND>(law);
     for &i in deferred {
         let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
-        let (block, dn) = (&mut states[i], du_n[i]);
-        let valid = increments_finite(dn, s) & state_ok(law, BondState::from_slice(block));
-        if valid && elastic_step::<DIM>(law, BondState::from_slice_mut(block), dn, s) {
-            continue;
-        }
-        let result = if valid {
-            step_checked_not_elastic(law, block, dn, s)
-        } else {
-            step_validated(law, block, dn, s)
-        };
-        if let Err(e) = result {
-            first.get_or_insert((i, e));
-        }
+        update_out_of_line::<DIM>(law, &mut states[i], du_n[i], s, i, first);
     }
 }
 
+/// One bond of the batch out of line: a valid one the elastic step if it takes it, else the rest
+/// of the update ([`step_checked_not_elastic`], its checks passed here); any other one
+/// [`step_validated`], which names the check that fails (the error, of bond `i`, goes to `first`
+/// unless one is there). Returns whether the step was elastic.
+#[inline(always)]
+fn update_out_of_line<const DIM: usize>(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+    i: usize,
+    first: &mut Option<(usize, Error)>,
+) -> bool {
+    let valid = increments_finite(du_n, du_s) & state_ok(law, BondState::from_slice(block));
+    if valid && elastic_step::<DIM>(law, BondState::from_slice_mut(block), du_n, du_s) {
+        return true;
+    }
+    let result = if valid {
+        step_checked_not_elastic(law, block, du_n, du_s)
+    } else {
+        step_validated(law, block, du_n, du_s)
+    };
+    if let Err(e) = result {
+        first.get_or_insert((i, e));
+    }
+    false
+}
+
 /// A long run of bonds that are not elastic, from `start` on, out of line ([`batch_loop`] calls
-/// it after [`LONG_RUN`] of them in a row): each valid one takes the rest of the update
-/// ([`step_checked_not_elastic`], its checks passed here), each other one [`step_validated`],
-/// which names the check that fails; up to a valid elastic bond, which is updated too. Returns
-/// the index after the last bond done. A batch of softening bonds makes one call, not one per
-/// bond. Errors go to `first` (the first one kept).
+/// it after [`LONG_RUN`] of them in a row), each by [`update_out_of_line`], up to and including
+/// the next elastic bond. Returns the index after the last bond done. A batch of softening bonds
+/// makes one call, not one per bond.
 #[inline(never)]
 fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
     law: &laws::Law,
@@ -1070,18 +1082,8 @@ fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
             prefetch_block(ahead);
         }
         let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
-        let (block, dn) = (&mut states[i], du_n[i]);
-        let valid = increments_finite(dn, s) & state_ok(law, BondState::from_slice(block));
-        if valid && elastic_step::<DIM>(law, BondState::from_slice_mut(block), dn, s) {
+        if update_out_of_line::<DIM>(law, &mut states[i], du_n[i], s, i, first) {
             return i + 1;
-        }
-        let result = if valid {
-            step_checked_not_elastic(law, block, dn, s)
-        } else {
-            step_validated(law, block, dn, s)
-        };
-        if let Err(e) = result {
-            first.get_or_insert((i, e));
         }
     }
     states.len()
