@@ -879,13 +879,9 @@ pub fn update_batch<const DIM: usize>(
         ));
     }
     let mut first: Option<(usize, Error)> = None;
-    // The components past DIM as constants, so that a 2D batch leaves their arithmetic out.
-    let increment = |i: usize| -> [f64; 3] {
-        std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 })
-    };
     if let Some(o) = out {
         for (i, block) in states.iter_mut().enumerate() {
-            match step_validated(&law, block, du_n[i], increment(i)) {
+            match step_validated(&law, block, du_n[i], increment_at::<DIM>(du_s, i)) {
                 Ok(step) => o[i] = response(&law, BondState::from_slice(block), step),
                 Err(e) => {
                     first.get_or_insert((i, e));
@@ -902,6 +898,13 @@ pub fn update_batch<const DIM: usize>(
         }
     }
     first.map_or(Ok(()), Err)
+}
+
+/// Bond `i`'s shear increment of a batch whose `du_s` holds `DIM` components per bond (m), the
+/// components past `DIM` as constants (+0.0), so that a 2D batch leaves their arithmetic out.
+#[inline(always)]
+fn increment_at<const DIM: usize>(du_s: &[f64], i: usize) -> [f64; 3] {
+    std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 })
 }
 
 /// `law` with its kind the constant `KIND` (0 contact bond, 1 linear softening, 2 exponential
@@ -990,7 +993,7 @@ fn batch_loop<const DIM: usize, const KIND: u8>(
     let (mut count, mut run) = (0, 0);
     let mut i = 0;
     while i < n {
-        let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+        let s = increment_at::<DIM>(du_s, i);
         if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
             prefetch_block(ahead);
         }
@@ -1030,7 +1033,7 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
 ) {
     let law = &with_kind::<KIND>(law);
     for &i in deferred {
-        let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+        let s = increment_at::<DIM>(du_s, i);
         update_out_of_line::<DIM>(law, &mut states[i], du_n[i], s, i, first);
     }
 }
@@ -1081,7 +1084,7 @@ fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
         if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
             prefetch_block(ahead);
         }
-        let s: [f64; 3] = std::array::from_fn(|k| if k < DIM { du_s[i * DIM + k] } else { 0.0 });
+        let s = increment_at::<DIM>(du_s, i);
         if update_out_of_line::<DIM>(law, &mut states[i], du_n[i], s, i, first) {
             return i + 1;
         }
