@@ -577,3 +577,24 @@ fn a_scene_chooses_the_inversion_of_eq15() {
         assert_eq!(p.inversion, m as u32, "{}", m.key());
     }
 }
+
+/// The quasi-static envelope of a softening beam's load: the load itself before any bond
+/// failed; after, a rise faster than the intact beam's secant stiffness (a break's ringing) is
+/// cut to that slope, and a load below the envelope is taken as it is.
+#[test]
+fn the_quasi_static_envelope_cuts_a_ring_to_the_elastic_slope() {
+    let mut env = bending::QuasiStaticEnvelope::default();
+    // Elastic: 2 N/m per µm of deflection, k0 = 2e6 N/m.
+    for k in 1..=10 {
+        let d = k as f64 * 1e-6;
+        assert_eq!(env.next(d, 2e6 * d, false), 2e6 * d);
+    }
+    // Softening: the load flattens, then a break rings it up by 15 N in one row of 1 µm.
+    assert_eq!(env.next(11e-6, 21.0, true), 21.0);
+    let q = env.next(12e-6, 36.0, true);
+    assert!((q - 23.0).abs() < 1e-9, "cut to the slope: {q}");
+    let q = env.next(13e-6, 30.0, true);
+    assert!((q - 25.0).abs() < 1e-9, "still cut: {q}");
+    // The ring decays below the envelope: the load again.
+    assert_eq!(env.next(14e-6, 20.0, true), 20.0);
+}

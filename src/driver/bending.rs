@@ -143,6 +143,21 @@ pub struct BendingLoading {
     pub stop_force_fraction: f64,
     /// Stop at this platen deflection in any case (m).
     pub max_deflection_m: f64,
+    /// For the softening laws: once the first bond of the ligament breaks, slow the platen by
+    /// this factor (a half-cosine ramp over one period of the first bending mode). A linear
+    /// softening beam can carry more load after its notch-tip bonds have broken (at zero force),
+    /// and that branch, a growing crack, is rate-sensitive where the elastic one is not (see
+    /// [`QuasiStaticEnvelope`]). 1 (the default) keeps the velocity.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub slow_after_break: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(x: &f64) -> bool {
+    *x == 1.0
 }
 
 impl BendingScene {
@@ -233,6 +248,12 @@ impl BendingScene {
             l.stop_force_fraction,
         )?;
         scene::positive("loading.max_deflection_m", l.max_deflection_m)?;
+        scene::check(
+            l.slow_after_break >= 1.0,
+            "loading.slow_after_break",
+            "must be at least 1",
+            l.slow_after_break,
+        )?;
         scene::validate_integration(&self.integration)
     }
 
@@ -651,6 +672,18 @@ pub struct CrackExtent {
     pub broken: usize,
     /// Softened, unbroken bonds.
     pub softened: usize,
+    /// Fracture energy dissipated by the softened, unbroken bonds (J per m of thickness): the
+    /// process zone's share of the work at the peak.
+    #[serde(default)]
+    pub process_zone_dissipated_j: f64,
+    /// How far along their curves the softened, unbroken bonds are: the mean of each one's
+    /// dissipated energy over its fracture work A·g_f (0 at the elastic limit, 1 when broken),
+    /// weighted by the dissipated energy (so the bonds that carry the zone's work count most).
+    #[serde(default)]
+    pub process_zone_work_fraction: f64,
+    /// The largest dissipated share of a softened, unbroken bond.
+    #[serde(default)]
+    pub process_zone_work_fraction_max: f64,
 }
 
 /// Result of one bending run.
@@ -664,8 +697,10 @@ pub struct BendingResult {
     pub mean_radius_m: f64,
     /// Packing seed.
     pub seed: u64,
-    /// Peak load for the report thickness (N): the largest load (mean over an output interval)
-    /// before the first bond of the ligament (within D/4 of mid-span) breaks.
+    /// Peak load for the report thickness (N), from the load's mean over each output interval:
+    /// for the contact bond the largest before the first bond of the ligament (within D/4 of
+    /// mid-span) breaks; for the softening laws the largest value of its
+    /// [`QuasiStaticEnvelope`].
     pub peak_load_n: f64,
     /// Largest load of the whole run, dynamic transients after bond breaks included (N).
     pub max_load_n: f64,
@@ -773,6 +808,7 @@ pub fn crack_extent(
 ) -> CrackExtent {
     let mut e = CrackExtent::default();
     let (mut top_broken, mut top_soft) = (a, a);
+    let mut weighted = 0.0;
     for (k, block) in states.iter().enumerate() {
         let st = crate::state::BondState::from_slice(block);
         if st.damage <= 0.0 {
@@ -791,11 +827,70 @@ pub fn crack_extent(
             if in_band {
                 top_soft = top_soft.max(c[1]);
             }
+            let g = st.dissipated_normal + st.dissipated_shear;
+            let share = if st.fracture_work > 0.0 {
+                g / st.fracture_work
+            } else {
+                0.0
+            };
+            e.process_zone_dissipated_j += g;
+            weighted += g * share;
+            e.process_zone_work_fraction_max = e.process_zone_work_fraction_max.max(share);
         }
+    }
+    if e.process_zone_dissipated_j > 0.0 {
+        e.process_zone_work_fraction = weighted / e.process_zone_dissipated_j;
     }
     e.crack_over_depth = (top_broken - a) / d;
     e.process_zone_over_depth = (top_soft - top_broken).max(0.0) / d;
     e
+}
+
+/// The quasi-static envelope of a beam's load curve, whose largest value is the peak of a
+/// softening law's beam. Before any bond has failed it is the load itself, and the last such row
+/// gives the beam's elastic stiffness k₀ (its secant); after, q_i = min(F_i, q_{i−1} + k₀·(δ_i −
+/// δ_{i−1})): the load of a softening structure cannot rise faster than its intact stiffness
+/// allows, so a faster rise is the ringing that a break sets off (measured on the linear law's
+/// 101.6 mm beam: at its fourth break the load rose 16 N in one output interval, 15× what k₀
+/// gives, while the elastic energy fell; its height fell with the platen velocity, 484, 455 and
+/// 424 N at 0.02, 0.01 and 0.005 m/s). Loads are per unit thickness (N/m), deflections in m.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct QuasiStaticEnvelope {
+    /// k₀ (N/m per m of thickness).
+    stiffness: f64,
+    /// The last row's deflection (m) and envelope value (N/m).
+    last: Option<(f64, f64)>,
+}
+
+impl QuasiStaticEnvelope {
+    /// The envelope at the next output row: platen deflection `deflection` (m), load `load`
+    /// (N/m), `failed` once any bond of the beam has softened or broken.
+    pub fn next(&mut self, deflection: f64, load: f64, failed: bool) -> f64 {
+        let q = match self.last {
+            Some((d0, q0)) if failed => load.min(q0 + self.stiffness * (deflection - d0).max(0.0)),
+            _ => {
+                if !failed && deflection > 0.0 {
+                    self.stiffness = (load / deflection).max(0.0);
+                }
+                load
+            }
+        };
+        self.last = Some((deflection, q));
+        q
+    }
+}
+
+/// The factor on the platen's velocity at loading step `step` (time step `dt`): 1 until
+/// `break_step`, then down to 1/`scene.loading.slow_after_break` by a half-cosine ramp over one
+/// period of the first bending mode.
+fn slow_down(scene: &BendingScene, dt: f64, break_step: Option<u64>, step: u64) -> f64 {
+    let f = scene.loading.slow_after_break;
+    let Some(b) = break_step else { return 1.0 };
+    if f <= 1.0 {
+        return 1.0;
+    }
+    let s = ((step.saturating_sub(b)) as f64 * dt / bending_period(scene)).min(1.0);
+    1.0 - (1.0 - 1.0 / f) * 0.5 * (1.0 - (std::f64::consts::PI * s).cos())
 }
 
 /// A finished run: the result, the model at the end and the snapshot at the peak.
@@ -854,6 +949,9 @@ pub fn load(
     let (mut load_sum, mut load_count) = (0.0, 0u64);
     let mut max_load = 0.0f64;
     let mut ligament_broken = false;
+    let mut break_step = None;
+    let softening = scene::law_kind(&scene.bond).is_ok_and(|k| k.softens());
+    let mut envelope = QuasiStaticEnvelope::default();
     let mut completed = false;
     let load_of = |m: &Model| {
         beam.platen
@@ -883,7 +981,12 @@ pub fn load(
     };
     rows.push(row(&model, 0.0, load_of(&model)));
     loop {
-        let v = platen_velocity(scene, model.dt, model.step + 1);
+        let v = platen_velocity(scene, model.dt, model.step + 1)
+            * if softening {
+                slow_down(scene, model.dt, break_step, model.step + 1)
+            } else {
+                1.0
+            };
         for &q in &beam.platen {
             model.particles.v[q][1] = v;
         }
@@ -903,17 +1006,30 @@ pub fn load(
             (load_sum, load_count) = (0.0, 0);
             let r = row(&model, deflection, load);
             max_load = max_load.max(load);
-            // The peak is that of the quasi-static branch, before the first bond of the
-            // ligament breaks: a break releases energy that rings through the beam and loads the
-            // platen dynamically (with the contact bond the load doubles for a few hundred steps
-            // at an unchanged elastic energy). For the contact bond this is the load at the first
-            // crack-tip failure, the event of Eq. (18); the softening laws peak before any bond
-            // breaks. Breaks elsewhere (at a punch edge) do not end the branch.
+            // The peak is that of the quasi-static branch. For the contact bond, the load before
+            // the first bond of the ligament breaks: a break releases the bond's elastic energy,
+            // which rings through the beam and loads the platen dynamically (the load doubles for
+            // a few hundred steps at an unchanged elastic energy); this is the load at the first
+            // crack-tip failure, the event of Eq. (18). Breaks elsewhere (at a punch edge) do not
+            // end the branch. A softening bond breaks at (almost) zero force, and a linear
+            // softening beam goes on loading after its notch-tip bonds have broken: its peak is
+            // the largest value of the quasi-static envelope, and the platen slows after the
+            // first break (`slow_after_break`).
             if !ligament_broken && r[11] > 0.0 {
                 ligament_broken = broken_in_ligament(&model, mid, d);
+                if ligament_broken {
+                    break_step = Some(model.step);
+                }
             }
-            if !ligament_broken && load > peak {
-                peak = load;
+            let candidate = if softening {
+                envelope.next(deflection, load, r[11] + r[12] > 0.0)
+            } else if ligament_broken {
+                f64::NEG_INFINITY
+            } else {
+                load
+            };
+            if candidate > peak {
+                peak = candidate;
                 peak_defl = deflection;
                 peak_cmod = r[2];
                 snapshot = Snapshot {
