@@ -1032,10 +1032,120 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
     first: &mut Option<(usize, Error)>,
 ) {
     let law = &with_kind::<KIND>(law);
+    if KIND == 2 && law.newton.method == InversionMethod::Paper {
+        paper_pairs::<DIM>(
+            law,
+            states,
+            du_n,
+            du_s,
+            deferred.iter().copied(),
+            false,
+            first,
+        );
+        return;
+    }
     for &i in deferred {
         let s = increment_at::<DIM>(du_s, i);
         update_out_of_line::<DIM>(law, &mut states[i], du_n[i], s, i, first);
     }
+}
+
+/// The bonds at `indices` (ascending) out of line, for the exponential law with the paper's
+/// inversion from u_e ([`batch_deferred`], [`batch_run_out_of_line`]): the damaged bonds loaded
+/// on the tension side go in pairs, whose two Newton–Raphson iterations run interleaved
+/// ([`ExponentialCurve::newton_paper_pair`]: 126–133 against 167–174 ns for two inversions in a
+/// throwaway program); every other bond, and a pair's bond whose result is not finite or that
+/// breaks, as [`update_out_of_line`]. Each result is the single update's, bit for bit, and
+/// `first` gets the failure of the lowest index. With `stop_at_elastic` it stops after the first
+/// bond whose step is elastic and returns the index after it.
+#[inline(never)]
+fn paper_pairs<const DIM: usize>(
+    law: &laws::Law,
+    states: &mut [[f64; STATE_LEN]],
+    du_n: &[f64],
+    du_s: &[f64],
+    indices: impl Iterator<Item = usize>,
+    stop_at_elastic: bool,
+    first: &mut Option<(usize, Error)>,
+) -> Option<usize> {
+    use laws::exponential_softening::ExponentialCurve;
+    use laws::softening::{finish_tension, prepare_tension, PendingTension};
+    // A bond whose inversion waits for a partner: its index and shear increment.
+    let mut held: Option<(usize, [f64; 3], PendingTension<ExponentialCurve>)> = None;
+    let record = |i: usize, e: Error, first: &mut Option<(usize, Error)>| {
+        if first.as_ref().is_none_or(|(j, _)| i < *j) {
+            *first = Some((i, e));
+        }
+    };
+    let finish = |i: usize,
+                  s: [f64; 3],
+                  p: &PendingTension<ExponentialCurve>,
+                  old: laws::curve::Inversion,
+                  states: &mut [[f64; STATE_LEN]],
+                  first: &mut Option<(usize, Error)>| {
+        let block = &mut states[i];
+        let st = BondState::from_slice_mut(block);
+        match finish_tension(law, st, p, old) {
+            Some((values, _)) if values.is_finite() => values.store(st),
+            _ => {
+                if let Err(e) = step_general(law, block, du_n[i], s) {
+                    record(i, e, first);
+                }
+            }
+        }
+    };
+    let mut after_elastic = None;
+    for i in indices {
+        if stop_at_elastic {
+            if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
+                prefetch_block(ahead);
+            }
+        }
+        let s = increment_at::<DIM>(du_s, i);
+        let block = &mut states[i];
+        let valid = increments_finite(du_n[i], s) & state_ok(law, BondState::from_slice(block));
+        if valid && elastic_step::<DIM>(law, BondState::from_slice_mut(block), du_n[i], s) {
+            if stop_at_elastic {
+                after_elastic = Some(i + 1);
+                break;
+            }
+            continue;
+        }
+        let pending = if valid {
+            prepare_tension::<ExponentialCurve>(law, BondState::from_slice(block), du_n[i], s)
+        } else {
+            None
+        };
+        let Some(p) = pending else {
+            let result = if valid {
+                step_checked_not_elastic(law, block, du_n[i], s)
+            } else {
+                step_validated(law, block, du_n[i], s)
+            };
+            if let Err(e) = result {
+                record(i, e, first);
+            }
+            continue;
+        };
+        let Some((j, sj, pj)) = held.take() else {
+            held = Some((i, s, p));
+            continue;
+        };
+        let damage = [
+            BondState::from_slice(&states[j]).damage,
+            BondState::from_slice(&states[i]).damage,
+        ];
+        let [old_j, old_i] =
+            ExponentialCurve::newton_paper_pair([pj.curve(), p.curve()], damage, &law.newton);
+        finish(j, sj, &pj, old_j, states, first);
+        finish(i, s, &p, old_i, states, first);
+    }
+    if let Some((j, sj, pj)) = held {
+        let damage = BondState::from_slice(&states[j]).damage;
+        let old = laws::curve::SofteningCurve::kappa_from_damage(pj.curve(), damage, &law.newton);
+        finish(j, sj, &pj, old, states, first);
+    }
+    after_elastic
 }
 
 /// One bond of the batch out of line: a valid one the elastic step if it takes it, else the rest
@@ -1080,6 +1190,10 @@ fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
     first: &mut Option<(usize, Error)>,
 ) -> usize {
     let law = &with_kind::<KIND>(law);
+    if KIND == 2 && law.newton.method == InversionMethod::Paper {
+        let n = states.len();
+        return paper_pairs::<DIM>(law, states, du_n, du_s, start..n, true, first).unwrap_or(n);
+    }
     for i in start..states.len() {
         if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {
             prefetch_block(ahead);

@@ -606,3 +606,70 @@ fn a_long_mixed_batch_equals_the_single_updates_to_the_bit() {
         }
     }
 }
+
+/// Two inversions interleaved (the batch's pairs of damaged bonds with the paper's start at
+/// u_e) give each bond's single inversion to the bit: κ, the iteration count and the fallback
+/// flag, for damages up to 1 − 1e-15 (past the paper's cap: the fallback), lanes that stop at
+/// different iterations, and caps of 0, 1, 3 and the default.
+#[test]
+fn two_inversions_in_lockstep_are_each_the_single_one() {
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let damages = [
+        1e-12,
+        1e-6,
+        0.01,
+        0.3,
+        0.7,
+        0.99,
+        0.999_999,
+        1.0 - 1e-12,
+        1.0 - 1e-15,
+    ];
+    let (mut fallbacks, mut converged) = (0, 0);
+    for cap in [0, 1, 3, Newton::default().max_iterations] {
+        let newton = Newton {
+            max_iterations: cap,
+            ..Newton::default()
+        };
+        for _ in 0..2_000 {
+            let curve = |u: f64| {
+                let s = 1e3 * (1.0 + 99.0 * u);
+                ExponentialCurve::new(s, 19e9, s * s / 19e9 * (0.6 + 40.0 * u))
+            };
+            let (a, b) = (curve(uniform()), curve(uniform()));
+            let pick = |u: f64| damages[(u * damages.len() as f64) as usize % damages.len()];
+            let d = [pick(uniform()), pick(uniform())];
+            let pair = ExponentialCurve::newton_paper_pair([&a, &b], d, &newton);
+            for (k, c) in [a, b].iter().enumerate() {
+                let single = c.kappa_from_damage(d[k], &newton);
+                assert_eq!(
+                    pair[k].kappa.to_bits(),
+                    single.kappa.to_bits(),
+                    "cap {cap}, D {}",
+                    d[k]
+                );
+                assert_eq!(
+                    pair[k].iterations, single.iterations,
+                    "cap {cap}, D {}",
+                    d[k]
+                );
+                assert_eq!(pair[k].fallback, single.fallback, "cap {cap}, D {}", d[k]);
+                if single.fallback {
+                    fallbacks += 1;
+                } else {
+                    converged += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        fallbacks > 1000 && converged > 1000,
+        "{fallbacks} fallbacks, {converged} converged"
+    );
+}

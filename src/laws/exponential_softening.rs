@@ -181,6 +181,56 @@ impl ExponentialCurve {
         }
     }
 
+    /// The inversion of [`InversionMethod::Paper`] for two bonds at once: the paper's
+    /// Newton–Raphson from u_e for curve `c[k]` and damage `damage[k]` (0 < D_f < 1), the two
+    /// iterations interleaved so that one's e^x runs while the other's waits (each is a chain of
+    /// dependent steps); each result is [`SofteningCurve::kappa_from_damage`]'s, bit for bit.
+    pub fn newton_paper_pair(c: [&Self; 2], damage: [f64; 2], newton: &Newton) -> [Inversion; 2] {
+        let remaining = [
+            (1.0 - damage[0]) * c[0].inv_u_e,
+            (1.0 - damage[1]) * c[1].inv_u_e,
+        ];
+        let mut u = [c[0].u_e, c[1].u_e];
+        let mut ratio = [
+            c[0].newton_ratio_libm(u[0], remaining[0]),
+            c[1].newton_ratio_libm(u[1], remaining[1]),
+        ];
+        // (κ, iterations, converged) of each lane once it stops, as in newton_paper_after.
+        let mut done: [Option<(f64, u32, bool)>; 2] = [None, None];
+        for k in 0..2 {
+            if newton.max_iterations >= 1 && c[k].ratio_is_root(ratio[k], u[k]) {
+                done[k] = Some((u[k], 1, true));
+            }
+        }
+        let mut it = 1;
+        while it <= newton.max_iterations && (done[0].is_none() || done[1].is_none()) {
+            for k in 0..2 {
+                if done[k].is_some() {
+                    continue;
+                }
+                let delta = c[k].delta;
+                let step = ratio[k] * (u[k] * delta / (u[k] + delta));
+                if !step.is_finite() {
+                    done[k] = Some((u[k], it, false));
+                    continue;
+                }
+                let converged = step.abs() <= newton.tolerance;
+                u[k] = (u[k] - step).max(c[k].u_e);
+                if converged {
+                    done[k] = Some((u[k], it, true));
+                    continue;
+                }
+                ratio[k] = c[k].newton_ratio_libm(u[k], remaining[k]);
+            }
+            it += 1;
+        }
+        std::array::from_fn(|k| {
+            let (kappa, iterations, converged) =
+                done[k].unwrap_or((u[k], newton.max_iterations, false));
+            c[k].converged_or_fallback(damage[k], kappa, iterations, converged)
+        })
+    }
+
     /// Exact inverse in log form: with y = κ/δ and c = u_e/δ, Eq. (9) reads
     /// y + ln y = c + ln c − ln(1 − D_f). Newton on that increasing concave function from y = c
     /// converges monotonically in a handful of iterations for any D_f < 1.

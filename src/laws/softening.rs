@@ -164,6 +164,36 @@ pub fn try_tension<C: FromBond>(
     du_n: f64,
     du_s: [f64; 3],
 ) -> Option<(TensionValues, Step)> {
+    let p = prepare_tension::<C>(law, st, du_n, du_s)?;
+    let update = tension_update(law, st, &p.trial, p.approach);
+    (!update.breaks).then_some((update.values, update.step))
+}
+
+/// [`try_tension`] up to the inversion of Eq. (15): the trial force and what follows from it
+/// and the state, for a caller that inverts two bonds' damage together
+/// ([`super::exponential_softening::ExponentialCurve::newton_paper_pair`]) and ends each by
+/// [`finish_tension`]. None where `try_tension` is None before it inverts.
+pub struct PendingTension<C> {
+    trial: Trial<C>,
+    approach: f64,
+}
+
+impl<C> PendingTension<C> {
+    /// The bond's softening curve in the trial force's direction.
+    #[inline(always)]
+    pub fn curve(&self) -> &C {
+        &self.trial.curve
+    }
+}
+
+/// The first half of [`try_tension`] (see [`PendingTension`]).
+#[inline(always)]
+pub fn prepare_tension<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Option<PendingTension<C>> {
     if st.is_broken() || !(st.damage > 0.0 && st.damage < 1.0) {
         return None;
     }
@@ -191,7 +221,20 @@ pub fn try_tension<C: FromBond>(
         (st.force_shear, f_s)
     };
     let trial = Trial::<C>::new(law, st, stored, f_n, f_s)?;
-    let update = tension_update(law, st, &trial, approach);
+    Some(PendingTension { trial, approach })
+}
+
+/// The second half of [`try_tension`] for an update whose inversion of Eq. (15) is `old`, the
+/// one that the law's method gives for the bond's D_f: the same values, bit for bit.
+#[inline(always)]
+pub fn finish_tension<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    pending: &PendingTension<C>,
+    old: super::curve::Inversion,
+) -> Option<(TensionValues, Step)> {
+    let strength_old = (1.0 - st.damage) * pending.trial.curve.stiffness() * old.kappa; // as in at_damage
+    let update = tension_update_from(law, st, &pending.trial, pending.approach, old, strength_old);
     (!update.breaks).then_some((update.values, update.step))
 }
 
@@ -401,6 +444,22 @@ fn tension_update_general<C: FromBond>(
         }
         None => curve.at_damage(st.damage, &law.newton, || trial.guess),
     };
+    tension_update_from(law, st, trial, approach, old, strength_old)
+}
+
+/// [`tension_update_general`] after its inversion: κ_old = `old.kappa` (m) and S_old =
+/// (1 − D_f)K_α κ_old = `strength_old` (N).
+#[inline(always)]
+fn tension_update_from<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    trial: &Trial<C>,
+    approach: f64,
+    old: super::curve::Inversion,
+    strength_old: f64,
+) -> TensionUpdate {
+    let curve = &trial.curve;
+    let spring = &trial.spring;
     let step = Step {
         iterations: old.iterations,
         fallback: old.fallback,
