@@ -505,6 +505,16 @@ fn the_batch_straight_path_keeps_the_sign_of_a_zero_shear_component() {
     }
 }
 
+/// A xorshift generator of uniform numbers in [0, 1) from `seed` (reproducible test inputs).
+fn uniform_from(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[test]
 fn a_long_mixed_batch_equals_the_single_updates_to_the_bit() {
     // The batch defers the bonds that are not elastic and updates them after the elastic ones of
@@ -512,13 +522,7 @@ fn a_long_mixed_batch_equals_the_single_updates_to_the_bit() {
     // unloading, compressed, broken and corrupted bonds with some non-finite increments in random
     // order, every bond must end as its single update leaves it, and the failure reported must be
     // the first one.
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut uniform = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut uniform = uniform_from(0x2545_f491_4f6c_dd1du64);
     for kind in [
         LawKind::ContactBond,
         LawKind::LinearSoftening,
@@ -613,13 +617,7 @@ fn a_long_mixed_batch_equals_the_single_updates_to_the_bit() {
 /// different iterations, and caps of 0, 1, 3 and the default.
 #[test]
 fn two_inversions_in_lockstep_are_each_the_single_one() {
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut uniform = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut uniform = uniform_from(0x9e37_79b9_7f4a_7c15u64);
     let damages = [
         1e-12,
         1e-6,
