@@ -555,8 +555,9 @@ fn size_effect_report(s: &SizeEffect) -> String {
     if let Some(c) = &s.strength_calibration {
         out.push_str(
             "Strengths calibrated to Table 2's tensile strength on our packing (Brazilian disk, \
-             50 mm, R̄ = 0.5 mm; σ_t and σ_s of Table 3 scaled by one factor per law, secant \
-             rounds until f_t is within 2 %):\n\n\
+             50 mm, R̄ = 0.5 mm; σ_t and σ_s of Table 3 scaled by one factor per law, by secant \
+             rounds until f_t is within 2 % of Table 2's or the rounds allowed \
+             (`--calibration-rounds`) run out; one round is one proportional step):\n\n\
              | law | factor | rounds | f_t with Table 3 (MPa) | f_t calibrated (MPa) | Table 2 (MPa) |\n\
              | --- | ---: | ---: | ---: | ---: | ---: |\n",
         );
