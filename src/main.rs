@@ -152,6 +152,11 @@ enum Command {
         /// Most secant rounds of --calibrate-strengths (1: one proportional step).
         #[arg(long, value_name = "N", default_value_t = dembond::driver::paper::CALIBRATION_ROUNDS)]
         calibration_rounds: usize,
+        /// Size effect: set each law's K_n and K_s so that our packing's E and ν (uniaxial
+        /// compression) match Table 2, before --calibrate-strengths (Table 3's ratio K_s/K_n gives
+        /// ν = 0.20 on our packing against the paper's 0.15).
+        #[arg(long)]
+        calibrate_stiffness: bool,
         /// Studies: reuse the finished runs in OUT/runs/ whose scene.toml is the run's scene (to
         /// resume an interrupted study, or to add specimens with a larger --seeds). The check is on
         /// the scene alone: after updating dembond, use a new folder.
@@ -382,6 +387,7 @@ fn run(cli: Cli) -> Result<(), String> {
             seam_bond_gap,
             calibrate_strengths,
             calibration_rounds,
+            calibrate_stiffness,
             reuse_runs,
             flags,
         } => {
@@ -401,6 +407,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     seam_bond_gap,
                     calibrate_strengths,
                     calibration_rounds,
+                    calibrate_stiffness,
                     reuse_runs,
                 },
             )?;

@@ -373,7 +373,7 @@ fn packing_spec(scene: &BendingScene, pk: &scene::Packing) -> PackingSpec {
         porosity: pk.porosity,
         density: pk.density_kg_per_m3,
         thickness: scene.bond.thickness_m,
-        stiffness: scene.bond.kn_n_per_m,
+        stiffness: pk.generation_stiffness(scene.bond.kn_n_per_m),
         locked_in_stress: pk.locked_in_stress_pa,
         seed: pk.seed,
     }

@@ -88,7 +88,7 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
         porosity: pk.porosity,
         density: pk.density_kg_per_m3,
         thickness: spec.bond.thickness_m,
-        stiffness: spec.bond.kn_n_per_m,
+        stiffness: pk.generation_stiffness(spec.bond.kn_n_per_m),
         locked_in_stress: pk.locked_in_stress_pa,
         seed: pk.seed,
     };

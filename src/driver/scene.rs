@@ -70,6 +70,19 @@ pub struct Packing {
     pub locked_in_stress_pa: f64,
     /// RNG seed.
     pub seed: u64,
+    /// Contact stiffness of the generation (N/m); absent: the bond's K_n. Set it to keep one
+    /// packing while the bonds' stiffness changes (the generation's contacts are linear springs,
+    /// so the packing depends on their stiffness: 4,842–4,894 disks in the calibration's
+    /// compression specimen for K_n within ±5 %).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generation_stiffness_n_per_m: Option<f64>,
+}
+
+impl Packing {
+    /// The contact stiffness of the generation (N/m) with bonds of normal stiffness `kn` (N/m).
+    pub fn generation_stiffness(&self, kn: f64) -> f64 {
+        self.generation_stiffness_n_per_m.unwrap_or(kn)
+    }
 }
 
 /// Bond law and parameters (strengths as stresses, turned into forces by the area 2R̄t).
@@ -273,6 +286,9 @@ pub fn bond_params(b: &Bond) -> Result<LawParams, SceneError> {
 pub fn validate_packing(p: &Packing, min_dimension: f64) -> Result<(), SceneError> {
     positive("packing.radius_min_m", p.radius_min_m)?;
     positive("packing.radius_max_m", p.radius_max_m)?;
+    if let Some(k) = p.generation_stiffness_n_per_m {
+        positive("packing.generation_stiffness_n_per_m", k)?;
+    }
     check(
         p.radius_max_m >= p.radius_min_m,
         "packing.radius_max_m",

@@ -72,7 +72,7 @@ pub fn build(scene: &Scene, progress: &mut dyn FnMut(&str)) -> Result<Specimen, 
         porosity: pk.porosity,
         density: pk.density_kg_per_m3,
         thickness: b.thickness_m,
-        stiffness: b.kn_n_per_m,
+        stiffness: pk.generation_stiffness(b.kn_n_per_m),
         locked_in_stress: pk.locked_in_stress_pa,
         seed: pk.seed,
     };

@@ -88,6 +88,9 @@ pub struct StudyOptions {
     pub calibrate_strengths: bool,
     /// Most secant rounds of that calibration (1: one proportional step).
     pub calibration_rounds: usize,
+    /// Size effect: set each law's K_n and K_s so that our packing's E and ν in uniaxial
+    /// compression match Table 2, before any strength calibration (see `calibrate_stiffness`).
+    pub calibrate_stiffness: bool,
     /// Reuse the finished runs in `out/runs/` whose `scene.toml` is the job's scene (to resume an
     /// interrupted study, or to add specimens to one). The check is on the scene alone, not on
     /// the dembond that ran it: after changing dembond, start a new folder.
@@ -146,6 +149,7 @@ impl Default for StudyOptions {
             seam_bond_gap: None,
             calibrate_strengths: false,
             calibration_rounds: CALIBRATION_ROUNDS,
+            calibrate_stiffness: false,
             reuse_runs: false,
         }
     }
@@ -171,9 +175,12 @@ fn table2d(v: &toml::Value) -> Vec<Vec<f64>> {
         .unwrap_or_default()
 }
 
-/// Bond parameters of a run: σ_t, σ_s (Pa), g_f (N/m).
+/// Bond parameters of a run: K_n, K_s (N/m), σ_t, σ_s (Pa), g_f (N/m).
 #[derive(Clone, Copy, Debug)]
 struct Micro {
+    /// K_n and K_s (N/m, per unit thickness).
+    kn: f64,
+    ks: f64,
     tensile: f64,
     shear: f64,
     fracture_energy: f64,
@@ -189,6 +196,8 @@ pub fn size_dependency_scene(law: LawKind, d: f64, r_mean: f64) -> BendingScene 
 /// The bond parameters of section 3.3 from paper_data.toml's `[size_dependency]`.
 fn size_dependency_micro(sd: &toml::Value) -> Micro {
     Micro {
+        kn: sd["kn_n_per_m"].as_float().unwrap_or(19e9),
+        ks: sd["ks_n_per_m"].as_float().unwrap_or(13.57e9),
         tensile: sd["tensile_strength_pa"].as_float().unwrap_or(6e6),
         shear: sd["shear_strength_pa"].as_float().unwrap_or(12e6),
         fracture_energy: sd["fracture_energy_n_per_m"].as_float().unwrap_or(61.0),
@@ -203,6 +212,12 @@ fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro, stop: f64)
     s.packing.radius_max_m = RADIUS_RATIO * s.packing.radius_min_m;
     s.packing.seed = seed;
     s.bond.law = law.key().into();
+    if m.kn != s.bond.kn_n_per_m {
+        // Calibrated stiffnesses: the packing stays the one of the scene's K_n.
+        s.packing.generation_stiffness_n_per_m = Some(s.bond.kn_n_per_m);
+    }
+    s.bond.kn_n_per_m = m.kn;
+    s.bond.ks_n_per_m = m.ks;
     s.bond.tensile_strength_pa = m.tensile;
     s.bond.shear_strength_pa = m.shear;
     s.bond.fracture_energy_n_per_m = if law.softens() {

@@ -2,6 +2,7 @@
 //! similar beams of four heights for the three laws, beside the experiment.
 
 use super::*;
+use crate::driver::calibration as cal;
 
 /// Result of the size-effect study (`summary.json`).
 #[derive(Clone, Debug, Serialize)]
@@ -14,6 +15,8 @@ pub struct SizeEffect {
     pub graded_band_over_depth: Option<f64>,
     /// How much coarser the coarse part of a graded beam is.
     pub graded_coarsening: f64,
+    /// The stiffnesses calibrated to Table 2's E and ν, per law (`None`: Table 3's).
+    pub stiffness_calibration: Option<BTreeMap<String, StiffnessCalibration>>,
     /// The strengths calibrated to Table 2's f_t, per law (`None`: Table 3's).
     pub strength_calibration: Option<BTreeMap<String, StrengthCalibration>>,
     /// Seeds (specimens) per height.
@@ -103,6 +106,171 @@ pub struct StrengthCalibration {
     pub ft_paper_mpa: f64,
 }
 
+/// The stiffnesses of one law calibrated to Table 2's E and ν on our packing.
+#[derive(Clone, Debug, Serialize)]
+pub struct StiffnessCalibration {
+    /// Calibrated K_n (N/m, per unit thickness).
+    pub kn_n_per_m: f64,
+    /// Calibrated K_s (N/m, per unit thickness).
+    pub ks_n_per_m: f64,
+    /// Compression runs after the one with Table 3's stiffnesses.
+    pub rounds: usize,
+    /// E (GPa) and ν with Table 3's K_n and K_s.
+    pub e_table3_gpa: f64,
+    /// See `e_table3_gpa`.
+    pub nu_table3: f64,
+    /// E (GPa) and ν with the calibrated ones (the last run).
+    pub e_calibrated_gpa: f64,
+    /// See `e_calibrated_gpa`.
+    pub nu_calibrated: f64,
+    /// Table 2's E (GPa) and ν, the targets.
+    pub e_paper_gpa: f64,
+    /// See `e_paper_gpa`.
+    pub nu_paper: f64,
+}
+
+/// Tolerances of the stiffness calibration: relative on E, absolute on ν.
+pub const STIFFNESS_TOLERANCE: (f64, f64) = (0.02, 0.005);
+
+/// Most rounds of the stiffness calibration.
+pub const STIFFNESS_ROUNDS: usize = 4;
+
+/// The calibration test `test` (0: compression, 1: Brazilian) of `law` with the parameters `m`,
+/// strengths times `factor`, on a specimen `size` m wide with R̄ = 0.5 mm (as Table 2's).
+fn table2_spec(test: usize, law: LawKind, m: Micro, factor: f64, size: f64) -> cal::Spec {
+    let micro = [factor * m.tensile, factor * m.shear, m.fracture_energy];
+    let mut spec = cal::table2_specs(law, micro, size, 0.5e-3).remove(test);
+    if m.kn != spec.bond.kn_n_per_m {
+        // One packing whatever the stiffness: the one of the scene's K_n.
+        spec.packing.generation_stiffness_n_per_m = Some(spec.bond.kn_n_per_m);
+    }
+    spec.bond.kn_n_per_m = m.kn;
+    spec.bond.ks_n_per_m = m.ks;
+    spec
+}
+
+/// One round of [`calibrate_stiffness`]: from the parameters `m` that gave `got` = (E, ν) and the
+/// previous (K_s/K_n, ν) `last`, the next parameters towards `target` = (E, ν) and this round's
+/// (K_s/K_n, ν). The ratio moves by a secant on ν (without a previous point, as if ν ∝ K_n/K_s);
+/// both stiffnesses scale by E's error.
+fn stiffness_step(
+    m: Micro,
+    got: (f64, f64),
+    target: (f64, f64),
+    last: Option<(f64, f64)>,
+) -> (Micro, Option<(f64, f64)>) {
+    let ((e, nu), (e_t, nu_t)) = (got, target);
+    let q = m.ks / m.kn;
+    let q_next = match last {
+        Some((q0, nu0)) if (nu - nu0).abs() > 1e-6 => q + (nu_t - nu) * (q - q0) / (nu - nu0),
+        _ => q * nu / nu_t,
+    };
+    let kn = m.kn * e_t / e;
+    let next = Micro {
+        kn,
+        ks: q_next * kn,
+        ..m
+    };
+    (next, Some((q, nu)))
+}
+
+/// Set each law's K_n and K_s so that our packing's E and ν in uniaxial compression match
+/// Table 2 within [`STIFFNESS_TOLERANCE`], from Table 3's. In a bonded packing ν depends on the
+/// ratio K_s/K_n alone and E is proportional to K_n at a fixed ratio; each round moves the ratio
+/// by a secant on ν (the first round assumes ν ∝ K_n/K_s, near what our packing shows) and
+/// scales both by E's error. The paper calibrated Table 3 on its own packing, which gives
+/// ν = 0.15 where ours gives 0.20 with the same ratio.
+fn calibrate_stiffness(
+    opts: &StudyOptions,
+    table3: &dyn Fn(LawKind) -> Micro,
+    table2: &toml::Value,
+) -> Result<BTreeMap<String, StiffnessCalibration>, String> {
+    let size = if opts.quick { 0.025 } else { 0.05 };
+    let laws = LawKind::all();
+    let run = |ms: &[(LawKind, Micro)]| -> Result<Vec<(f64, f64)>, String> {
+        ms.par_iter()
+            .with_max_len(1)
+            .map(|&(law, m)| {
+                let o = cal::run(&table2_spec(0, law, m, 1.0, size))?;
+                match (o.youngs_modulus_pa, o.poisson_ratio) {
+                    (Some(e), Some(nu)) => Ok((e * 1e-9, nu)),
+                    _ => Err(format!("{}: no elastic range in compression", law.key())),
+                }
+            })
+            .collect()
+    };
+    if !opts.quiet {
+        eprintln!("dembond: calibrating the stiffnesses to Table 2's E and ν (compression)");
+    }
+    let target: Vec<(f64, f64)> = laws
+        .iter()
+        .map(|l| {
+            let t = &table2[l.key()];
+            let e = t["e_gpa"].as_float().unwrap_or(15.3);
+            (e, t["nu"].as_float().unwrap_or(0.15))
+        })
+        .collect();
+    let mut micro: Vec<Micro> = laws.iter().map(|&l| table3(l)).collect();
+    let mut got = run(&laws.iter().copied().zip(micro.clone()).collect::<Vec<_>>())?;
+    let before = got.clone();
+    // The last two (K_s/K_n, ν) of each law, for the secant.
+    let mut last: Vec<Option<(f64, f64)>> = vec![None; laws.len()];
+    let mut rounds = vec![0usize; laws.len()];
+    for _ in 0..STIFFNESS_ROUNDS {
+        let open: Vec<usize> = (0..laws.len())
+            .filter(|&k| {
+                let ((e, nu), (e_t, nu_t)) = (got[k], target[k]);
+                (e - e_t).abs() > STIFFNESS_TOLERANCE.0 * e_t
+                    || (nu - nu_t).abs() > STIFFNESS_TOLERANCE.1
+            })
+            .collect();
+        if open.is_empty() {
+            break;
+        }
+        for &k in &open {
+            (micro[k], last[k]) = stiffness_step(micro[k], got[k], target[k], last[k]);
+            rounds[k] += 1;
+        }
+        let again = run(&open
+            .iter()
+            .map(|&k| (laws[k], micro[k]))
+            .collect::<Vec<_>>())?;
+        for (&k, r) in open.iter().zip(again) {
+            got[k] = r;
+            if !opts.quiet {
+                eprintln!(
+                    "dembond: {}: K_n {:.3e} N/m, K_s/K_n {:.3}: E {:.2} GPa, ν {:.3}",
+                    laws[k].key(),
+                    micro[k].kn,
+                    micro[k].ks / micro[k].kn,
+                    r.0,
+                    r.1
+                );
+            }
+        }
+    }
+    Ok(laws
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            (
+                l.key().to_string(),
+                StiffnessCalibration {
+                    kn_n_per_m: micro[k].kn,
+                    ks_n_per_m: micro[k].ks,
+                    rounds: rounds[k],
+                    e_table3_gpa: before[k].0,
+                    nu_table3: before[k].1,
+                    e_calibrated_gpa: got[k].0,
+                    nu_calibrated: got[k].1,
+                    e_paper_gpa: target[k].0,
+                    nu_paper: target[k].1,
+                },
+            )
+        })
+        .collect())
+}
+
 /// Relative tolerance on f_t of the strength calibration.
 pub const CALIBRATION_TOLERANCE: f64 = 0.02;
 
@@ -118,13 +286,8 @@ fn calibrate_strengths(
     table3: &dyn Fn(LawKind) -> Micro,
     table2: &toml::Value,
 ) -> Result<BTreeMap<String, StrengthCalibration>, String> {
-    use crate::driver::calibration as cal;
     let size = if opts.quick { 0.025 } else { 0.05 };
-    let brazilian = |law: LawKind, factor: f64| {
-        let m = table3(law);
-        let micro = [factor * m.tensile, factor * m.shear, m.fracture_energy];
-        cal::table2_specs(law, micro, size, 0.5e-3).remove(1)
-    };
+    let brazilian = |law: LawKind, factor: f64| table2_spec(1, law, table3(law), factor, size);
     let run = |specs: Vec<cal::Spec>| -> Result<Vec<f64>, String> {
         specs
             .par_iter()
@@ -214,13 +377,15 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     let table3 = |law: LawKind| {
         let t = &t3[law.key()];
         Micro {
+            kn: t["kn"].as_float().unwrap_or(19e9),
+            ks: t["ks"].as_float().unwrap_or(13.57e9),
             tensile: t["sigma_t_pa"].as_float().unwrap_or(0.0),
             shear: t["sigma_s_pa"].as_float().unwrap_or(0.0),
             fracture_energy: t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
         }
     };
-    let calibration = if opts.calibrate_strengths {
-        Some(calibrate_strengths(
+    let stiffness = if opts.calibrate_stiffness {
+        Some(calibrate_stiffness(
             opts,
             &table3,
             &data["limestone"]["table2"],
@@ -228,8 +393,28 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     } else {
         None
     };
-    let micro = |law: LawKind| {
+    let stiffened = |law: LawKind| {
         let m = table3(law);
+        match stiffness.as_ref().and_then(|c| c.get(law.key())) {
+            Some(c) => Micro {
+                kn: c.kn_n_per_m,
+                ks: c.ks_n_per_m,
+                ..m
+            },
+            None => m,
+        }
+    };
+    let calibration = if opts.calibrate_strengths {
+        Some(calibrate_strengths(
+            opts,
+            &stiffened,
+            &data["limestone"]["table2"],
+        )?)
+    } else {
+        None
+    };
+    let micro = |law: LawKind| {
+        let m = stiffened(law);
         let c = calibration
             .as_ref()
             .and_then(|c| c.get(law.key()))
@@ -268,6 +453,10 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
                 let r = if soft { r_over_d * d } else { r_contact };
                 let mut scene = beam_scene(law, d, r, seed, micro(law), opts.stop_fraction);
                 graded_per(opts, &mut scene);
+                if soft && base[si].graded.is_none() {
+                    // The shared packing is the base's: uniform at every height, then.
+                    scene.graded = None;
+                }
                 jobs.push(Job {
                     name: format!("{}_D{:.1}mm_s{}", law.key(), d * 1e3, seed),
                     scene,
@@ -285,6 +474,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         supports: opts.supports.clone().unwrap_or_else(|| "punch".into()),
         graded_band_over_depth: opts.graded,
         graded_coarsening: opts.graded_coarsening,
+        stiffness_calibration: stiffness.clone(),
         strength_calibration: calibration.clone(),
         seeds: seeds.clone(),
         peak_loads_n: BTreeMap::new(),
@@ -552,6 +742,32 @@ fn size_effect_report(s: &SizeEffect) -> String {
             None => "uniform".into(),
         }
     );
+    if let Some(c) = &s.stiffness_calibration {
+        out.push_str(
+            "Stiffnesses calibrated to Table 2's E and ν on our packing (uniaxial compression, \
+             50 × 100 mm, R̄ = 0.5 mm; K_s/K_n set by secant on ν, both scaled by E's error, until \
+             E is within 2 % and ν within 0.005 of Table 2's, at most 4 rounds), before the \
+             strengths:\n\n\
+             | law | K_n (GN/m) | K_s (GN/m) | K_s/K_n | rounds | E, ν with Table 3 | E, ν calibrated | Table 2 |\n\
+             | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+        );
+        for (law, k) in c {
+            out.push_str(&format!(
+                "| {law} | {:.2} | {:.2} | {:.3} | {} | {:.2} GPa, {:.3} | {:.2} GPa, {:.3} | {:.2} GPa, {:.2} |\n",
+                k.kn_n_per_m * 1e-9,
+                k.ks_n_per_m * 1e-9,
+                k.ks_n_per_m / k.kn_n_per_m,
+                k.rounds,
+                k.e_table3_gpa,
+                k.nu_table3,
+                k.e_calibrated_gpa,
+                k.nu_calibrated,
+                k.e_paper_gpa,
+                k.nu_paper
+            ));
+        }
+        out.push('\n');
+    }
     if let Some(c) = &s.strength_calibration {
         out.push_str(
             "Strengths calibrated to Table 2's tensile strength on our packing (Brazilian disk, \
@@ -703,4 +919,46 @@ fn size_effect_report(s: &SizeEffect) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stiffness rounds converge on a packing whose ν and E follow the trend measured on ours
+    /// (2026-12-18, exponential law, 50 × 100 mm: K_s/K_n 0.714, 1.0, 1.3, 1.6 gave ν 0.202,
+    /// 0.142, 0.098, 0.067 and E 15.10, 16.29, 17.15, 17.78 GPa at K_n = 19 GN/m), here a smooth
+    /// fit of it.
+    #[test]
+    fn stiffness_rounds_converge_on_a_packing_like_ours() {
+        let packing = |m: Micro| {
+            let q = m.ks / m.kn;
+            let e = 15.10 * (m.kn / 19e9) * (q / 0.714).powf(0.23);
+            (e, 0.202 * (0.714 / q).powf(1.1))
+        };
+        let target = (15.21, 0.15);
+        let mut m = Micro {
+            kn: 19e9,
+            ks: 13.57e9,
+            tensile: 6e6,
+            shear: 12e6,
+            fracture_energy: 61.0,
+        };
+        let (mut last, mut rounds) = (None, 0);
+        let mut got = packing(m);
+        while (got.0 - target.0).abs() > STIFFNESS_TOLERANCE.0 * target.0
+            || (got.1 - target.1).abs() > STIFFNESS_TOLERANCE.1
+        {
+            (m, last) = stiffness_step(m, got, target, last);
+            got = packing(m);
+            rounds += 1;
+            assert!(rounds <= STIFFNESS_ROUNDS, "not converged: {got:?}");
+        }
+        assert!(
+            (0.9..1.1).contains(&(m.ks / m.kn)),
+            "K_s/K_n {}",
+            m.ks / m.kn
+        );
+        assert_eq!((m.tensile, m.shear, m.fracture_energy), (6e6, 12e6, 61.0));
+    }
 }
