@@ -117,6 +117,28 @@ fn a_notched_beam_balances_its_energy_and_reports_consistent_figures() {
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
 }
 
+/// The packing depends on the generation's contact stiffness, which is the bond's K_n unless
+/// `packing.generation_stiffness_n_per_m` says otherwise: with it, bonds of another stiffness
+/// (a stiffness calibration) keep the same disks.
+#[test]
+fn a_generation_stiffness_keeps_the_packing_when_the_bonds_change() {
+    let scene = small_scene();
+    let (p, _) = bending::generate_packing(&scene, &mut |_: &str| {});
+    let mut other = scene.clone();
+    other.bond.kn_n_per_m *= 0.94;
+    other.bond.ks_n_per_m = 0.95 * other.bond.kn_n_per_m;
+    let (q, _) = bending::generate_packing(&other, &mut |_: &str| {});
+    assert_ne!(
+        (p.len(), &p.x),
+        (q.len(), &q.x),
+        "the generation follows K_n"
+    );
+    other.packing.generation_stiffness_n_per_m = Some(scene.bond.kn_n_per_m);
+    other.validate().unwrap();
+    let (q, _) = bending::generate_packing(&other, &mut |_: &str| {});
+    assert_eq!((p.len(), &p.x, &p.r), (q.len(), &q.x, &q.r));
+}
+
 #[test]
 fn a_scaled_packing_is_the_same_specimen_at_another_size() {
     let scene = small_scene();
