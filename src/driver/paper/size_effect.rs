@@ -384,15 +384,11 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
             fracture_energy: t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
         }
     };
-    let stiffness = if opts.calibrate_stiffness {
-        Some(calibrate_stiffness(
-            opts,
-            &table3,
-            &data["limestone"]["table2"],
-        )?)
-    } else {
-        None
-    };
+    let table2 = &data["limestone"]["table2"];
+    let stiffness = opts
+        .calibrate_stiffness
+        .then(|| calibrate_stiffness(opts, &table3, table2))
+        .transpose()?;
     let stiffened = |law: LawKind| {
         let m = table3(law);
         match stiffness.as_ref().and_then(|c| c.get(law.key())) {
@@ -404,15 +400,10 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
             None => m,
         }
     };
-    let calibration = if opts.calibrate_strengths {
-        Some(calibrate_strengths(
-            opts,
-            &stiffened,
-            &data["limestone"]["table2"],
-        )?)
-    } else {
-        None
-    };
+    let calibration = opts
+        .calibrate_strengths
+        .then(|| calibrate_strengths(opts, &stiffened, table2))
+        .transpose()?;
     let micro = |law: LawKind| {
         let m = stiffened(law);
         let c = calibration
