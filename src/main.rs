@@ -162,6 +162,11 @@ enum Command {
         /// the scene alone: after updating dembond, use a new folder.
         #[arg(long)]
         reuse_runs: bool,
+        /// Size effect: run only these laws (comma-separated; default all three). The paper's
+        /// ordering of the laws needs all three and is not assessed otherwise.
+        #[arg(long, value_name = "LAW,...", value_delimiter = ',',
+              value_parser = ["contact_bond", "linear_softening", "exponential_softening"])]
+        laws: Vec<String>,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -389,8 +394,19 @@ fn run(cli: Cli) -> Result<(), String> {
             calibration_rounds,
             calibrate_stiffness,
             reuse_runs,
+            laws,
             flags,
         } => {
+            if !laws.is_empty() && !matches!(case, PaperCase::SizeEffect) {
+                return Err("--laws applies to the size effect only".into());
+            }
+            let laws = match laws.is_empty() {
+                true => LawKind::all().to_vec(),
+                false => LawKind::all()
+                    .into_iter()
+                    .filter(|l| laws.iter().any(|k| k == l.key()))
+                    .collect(),
+            };
             use dembond::driver::paper;
             let opts = study_options(
                 &flags,
@@ -409,6 +425,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     calibration_rounds,
                     calibrate_stiffness,
                     reuse_runs,
+                    laws,
                 },
             )?;
             match case {
@@ -426,8 +443,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 PaperCase::SizeEffect => {
                     let s = paper::size_effect(&opts)?;
                     eprintln!(
-                        "dembond: average error (N) {:?}, contact bond < experiment < linear: {}, \
-                         contact bond < exponential < linear: {}, {:.0} s",
+                        "dembond: average error (N) {:?}, contact bond < experiment < linear: {:?}, \
+                         contact bond < exponential < linear: {:?}, {:.0} s",
                         s.average_error_n,
                         s.experiment_bracketed,
                         s.ordering_holds,

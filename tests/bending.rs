@@ -6,6 +6,7 @@ mod common;
 use dembond::driver::bending::{self, BendingScene};
 use dembond::driver::paper::{self, StudyOptions};
 use dembond::fracture;
+use dembond::laws::LawKind;
 
 /// A coarse exponential beam: D = 50 mm, R̄ = 1.25 mm (about 1,700 particles).
 fn small_scene() -> BendingScene {
@@ -201,8 +202,31 @@ fn quick_studies_show_the_papers_qualitative_claims() {
         assert!(a.wall_s == b.wall_s, "{} was run again", a.law);
     }
 
-    // Sections 4.2-4.4 on three heights, one specimen, R̄ = D/50.
-    let se = paper::size_effect(&opts("quick_size_effect")).unwrap();
+    // Sections 4.2-4.4 on three heights, one specimen, R̄ = D/50. First the exponential law
+    // alone (`--laws`): no ordering claimed, and its report and CSV have its column only.
+    let one = paper::size_effect(&StudyOptions {
+        laws: vec![LawKind::ExponentialSoftening],
+        ..opts("quick_size_effect")
+    })
+    .unwrap();
+    assert_eq!(one.laws, ["exponential_softening"]);
+    assert_eq!((one.ordering_holds, one.experiment_bracketed), (None, None));
+    assert_eq!(one.peak_loads_n.len(), 1);
+    let report = std::fs::read_to_string(base().join("quick_size_effect/report.md")).unwrap();
+    assert!(report.contains("not assessed"), "{report}");
+    assert!(!report.contains("| contact bond |"), "{report}");
+    // Then all three laws in the same folder, the exponential runs reused: the same peaks.
+    let se = paper::size_effect(&StudyOptions {
+        out: base().join("quick_size_effect"),
+        reuse_runs: true,
+        ..opts("quick_size_effect_unused")
+    })
+    .unwrap();
+    assert_eq!(
+        se.peak_loads_n["exponential_softening"],
+        one.peak_loads_n["exponential_softening"]
+    );
+    assert!(se.ordering_holds.is_some() && se.experiment_bracketed.is_some());
     let exp = [82.0, 85.0, 78.0, 134.0, 140.0, 140.0, 238.0, 243.0, 243.0];
     for h in 0..3 {
         let experiment = (exp[3 * h] + exp[3 * h + 1] + exp[3 * h + 2]) / 3.0;
@@ -440,7 +464,6 @@ fn glued_punch_supports_clamp_the_beam_and_hinges_do_not() {
 /// (mean radius D/50) around a band W·D wide of its own radius; the others stay uniform.
 #[test]
 fn graded_size_dependency_beams_share_one_coarse_far_field() {
-    use dembond::laws::LawKind;
     let graded = StudyOptions {
         graded: Some(0.5),
         quiet: true,

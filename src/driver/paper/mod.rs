@@ -95,6 +95,9 @@ pub struct StudyOptions {
     /// interrupted study, or to add specimens to one). The check is on the scene alone, not on
     /// the dembond that ran it: after changing dembond, start a new folder.
     pub reuse_runs: bool,
+    /// Size effect: the laws to run (default all three, [`LawKind::all`]); the paper's ordering
+    /// of the laws is assessed only when all three run.
+    pub laws: Vec<LawKind>,
 }
 
 /// How much coarser than the fine band the coarse part of a graded study beam is, by default.
@@ -151,6 +154,7 @@ impl Default for StudyOptions {
             calibration_rounds: CALIBRATION_ROUNDS,
             calibrate_stiffness: false,
             reuse_runs: false,
+            laws: LawKind::all().to_vec(),
         }
     }
 }

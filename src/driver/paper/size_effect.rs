@@ -35,12 +35,15 @@ pub struct SizeEffect {
     pub process_zone_over_depth: BTreeMap<String, Vec<f64>>,
     /// Mean radius per law and height (m).
     pub mean_radius_m: BTreeMap<String, Vec<f64>>,
+    /// The laws run (keys, in ABI order); `--laws` may leave some out.
+    pub laws: Vec<String>,
     /// Whether the paper's ordering of the laws holds at every height (mean peaks): contact bond
-    /// < exponential < linear.
-    pub ordering_holds: bool,
+    /// < exponential < linear (`None`: not all three laws ran).
+    pub ordering_holds: Option<bool>,
     /// Whether the paper's laws bracket the experiment at every height (mean peaks): contact bond
-    /// below it, linear softening above it (Table 4: 237.6 < 405.7 < 459.1 N at 101.6 mm).
-    pub experiment_bracketed: bool,
+    /// below it, linear softening above it (Table 4: 237.6 < 405.7 < 459.1 N at 101.6 mm;
+    /// `None`: not all three laws ran).
+    pub experiment_bracketed: Option<bool>,
     /// The paper's Table 4.
     pub paper_peak_loads_n: BTreeMap<String, Vec<Vec<f64>>>,
     /// The paper's average errors.
@@ -186,7 +189,7 @@ fn calibrate_stiffness(
     table2: &toml::Value,
 ) -> Result<BTreeMap<String, StiffnessCalibration>, String> {
     let size = if opts.quick { 0.025 } else { 0.05 };
-    let laws = LawKind::all();
+    let laws = &opts.laws;
     let run = |ms: &[(LawKind, Micro)]| -> Result<Vec<(f64, f64)>, String> {
         ms.par_iter()
             .with_max_len(1)
@@ -295,7 +298,7 @@ fn calibrate_strengths(
             .map(|s| cal::run(s).map(|o| o.strength_pa * 1e-6))
             .collect()
     };
-    let laws = LawKind::all();
+    let laws = &opts.laws;
     if !opts.quiet {
         eprintln!("dembond: calibrating the strengths to Table 2's f_t (Brazilian disks)");
     }
@@ -373,7 +376,18 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     let r_contact = se["mean_radius_contact_bond_m"]
         .as_float()
         .unwrap_or(0.5e-3);
-    let laws = LawKind::all();
+    // The laws asked for, each once, in ABI order (the order of the runs below).
+    let laws: Vec<LawKind> = LawKind::all()
+        .into_iter()
+        .filter(|l| opts.laws.contains(l))
+        .collect();
+    if laws.is_empty() {
+        return Err("size effect: no law to run (--laws)".into());
+    }
+    let opts = &StudyOptions {
+        laws: laws.clone(),
+        ..opts.clone()
+    };
     let table3 = |law: LawKind| {
         let t = &t3[law.key()];
         Micro {
@@ -437,7 +451,7 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     let packings = shared_packings(&base, opts);
     let mut jobs = vec![];
-    for law in laws {
+    for &law in &laws {
         for &d in &heights {
             for (si, &seed) in seeds.iter().enumerate() {
                 let soft = law.softens();
@@ -475,8 +489,9 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
         crack_over_depth: BTreeMap::new(),
         process_zone_over_depth: BTreeMap::new(),
         mean_radius_m: BTreeMap::new(),
-        ordering_holds: true,
-        experiment_bracketed: true,
+        laws: laws.iter().map(|l| l.key().to_string()).collect(),
+        ordering_holds: None,
+        experiment_bracketed: None,
         paper_peak_loads_n: BTreeMap::new(),
         paper_average_error_n: BTreeMap::new(),
         bazant_fit: BTreeMap::new(),
@@ -542,10 +557,10 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
             s.bazant_fit.insert(key, fit);
         }
     }
-    for h in 0..nh {
-        let o = s.ordering_at(h);
-        s.experiment_bracketed &= o.bracketed;
-        s.ordering_holds &= o.laws_ordered;
+    if laws.len() == LawKind::all().len() {
+        let at: Vec<HeightOrdering> = (0..nh).map(|h| s.ordering_at(h)).collect();
+        s.experiment_bracketed = Some(at.iter().all(|o| o.bracketed));
+        s.ordering_holds = Some(at.iter().all(|o| o.laws_ordered));
     }
     s.runs = runs;
     s.provenance = Provenance::since(start);
@@ -566,7 +581,7 @@ struct HeightOrdering {
 }
 
 impl SizeEffect {
-    /// The mean peaks of height `h` and the paper's orderings of them.
+    /// The mean peaks of height `h` and the paper's orderings of them (all three laws ran).
     fn ordering_at(&self, h: usize) -> HeightOrdering {
         let m = |law: &str| mean(&self.peak_loads_n[law][h]);
         let (contact, linear, exponential) = (
@@ -588,10 +603,10 @@ impl SizeEffect {
 
 fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(), String> {
     let (nh, ns) = (s.heights_m.len(), s.seeds.len());
-    let laws = ["contact_bond", "linear_softening", "exponential_softening"];
+    let laws: Vec<&str> = s.laws.iter().map(String::as_str).collect();
     // Table 4 as CSV.
     let mut csv = String::from("height_mm,seed,experiment_n");
-    for law in laws {
+    for law in &laws {
         csv.push_str(&format!(",paper_{law}_n,dembond_{law}_n"));
     }
     csv.push('\n');
@@ -604,7 +619,7 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
                 s.seeds[k],
                 exp.map_or("".into(), |v| format!("{v}"))
             ));
-            for law in laws {
+            for &law in &laws {
                 let p = s.paper_peak_loads_n[law][h].get(k).copied();
                 csv.push_str(&format!(
                     ",{},{:.2}",
@@ -621,7 +636,7 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
         .iter()
         .enumerate()
         .map(|(li, law)| Panel {
-            title: format!("Fig. 14({}): {}", ["a", "b", "c"][li], law_label(law)),
+            title: format!("Fig. 14({}): {}", panel_letter(law), law_label(law)),
             x_label: "CMOD (mm)".into(),
             y_label: "load F (N, t = 13 mm)".into(),
             series: (0..nh)
@@ -684,7 +699,7 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
             curve,
         ));
     }
-    for law in laws {
+    for &law in &laws {
         series.push(Series::markers(
             format!("{} (dembond)", law_label(law)),
             points(&s.peak_loads_n[law]),
@@ -703,18 +718,30 @@ fn write_size_effect(dir: &Path, s: &SizeEffect, se: &toml::Value) -> Result<(),
     write_text(&dir.join("report.md"), &size_effect_report(s))
 }
 
+/// The letter of `law`'s panel in the paper's Fig. 14 (a contact bond, b linear, c exponential).
+fn panel_letter(law: &str) -> &'static str {
+    match law {
+        "contact_bond" => "a",
+        "linear_softening" => "b",
+        _ => "c",
+    }
+}
+
 fn size_effect_report(s: &SizeEffect) -> String {
     let (nh, ns) = (s.heights_m.len(), s.seeds.len());
-    let laws = ["contact_bond", "linear_softening", "exponential_softening"];
+    let laws: Vec<&str> = s.laws.iter().map(String::as_str).collect();
     let p = &s.provenance;
+    let softening = laws.iter().find(|l| **l != "contact_bond");
+    let d_over_r = softening.map_or("150".into(), |l| {
+        format!("{:.0}", s.heights_m[0] / s.mean_radius_m[*l][0])
+    });
     let mut out = format!(
         "# Size effect of mode I fracture (paper sections 4.2–4.4, Table 4, Figs. 14–16)\n\n\
-         Three-point bending with the Table 3 parameters; R̄ = D/{:.0} for the softening laws (one \
+         Three-point bending with the Table 3 parameters; R̄ = D/{d_over_r} for the softening laws (one \
          packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
          for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
          **wall time {:.0} s ({:.1} min)** for {} runs (their own times, reused runs \
          included, sum to {:.2} core-hours). Supports: {}. Packings: {}.\n\n",
-        s.heights_m[0] / s.mean_radius_m["exponential_softening"][0],
         p.command,
         p.date,
         p.threads,
@@ -776,11 +803,24 @@ fn size_effect_report(s: &SizeEffect) -> String {
         }
         out.push('\n');
     }
-    out.push_str(
+    if laws.len() < LawKind::all().len() {
+        let run: Vec<&str> = laws.iter().map(|l| law_label(l)).collect();
+        out.push_str(&format!(
+            "Laws run (`--laws`): {} only; the paper's ordering of the three laws is not \
+             assessed.\n\n",
+            run.join(", ")
+        ));
+    }
+    let columns: String = laws
+        .iter()
+        .map(|l| format!(" {} |", law_label(l)))
+        .collect();
+    out.push_str(&format!(
         "## Table 4: peak loads (N), paper / dembond\n\n\
-         | D (mm) | specimen | experiment | contact bond | linear softening | exponential softening |\n\
-         | ---: | ---: | ---: | ---: | ---: | ---: |\n",
-    );
+         | D (mm) | specimen | experiment |{columns}\n\
+         | ---: | ---: | ---: |{}\n",
+        " ---: |".repeat(laws.len())
+    ));
     for h in 0..nh {
         for k in 0..ns {
             let exp = s.paper_peak_loads_n["experiment"][h]
@@ -791,7 +831,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
                 s.heights_m[h] * 1e3,
                 k + 1
             ));
-            for law in laws {
+            for &law in &laws {
                 let paper = s.paper_peak_loads_n[law][h]
                     .get(k)
                     .map_or("–".into(), |v| format!("{v}"));
@@ -804,7 +844,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
         }
     }
     out.push_str("| average error | | 0.0 |");
-    for law in laws {
+    for &law in &laws {
         out.push_str(&format!(
             " {} / **{:.1}** |",
             s.paper_average_error_n
@@ -813,40 +853,65 @@ fn size_effect_report(s: &SizeEffect) -> String {
             s.average_error_n[law]
         ));
     }
-    let holds = |b: bool| if b { "holds" } else { "does not hold" };
     out.push_str(&format!(
         "\n\nAverage error: the mean over the heights of |mean simulated − mean experimental \
-         peak|{}.\n\n\
-         Mean peaks (N) and the paper's ordering at each height:\n\n\
-         | D (mm) | experiment | contact bond | linear softening | exponential softening | \
-         contact bond < experiment < linear | contact bond < exponential < linear |\n\
-         | ---: | ---: | ---: | ---: | ---: | --- | --- |\n",
+         peak|{}.\n\n",
         if nh < 4 {
             " (over the quick variant's heights only)"
         } else {
             ""
         },
     ));
-    for h in 0..nh {
-        let o = s.ordering_at(h);
-        let yes = |b: bool| if b { "yes" } else { "**no**" };
-        out.push_str(&format!(
-            "| {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} |\n",
-            s.heights_m[h] * 1e3,
-            o.experiment,
-            o.contact,
-            o.linear,
-            o.exponential,
-            yes(o.bracketed),
-            yes(o.laws_ordered)
-        ));
+    match (s.experiment_bracketed, s.ordering_holds) {
+        (Some(bracketed), Some(ordered)) => {
+            out.push_str(
+                "Mean peaks (N) and the paper's ordering at each height:\n\n\
+                 | D (mm) | experiment | contact bond | linear softening | exponential softening | \
+                 contact bond < experiment < linear | contact bond < exponential < linear |\n\
+                 | ---: | ---: | ---: | ---: | ---: | --- | --- |\n",
+            );
+            for h in 0..nh {
+                let o = s.ordering_at(h);
+                let yes = |b: bool| if b { "yes" } else { "**no**" };
+                out.push_str(&format!(
+                    "| {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} |\n",
+                    s.heights_m[h] * 1e3,
+                    o.experiment,
+                    o.contact,
+                    o.linear,
+                    o.exponential,
+                    yes(o.bracketed),
+                    yes(o.laws_ordered)
+                ));
+            }
+            let holds = |b: bool| if b { "holds" } else { "does not hold" };
+            out.push_str(&format!(
+                "\nAt every height: contact bond below the experiment and linear softening above \
+                 it **{}**; contact bond < exponential < linear softening **{}**.\n\n",
+                holds(bracketed),
+                holds(ordered)
+            ));
+        }
+        _ => {
+            out.push_str(&format!(
+                "Mean peaks (N) at each height:\n\n| D (mm) | experiment |{columns}\n\
+                 | ---: | ---: |{}\n",
+                " ---: |".repeat(laws.len())
+            ));
+            for h in 0..nh {
+                out.push_str(&format!(
+                    "| {:.1} | {:.1} |",
+                    s.heights_m[h] * 1e3,
+                    mean(&s.paper_peak_loads_n["experiment"][h])
+                ));
+                for &law in &laws {
+                    out.push_str(&format!(" {:.1} |", mean(&s.peak_loads_n[law][h])));
+                }
+                out.push('\n');
+            }
+            out.push('\n');
+        }
     }
-    out.push_str(&format!(
-        "\nAt every height: contact bond below the experiment and linear softening above it \
-         **{}**; contact bond < exponential < linear softening **{}**.\n\n",
-        holds(s.experiment_bracketed),
-        holds(s.ordering_holds)
-    ));
     out.push_str(
         "## Bažant's law fitted to each column (Eq. (20))\n\n\
          A least-squares line through (D, 1/σ_N²) of every specimen (Bažant's regression). B f_t is \
@@ -857,7 +922,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
          | --- | ---: | ---: | ---: | ---: |\n",
     );
     let mut fit_rows = vec![("experiment".to_string(), "experiment".to_string())];
-    for law in laws {
+    for &law in &laws {
         fit_rows.push((format!("paper_{law}"), format!("paper, {}", law_label(law))));
         fit_rows.push((law.to_string(), format!("**dembond, {}**", law_label(law))));
     }
@@ -877,7 +942,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
          | ---: | --- | ---: | ---: | ---: | ---: | ---: |\n",
     );
     for h in 0..nh {
-        for law in laws {
+        for &law in &laws {
             out.push_str(&format!(
                 "| {:.1} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |\n",
                 s.heights_m[h] * 1e3,
@@ -896,7 +961,7 @@ fn size_effect_report(s: &SizeEffect) -> String {
          ![Fig. 14](fig14_cmod_load.svg)\n\n![Fig. 15](fig15_size_effect.svg)\n\n### Fig. 16: \
          cracks at the peak (first specimen of each height)\n\n",
     );
-    for law in laws {
+    for &law in &laws {
         for h in 0..nh {
             let r = &s.runs[(laws.iter().position(|l| *l == law).unwrap_or(0) * nh + h) * ns];
             out.push_str(&format!(
