@@ -36,7 +36,15 @@ fn measure(name: &str, model: &Model, steps: usize) {
         ("1 thread", 1, false),
         ("2 threads, parallel bond pass", 2, true),
         ("2 threads, default (auto)", 2, false),
-    ] {
+    ]
+    .into_iter()
+    // DEMBOND_BENCH_THREADS=1 keeps the one-thread row (for profilers).
+    .filter(|(_, threads, _)| {
+        std::env::var("DEMBOND_BENCH_THREADS")
+            .ok()
+            .and_then(|s| s.parse::<usize>().ok())
+            .is_none_or(|t| t == *threads)
+    }) {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()

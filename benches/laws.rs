@@ -12,7 +12,8 @@
 //! of the last step gives the root at once; softening-turning, the same with the direction
 //! turning a little at every step, as in a packing, where it gives a close start; mixed, one bond
 //! in three softening-turning among elastic ones at random, the mix of the driver's like-for-like
-//! layer, where the batch goes in and out of line between runs of each; broken and open;
+//! layer, where the batch goes in and out of line between runs of each; softened-unloaded, a
+//! damaged bond inside its current surface; broken and open;
 //! compression-shear on the Mohr–Coulomb branch), through four entries: the batched Rust entry (`api::update_batch`),
 //! the batched C entry (`dembond_bond_update_batch_2d`), the single-bond C entry
 //! (`dembond_bond_update_2d`, which validates the parameters at every call) and the single-bond
@@ -76,6 +77,9 @@ enum Kind {
     /// like-for-like layer of the driver bench (a third of its bonds soften), where runs of
     /// elastic bonds and softening ones alternate.
     Mixed,
+    /// Brought onto the softening branch, then unloaded a fifth of u_e: damaged, inside its
+    /// current surface, ± a small opening (a bond behind a crack tip in a packing).
+    Unloaded,
     Broken,
     CompressionShear,
 }
@@ -87,6 +91,7 @@ impl Kind {
             Kind::Softening => "softening",
             Kind::SofteningTurning => "softening-turning",
             Kind::Mixed => "mixed-1/3-softening",
+            Kind::Unloaded => "softened-unloaded",
             Kind::Broken => "broken",
             Kind::CompressionShear => "compression-shear",
         }
@@ -116,8 +121,10 @@ struct Batch {
 }
 
 fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
-    if matches!(kind, Kind::Softening | Kind::SofteningTurning | Kind::Mixed)
-        && law == LawKind::ContactBond
+    if matches!(
+        kind,
+        Kind::Softening | Kind::SofteningTurning | Kind::Mixed | Kind::Unloaded
+    ) && law == LawKind::ContactBond
     {
         return None;
     }
@@ -184,6 +191,11 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
                 let turned = alpha + 10f64.to_radians();
                 (-1e-5 * u_e * turned.cos(), 1e-5 * u_e * turned.sin(), false)
             }
+            Kind::Unloaded => {
+                go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
+                go(&mut st, 0.2 * u_e * c, -0.2 * u_e * s, 20);
+                (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
+            }
             // Far past failure, then ± a small opening (no contact).
             Kind::Broken => {
                 go(&mut st, -400.0 * u_e * c, 400.0 * u_e * s, 4000);
@@ -205,14 +217,14 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
         let b = BondState::from_slice(&st);
         let ok = match kind {
             Kind::Elastic => b.damage == 0.0 && !b.is_broken(),
-            Kind::Softening | Kind::SofteningTurning | Kind::CompressionShear
+            Kind::Softening | Kind::SofteningTurning | Kind::Unloaded | Kind::CompressionShear
                 if law != LawKind::ContactBond =>
             {
                 b.damage > 0.0 && !b.is_broken()
             }
             Kind::CompressionShear => b.damage == 0.0 && !b.is_broken(),
             Kind::Broken => b.is_broken(),
-            Kind::Softening | Kind::SofteningTurning | Kind::Mixed => false,
+            Kind::Softening | Kind::SofteningTurning | Kind::Mixed | Kind::Unloaded => false,
         };
         assert!(ok, "{} {}: state not reached", law.key(), kind.name());
         templates.push((st, dn, ds, alternate));
@@ -344,6 +356,7 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
             Kind::Softening,
             Kind::SofteningTurning,
             Kind::Mixed,
+            Kind::Unloaded,
             Kind::Broken,
             Kind::CompressionShear,
         ] {
@@ -354,10 +367,11 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
                         Kind::Softening
                             | Kind::SofteningTurning
                             | Kind::Mixed
+                            | Kind::Unloaded
                             | Kind::CompressionShear
                     )
                 {
-                    continue; // the inversion only runs on the softening branches
+                    continue; // the inversion only runs on damaged bonds
                 }
                 let entries: &[Entry] = if n == sizes[0] {
                     &[

@@ -119,7 +119,9 @@ enum DembondInversionMethod
   // The paper's Newton–Raphson started from the κ that the bond's current force implies,
   // F_α/((1 − D_f)K_α) by Eq. (10) (exact while the bond stays on its yield surface, that is
   // while it keeps softening; below the root on unloading), never below u_e: one iteration while
-  // a softening bond keeps its direction.
+  // a softening bond keeps its direction, the first step in line where it turned a little (as
+  // in a packing), and none for an unloading bond whose trial force one evaluation of Eq. (9)
+  // puts inside the current surface.
   DEMBOND_INVERSION_METHOD_PAPER_FROM_FORCE = 4,
 };
 #ifndef __cplusplus

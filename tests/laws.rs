@@ -173,6 +173,40 @@ fn unload_and_reload_follow_eq11_without_extra_dissipation() {
 }
 
 #[test]
+fn an_unloading_bond_needs_no_inversion_from_the_force() {
+    // Soften along α = 30°, unload, reload: unloading, the start from the force finds the trial
+    // force inside the current surface with one evaluation of Eq. (9) and no iteration; the
+    // paper's start at u_e iterates to κ at every step. Both leave the same state to the bit,
+    // and reloading up to the curve (inverted by both) stays elastic.
+    let (params, geometry) = common::section31(LawKind::ExponentialSoftening);
+    let mut paper = params;
+    paper.inversion = dembond::laws::InversionMethod::Paper as u32;
+    let mut from_force = params;
+    from_force.inversion = dembond::laws::InversionMethod::PaperFromForce as u32;
+    let d_lambda = 35e3 / 1000.0;
+    let mut a = api::create(&paper, &geometry).unwrap();
+    let loaded = drive(&paper, &mut a, 30.0, d_lambda, 2000);
+    let mut b = a;
+    for (sign, phase) in [(-1.0, "unloading"), (1.0, "reloading")] {
+        let (mut quick, mut inverted) = (0, 0);
+        for _ in 0..400 {
+            let ra = drive(&paper, &mut a, 30.0, sign * d_lambda, 1);
+            let rb = drive(&from_force, &mut b, 30.0, sign * d_lambda, 1);
+            assert_eq!(common::bits(&a), common::bits(&b), "{phase}");
+            assert_eq!(rb.damage, loaded.damage, "{phase} is elastic");
+            quick += (rb.newton_iterations == 0) as u32;
+            inverted += (ra.newton_iterations > 1) as u32;
+        }
+        let expected = if sign < 0.0 { 400 } else { 0 };
+        assert_eq!(quick, expected, "{phase}: steps without an iteration");
+        assert_eq!(
+            inverted, 400,
+            "{phase}: the paper's start iterates at every step"
+        );
+    }
+}
+
+#[test]
 fn shear_under_compression_softens_to_friction_and_reverses() {
     for kind in [
         LawKind::ExponentialSoftening,

@@ -193,6 +193,34 @@ proptest! {
         check_path(LawKind::ExponentialSoftening, InversionMethod::PaperFromForce, &p, angle)?;
     }
 
+    /// The start from the force skips the inversion of Eq. (15) for an unloading bond whose trial
+    /// force lies clearly inside the current surface (`SofteningCurve::clearly_below_root`): such
+    /// a step (no iteration reported, on a damaged bond) leaves the state, bit for bit, as the
+    /// paper's method does, which inverts from u_e at every step.
+    #[test]
+    fn exponential_from_force_skips_the_inversion_only_inside_the_surface(
+        p in path(),
+    ) {
+        let (mut params, geometry) = common::section31(LawKind::ExponentialSoftening);
+        params.inversion = InversionMethod::PaperFromForce as u32;
+        let mut paper = params;
+        paper.inversion = InversionMethod::Paper as u32;
+        let mut s = api::create(&params, &geometry).unwrap();
+        for &((dn, ds), n) in &p {
+            for _ in 0..n {
+                let before = *BondState::from_slice(&s);
+                let mut by_paper = s;
+                let r = api::update_2d(&params, &mut s, dn * U_E, ds * U_E).unwrap();
+                api::update_2d(&paper, &mut by_paper, dn * U_E, ds * U_E).unwrap();
+                let damaged = before.damage > 0.0 && !before.is_broken();
+                if damaged && r.newton_iterations == 0 {
+                    prop_assert_eq!(common::bits(&s), common::bits(&by_paper));
+                    prop_assert_eq!(r.damage, before.damage, "no softening without the inversion");
+                }
+            }
+        }
+    }
+
     #[test]
     fn linear_softening_invariants(p in path(), angle in 0.0f64..std::f64::consts::TAU) {
         check_path(LawKind::LinearSoftening, InversionMethod::Paper, &p, angle)?;

@@ -129,6 +129,28 @@ pub trait SofteningCurve {
         (false, f64::NAN)
     }
 
+    /// Whether `kappa` (m) lies below the κ of the damage `damage` (0 < D_f < 1) by more than the
+    /// inversion of Eq. (15) with `newton` can err, so that a trial force whose κ-equivalent it is
+    /// lies inside the current yield surface whatever the inversion returns. One evaluation of the
+    /// curve instead of the inversion, for [`InversionMethod::PaperFromForce`]'s unloading bonds.
+    /// False by default (the update then inverts).
+    fn clearly_below_root(&self, _damage: f64, _kappa: f64, _newton: &Newton) -> bool {
+        false
+    }
+
+    /// For [`Self::RETURNS_EXACT_GUESS`] curves: the κ (m) of [`Self::kappa_after_check`] from
+    /// `guess` with `check` at `damage` where the paper's iteration converges in its first step, else None
+    /// (the default).
+    fn first_step_converged(
+        &self,
+        _damage: f64,
+        _guess: f64,
+        _check: f64,
+        _newton: &Newton,
+    ) -> Option<f64> {
+        None
+    }
+
     /// [`SofteningCurve::kappa_from_damage_from`] from `guess` (m), whose first iteration
     /// [`Self::root_check`] evaluated as `check` at the same damage: the same result, without
     /// evaluating it again.

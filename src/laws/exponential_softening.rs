@@ -343,6 +343,41 @@ impl SofteningCurve for ExponentialCurve {
         (root, ratio)
     }
 
+    /// With f(κ) = (1 − D_f)/a(κ) − 1 (the Newton ratio: increasing and convex in κ > 0, zero at
+    /// the root κ_0 of Eq. (9)), f'(ξ) = (1 + f(ξ))(1/ξ + 1/δ) ≤ 1/κ + 1/δ on (κ, κ_0) where
+    /// f(κ) < 0, so κ_0 − κ ≥ −f(κ)·κδ/(κ + δ). The paper's iteration rises to κ_0 from below and
+    /// stops within its tolerance of it (the log-form fallback within round-off), so a gap above
+    /// twice the tolerance, with 64ε of f for the rounding of e^x and of D_f, leaves κ below every
+    /// κ the inversion can return: the update's test F_α ≤ (1 − D_f)K_α κ_old then holds.
+    #[inline(always)]
+    fn clearly_below_root(&self, damage: f64, kappa: f64, newton: &Newton) -> bool {
+        let f = self.newton_ratio(kappa, (1.0 - damage) * self.inv_u_e);
+        let margin = 64.0 * f64::EPSILON * kappa * self.delta
+            + 2.0 * newton.tolerance * (kappa + self.delta);
+        damage > 0.0 && damage < 1.0 && kappa > 0.0 && -f * kappa * self.delta > margin
+    }
+
+    /// The first iteration of the paper's Newton–Raphson from the guess where
+    /// [`Self::kappa_after_check`] resumes it (D_f > 0, the guess at or past u_e; the check found
+    /// it is not the root), the same operations.
+    #[inline(always)]
+    fn first_step_converged(
+        &self,
+        damage: f64,
+        guess: f64,
+        check: f64,
+        newton: &Newton,
+    ) -> Option<f64> {
+        let step = check * (guess * self.delta / (guess + self.delta));
+        let converged = newton.method == InversionMethod::PaperFromForce
+            && damage > 0.0
+            && guess >= self.u_e
+            && newton.max_iterations >= 1
+            && step.is_finite()
+            && step.abs() <= newton.tolerance;
+        converged.then(|| (guess - step).max(self.u_e))
+    }
+
     fn kappa_after_check(&self, damage: f64, newton: &Newton, guess: f64, check: f64) -> Inversion {
         // The check's ratio is the first iteration's where the iteration starts at the guess.
         let resumes = newton.method == InversionMethod::PaperFromForce

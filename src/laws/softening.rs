@@ -382,11 +382,57 @@ fn tension_update<C: FromBond>(
                 };
                 return softened(law, st, trial, approach, kappa, advanced, step);
             }
+            FromForce::OneStep(kappa) => {
+                // Eq. (15) converged in the iteration's first step from the guess: the rest of
+                // `tension_update_general` from that κ, in line.
+                let old = super::curve::Inversion {
+                    kappa,
+                    iterations: 1,
+                    fallback: false,
+                };
+                let strength_old = (1.0 - st.damage) * trial.spring.k * kappa; // as in at_damage
+                return tension_update_from(law, st, trial, approach, old, strength_old);
+            }
             FromForce::Checked(ratio) => check = Some(ratio),
-            FromForce::NotSoftening => {}
+            FromForce::NotSoftening => {
+                // An unloading bond: the trial force's own κ below the root of Eq. (9) for D_f
+                // puts it inside the current surface, the elastic step without the inversion
+                // (which from a guess below the root takes several iterations).
+                let kappa = trial.resultant * trial.spring.compliance / (1.0 - st.damage);
+                if trial
+                    .curve
+                    .clearly_below_root(st.damage, kappa, &law.newton)
+                {
+                    let step = Step {
+                        iterations: 0,
+                        fallback: false,
+                    };
+                    return elastic_inside(st, trial, approach, step);
+                }
+            }
         }
     }
     tension_update_general(law, st, trial, approach, check)
+}
+
+/// The elastic step inside the current yield surface: the trial forces, D_f and the dissipation
+/// kept.
+#[inline(always)]
+fn elastic_inside<C>(st: &BondState, trial: &Trial<C>, approach: f64, step: Step) -> TensionUpdate {
+    let values = TensionValues {
+        approach,
+        force_normal: trial.f_n,
+        force_shear: trial.f_s,
+        approach_plastic: st.approach_plastic,
+        damage: st.damage,
+        dissipated_normal: st.dissipated_normal,
+        dissipated_shear: st.dissipated_shear,
+    };
+    TensionUpdate {
+        values,
+        step,
+        breaks: false,
+    }
 }
 
 /// What [`keep_softening`] found.
@@ -394,6 +440,9 @@ enum FromForce {
     /// The guess is the root and the bond softens: the new κ (m) and (S_sof(κ), energy
     /// dissipated on the way).
     Kept(f64, (f64, f64)),
+    /// The guess is not the root, and the paper's iteration from it converged in its first step
+    /// (a bond whose direction turned a little, as in a packing): that κ (m).
+    OneStep(f64),
     /// The guess is not the root; [`SofteningCurve::root_check`]'s evaluation at it.
     Checked(f64),
     /// Not a softening step from the guess (the check was not made).
@@ -421,7 +470,10 @@ fn keep_softening<C: FromBond>(law: &Law, damage: f64, trial: &Trial<C>) -> From
     let advanced = curve.advance(guess, strength_old, increment);
     let (root, check) = curve.root_check(damage, guess, &law.newton);
     if !root {
-        return FromForce::Checked(check); // Eq. (15) from the guess needs more iterations
+        return match curve.first_step_converged(damage, guess, check, &law.newton) {
+            Some(kappa) => FromForce::OneStep(kappa),
+            None => FromForce::Checked(check), // Eq. (15) from the guess needs more iterations
+        };
     }
     FromForce::Kept(guess + increment, advanced)
 }
@@ -470,20 +522,7 @@ fn tension_update_from<C: FromBond>(
     let kappa = old.kappa + increment;
     // Inside the current yield surface, or on it to round-off: elastic.
     if trial.resultant <= strength_old * ON_SURFACE || kappa <= old.kappa {
-        let values = TensionValues {
-            approach,
-            force_normal: trial.f_n,
-            force_shear: trial.f_s,
-            approach_plastic: st.approach_plastic,
-            damage: st.damage,
-            dissipated_normal: st.dissipated_normal,
-            dissipated_shear: st.dissipated_shear,
-        };
-        return TensionUpdate {
-            values,
-            step,
-            breaks: false,
-        };
+        return elastic_inside(st, trial, approach, step);
     }
     let advanced = curve.advance(old.kappa, strength_old, increment);
     softened(law, st, trial, approach, kappa, advanced, step)
@@ -564,4 +603,70 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
         frictional_contact::break_bond(law, st);
     }
     step
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::{self, Geometry, LawParams};
+    use crate::laws::exponential_softening::ExponentialCurve;
+    use crate::laws::LawKind;
+
+    /// The in-line first step of the start from the force ([`FromForce::OneStep`]) gives the
+    /// general update's values, bit for bit: bonds softened along 0–50°, then loaded 2–20° off
+    /// that direction, as in a packing.
+    #[test]
+    fn one_step_from_the_force_is_the_general_update() {
+        let mut params = LawParams::new(
+            LawKind::ExponentialSoftening,
+            33e9,
+            16.5e9,
+            35e3,
+            35e3,
+            0.5,
+            25.0,
+        );
+        params.inversion = InversionMethod::PaperFromForce as u32;
+        let law = params.validate().unwrap();
+        let fresh = api::create(&params, &Geometry::disk_2d(5e-3, 5e-3, 1.0)).unwrap();
+        let u_e = 35e3 / 33e9;
+        let mut one_step = 0;
+        for a in 0..10 {
+            let alpha = (a as f64 * 5.0).to_radians();
+            let mut block = fresh;
+            let st = BondState::from_slice_mut(&mut block);
+            for _ in 0..300 {
+                let d = 0.01 * u_e;
+                crate::laws::update(&law, st, -d * alpha.cos(), [d * alpha.sin(), 0.0, 0.0]);
+            }
+            for turn in [2.0f64, 5.0, 10.0, 20.0] {
+                let beta = alpha + turn.to_radians();
+                let mut s = *st;
+                for _ in 0..50 {
+                    let d = 1e-4 * u_e;
+                    let (du_n, du_s) = (-d * beta.cos(), [d * beta.sin(), 0.0, 0.0]);
+                    let p = prepare_tension::<ExponentialCurve>(&law, &s, du_n, du_s).unwrap();
+                    if let FromForce::OneStep(_) = keep_softening(&law, s.damage, &p.trial) {
+                        one_step += 1;
+                        let (_, check) =
+                            p.trial
+                                .curve
+                                .root_check(s.damage, p.trial.guess, &law.newton);
+                        let fast = tension_update(&law, &s, &p.trial, p.approach).values;
+                        let general =
+                            tension_update_general(&law, &s, &p.trial, p.approach, Some(check))
+                                .values;
+                        let mut a = s;
+                        let mut b = s;
+                        fast.store(&mut a);
+                        general.store(&mut b);
+                        let bits = |x: &BondState| x.as_array().map(f64::to_bits);
+                        assert_eq!(bits(&a), bits(&b), "α {a:?}, turned {turn}°");
+                    }
+                    crate::laws::update(&law, &mut s, du_n, du_s);
+                }
+            }
+        }
+        assert!(one_step >= 500, "{one_step} of 2000 updates in one step");
+    }
 }
