@@ -108,6 +108,8 @@ enum DembondInversionMethod
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
   // The paper's Newton–Raphson on Eq. (9), started at u_e; log-space fallback past the cap.
+  // (Every method: an unloading bond whose trial force one evaluation of Eq. (9) puts inside
+  // the surface of its D_f takes the elastic step without the inversion, which it does not use.)
   DEMBOND_INVERSION_METHOD_PAPER = 0,
   // The paper's Newton–Raphson started from the closed-form estimate instead of u_e.
   DEMBOND_INVERSION_METHOD_PAPER_FROM_ESTIMATE = 1,
@@ -119,9 +121,8 @@ enum DembondInversionMethod
   // The paper's Newton–Raphson started from the κ that the bond's current force implies,
   // F_α/((1 − D_f)K_α) by Eq. (10) (exact while the bond stays on its yield surface, that is
   // while it keeps softening; below the root on unloading), never below u_e: one iteration while
-  // a softening bond keeps its direction, the first step in line where it turned a little (as
-  // in a packing), and none for an unloading bond whose trial force one evaluation of Eq. (9)
-  // puts inside the current surface.
+  // a softening bond keeps its direction, and the first step in line where it turned a little
+  // (as in a packing).
   DEMBOND_INVERSION_METHOD_PAPER_FROM_FORCE = 4,
 };
 #ifndef __cplusplus

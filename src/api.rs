@@ -1052,7 +1052,7 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
 
 /// The bonds at `indices` (ascending) out of line, for the exponential law with the paper's
 /// inversion from u_e ([`batch_deferred`], [`batch_run_out_of_line`]): the damaged bonds loaded
-/// on the tension side go in pairs, whose two Newton–Raphson iterations run interleaved
+/// on the tension side that do not unload (`laws::softening::try_unloading`) go in pairs, whose two Newton–Raphson iterations run interleaved
 /// ([`ExponentialCurve::newton_paper_pair`]: 126–133 against 167–174 ns for two inversions in a
 /// throwaway program); every other bond, and a pair's bond whose result is not finite or that
 /// breaks, as [`update_out_of_line`]. Each result is the single update's, bit for bit, and
@@ -1069,7 +1069,7 @@ fn paper_pairs<const DIM: usize>(
     first: &mut Option<(usize, Error)>,
 ) -> Option<usize> {
     use laws::exponential_softening::ExponentialCurve;
-    use laws::softening::{finish_tension, prepare_tension, PendingTension};
+    use laws::softening::{finish_tension, prepare_tension, try_unloading, PendingTension};
     // A bond whose inversion waits for a partner: its index and shear increment.
     let mut held: Option<(usize, [f64; 3], PendingTension<ExponentialCurve>)> = None;
     let record = |i: usize, e: Error, first: &mut Option<(usize, Error)>| {
@@ -1127,6 +1127,16 @@ fn paper_pairs<const DIM: usize>(
             }
             continue;
         };
+        // An unloading bond needs no inversion (`laws::softening::try_unloading`).
+        if let Some(values) = try_unloading(law, BondState::from_slice(&states[i]), &p) {
+            let block = &mut states[i];
+            if values.is_finite() {
+                values.store(BondState::from_slice_mut(block));
+            } else if let Err(e) = step_general(law, block, du_n[i], s) {
+                record(i, e, first);
+            }
+            continue;
+        }
         let Some((j, sj, pj)) = held.take() else {
             held = Some((i, s, p));
             continue;

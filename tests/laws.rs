@@ -173,11 +173,12 @@ fn unload_and_reload_follow_eq11_without_extra_dissipation() {
 }
 
 #[test]
-fn an_unloading_bond_needs_no_inversion_from_the_force() {
-    // Soften along α = 30°, unload, reload: unloading, the start from the force finds the trial
-    // force inside the current surface with one evaluation of Eq. (9) and no iteration; the
-    // paper's start at u_e iterates to κ at every step. Both leave the same state to the bit,
-    // and reloading up to the curve (inverted by both) stays elastic.
+fn an_unloading_bond_needs_no_inversion() {
+    // Soften along α = 30°, unload, reload. Unloading, the trial force lies inside the surface of
+    // the bond's D_f, which one evaluation of Eq. (9) decides: neither start of the inversion
+    // iterates. Reloading below the curve, both invert (the paper's start at u_e in several
+    // iterations). Both leave the same state to the bit, and the reload up to the curve stays
+    // elastic.
     let (params, geometry) = common::section31(LawKind::ExponentialSoftening);
     let mut paper = params;
     paper.inversion = dembond::laws::InversionMethod::Paper as u32;
@@ -194,15 +195,12 @@ fn an_unloading_bond_needs_no_inversion_from_the_force() {
             let rb = drive(&from_force, &mut b, 30.0, sign * d_lambda, 1);
             assert_eq!(common::bits(&a), common::bits(&b), "{phase}");
             assert_eq!(rb.damage, loaded.damage, "{phase} is elastic");
-            quick += (rb.newton_iterations == 0) as u32;
-            inverted += (ra.newton_iterations > 1) as u32;
+            quick += (ra.newton_iterations == 0 && rb.newton_iterations == 0) as u32;
+            inverted += (ra.newton_iterations > 1 && rb.newton_iterations >= 1) as u32;
         }
-        let expected = if sign < 0.0 { 400 } else { 0 };
-        assert_eq!(quick, expected, "{phase}: steps without an iteration");
-        assert_eq!(
-            inverted, 400,
-            "{phase}: the paper's start iterates at every step"
-        );
+        let (expected_quick, expected_inverted) = if sign < 0.0 { (400, 0) } else { (0, 400) };
+        assert_eq!(quick, expected_quick, "{phase}: steps without an iteration");
+        assert_eq!(inverted, expected_inverted, "{phase}: steps that invert");
     }
 }
 

@@ -193,12 +193,13 @@ proptest! {
         check_path(LawKind::ExponentialSoftening, InversionMethod::PaperFromForce, &p, angle)?;
     }
 
-    /// The start from the force skips the inversion of Eq. (15) for an unloading bond whose trial
-    /// force lies clearly inside the current surface (`SofteningCurve::clearly_below_root`): such
-    /// a step (no iteration reported, on a damaged bond) leaves the state, bit for bit, as the
-    /// paper's method does, which inverts from u_e at every step.
+    /// A damaged bond's step without an iteration of Eq. (15) (an unloading bond inside its
+    /// current surface, `SofteningCurve::clearly_below_root`) with the start from the force
+    /// leaves the state, bit for bit, as the paper's start at u_e does (the elastic steps of the
+    /// two starts agree; the test itself against the inversion: the unit test
+    /// `laws::softening::tests::unloading_is_the_update_with_the_inversion`).
     #[test]
-    fn exponential_from_force_skips_the_inversion_only_inside_the_surface(
+    fn exponential_steps_without_an_iteration_agree_between_the_starts(
         p in path(),
     ) {
         let (mut params, geometry) = common::section31(LawKind::ExponentialSoftening);

@@ -73,6 +73,8 @@ impl LawKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum InversionMethod {
     /// The paper's Newton–Raphson on Eq. (9), started at u_e; log-space fallback past the cap.
+    /// (Every method: an unloading bond whose trial force one evaluation of Eq. (9) puts inside
+    /// the surface of its D_f takes the elastic step without the inversion, which it does not use.)
     #[default]
     Paper = 0,
     /// The paper's Newton–Raphson started from the closed-form estimate instead of u_e.
@@ -85,9 +87,8 @@ pub enum InversionMethod {
     /// The paper's Newton–Raphson started from the κ that the bond's current force implies,
     /// F_α/((1 − D_f)K_α) by Eq. (10) (exact while the bond stays on its yield surface, that is
     /// while it keeps softening; below the root on unloading), never below u_e: one iteration while
-    /// a softening bond keeps its direction, the first step in line where it turned a little (as
-    /// in a packing), and none for an unloading bond whose trial force one evaluation of Eq. (9)
-    /// puts inside the current surface.
+    /// a softening bond keeps its direction, and the first step in line where it turned a little
+    /// (as in a packing).
     PaperFromForce = 4,
 }
 

@@ -253,6 +253,8 @@ struct Trial<C> {
     curve: C,
     /// The κ that the stored force implies (m), the from-force start of Eq. (15).
     guess: f64,
+    /// The stored force's resultant on the tension side (N), 0 on the compression side.
+    stored_resultant: f64,
 }
 
 impl<C: FromBond> Trial<C> {
@@ -290,8 +292,8 @@ impl<C: FromBond> Trial<C> {
         // the bond sits on its yield surface (F_α = (1 − D_f)K_α κ). The division by 1 − D_f
         // first: it needs the state only, so it runs beside the trial force's square root instead
         // of after the spring's divisions (a link fewer on the update's dependent chain).
-        let guess = tension_resultant(st.force_normal, stored_shear) / (1.0 - st.damage)
-            * spring.compliance;
+        let stored_resultant = tension_resultant(st.force_normal, stored_shear);
+        let guess = stored_resultant / (1.0 - st.damage) * spring.compliance;
         Some(Trial {
             f_n,
             f_s,
@@ -301,6 +303,7 @@ impl<C: FromBond> Trial<C> {
             spring,
             curve,
             guess,
+            stored_resultant,
         })
     }
 }
@@ -394,25 +397,56 @@ fn tension_update<C: FromBond>(
                 return tension_update_from(law, st, trial, approach, old, strength_old);
             }
             FromForce::Checked(ratio) => check = Some(ratio),
-            FromForce::NotSoftening => {
-                // An unloading bond: the trial force's own κ below the root of Eq. (9) for D_f
-                // puts it inside the current surface, the elastic step without the inversion
-                // (which from a guess below the root takes several iterations).
-                let kappa = trial.resultant * trial.spring.compliance / (1.0 - st.damage);
-                if trial
-                    .curve
-                    .clearly_below_root(st.damage, kappa, &law.newton)
-                {
-                    let step = Step {
-                        iterations: 0,
-                        fallback: false,
-                    };
-                    return elastic_inside(st, trial, approach, step);
-                }
-            }
+            FromForce::NotSoftening => {}
+        }
+    }
+    if check.is_none() {
+        if let Some(update) = unloading(law, st, trial, approach) {
+            return update;
         }
     }
     tension_update_general(law, st, trial, approach, check)
+}
+
+/// The elastic step of an unloading bond, decided without the inversion of Eq. (15): a trial force
+/// below the stored one (F_α < |F|) whose own κ (F_α = (1 − D_f)K_α κ, Eq. (10) in its direction)
+/// lies below the root of Eq. (9) for D_f ([`SofteningCurve::clearly_below_root`]) is inside the
+/// current surface, the paper's elastic case of section 2.4 ("within the yield surface determined
+/// by D_f"), whatever κ the inversion would return; the values are the ones the update with the
+/// inversion gives, bit for bit. None otherwise (a bond that loads on, or a curve without the
+/// test). The inversion from u_e or from the force takes several iterations there, whose result
+/// the elastic step does not use.
+#[inline(always)]
+fn unloading<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    trial: &Trial<C>,
+    approach: f64,
+) -> Option<TensionUpdate> {
+    let below_stored = trial.resultant < trial.stored_resultant; // false for a NaN
+    if !below_stored {
+        return None;
+    }
+    let kappa = trial.resultant * trial.spring.compliance / (1.0 - st.damage);
+    let step = Step {
+        iterations: 0,
+        fallback: false,
+    };
+    trial
+        .curve
+        .clearly_below_root(st.damage, kappa, &law.newton)
+        .then(|| elastic_inside(st, trial, approach, step))
+}
+
+/// The unloading bond's elastic step (decided without the inversion of Eq. (15), as the full
+/// update decides it) for a bond prepared by [`prepare_tension`]: its values where it applies.
+#[inline(always)]
+pub fn try_unloading<C: FromBond>(
+    law: &Law,
+    st: &BondState,
+    pending: &PendingTension<C>,
+) -> Option<TensionValues> {
+    unloading(law, st, &pending.trial, pending.approach).map(|u| u.values)
 }
 
 /// The elastic step inside the current yield surface: the trial forces, D_f and the dissipation
@@ -668,5 +702,64 @@ mod tests {
             }
         }
         assert!(one_step >= 500, "{one_step} of 2000 updates in one step");
+    }
+
+    /// [`unloading`]'s elastic step is the update with the inversion of Eq. (15), bit for bit,
+    /// for both starts: bonds softened along 0–50°, then unloaded in steps, 0–20° off that
+    /// direction, down to a tenth of u_e before the plastic approach.
+    #[test]
+    fn unloading_is_the_update_with_the_inversion() {
+        for method in [InversionMethod::Paper, InversionMethod::PaperFromForce] {
+            let mut params = LawParams::new(
+                LawKind::ExponentialSoftening,
+                33e9,
+                16.5e9,
+                35e3,
+                35e3,
+                0.5,
+                25.0,
+            );
+            params.inversion = method as u32;
+            let law = params.validate().unwrap();
+            let fresh = api::create(&params, &Geometry::disk_2d(5e-3, 5e-3, 1.0)).unwrap();
+            let u_e = 35e3 / 33e9;
+            let mut skipped = 0;
+            for a in 0..10 {
+                let alpha = (a as f64 * 5.0).to_radians();
+                let mut block = fresh;
+                let st = BondState::from_slice_mut(&mut block);
+                for _ in 0..300 {
+                    let d = 0.01 * u_e;
+                    crate::laws::update(&law, st, -d * alpha.cos(), [d * alpha.sin(), 0.0, 0.0]);
+                }
+                for turn in [0.0f64, 5.0, 20.0] {
+                    let beta = alpha + turn.to_radians();
+                    let mut s = *st;
+                    for _ in 0..40 {
+                        let d = -0.02 * u_e;
+                        let (du_n, du_s) = (-d * beta.cos(), [d * beta.sin(), 0.0, 0.0]);
+                        let Some(p) = prepare_tension::<ExponentialCurve>(&law, &s, du_n, du_s)
+                        else {
+                            break; // past the plastic approach: the compression side
+                        };
+                        if let Some(quick) = unloading(&law, &s, &p.trial, p.approach) {
+                            skipped += 1;
+                            let full = tension_update_general(&law, &s, &p.trial, p.approach, None);
+                            let (mut x, mut y) = (s, s);
+                            quick.values.store(&mut x);
+                            full.values.store(&mut y);
+                            let bits = |b: &BondState| b.as_array().map(f64::to_bits);
+                            assert_eq!(bits(&x), bits(&y), "{method:?}, turned {turn}°");
+                            assert!(full.step.iterations >= 1 && !full.breaks);
+                        }
+                        crate::laws::update(&law, &mut s, du_n, du_s);
+                    }
+                }
+            }
+            assert!(
+                skipped >= 600,
+                "{method:?}: {skipped} unloading steps decided"
+            );
+        }
     }
 }
