@@ -253,8 +253,6 @@ struct Trial<C> {
     curve: C,
     /// The κ that the stored force implies (m), the from-force start of Eq. (15).
     guess: f64,
-    /// The stored force's resultant on the tension side (N), 0 on the compression side.
-    stored_resultant: f64,
 }
 
 impl<C: FromBond> Trial<C> {
@@ -292,8 +290,8 @@ impl<C: FromBond> Trial<C> {
         // the bond sits on its yield surface (F_α = (1 − D_f)K_α κ). The division by 1 − D_f
         // first: it needs the state only, so it runs beside the trial force's square root instead
         // of after the spring's divisions (a link fewer on the update's dependent chain).
-        let stored_resultant = tension_resultant(st.force_normal, stored_shear);
-        let guess = stored_resultant / (1.0 - st.damage) * spring.compliance;
+        let guess = tension_resultant(st.force_normal, stored_shear) / (1.0 - st.damage)
+            * spring.compliance;
         Some(Trial {
             f_n,
             f_s,
@@ -303,7 +301,6 @@ impl<C: FromBond> Trial<C> {
             spring,
             curve,
             guess,
-            stored_resultant,
         })
     }
 }
@@ -423,7 +420,9 @@ fn unloading<C: FromBond>(
     trial: &Trial<C>,
     approach: f64,
 ) -> Option<TensionUpdate> {
-    let below_stored = trial.resultant < trial.stored_resultant; // false for a NaN
+    // (1 − D_f)K_α times the guess is the stored force's resultant (Eq. (10)).
+    let stored = (1.0 - st.damage) * trial.spring.k * trial.guess;
+    let below_stored = trial.resultant < stored; // false for a NaN
     if !below_stored {
         return None;
     }
