@@ -645,11 +645,12 @@ mod tests {
     use crate::laws::exponential_softening::ExponentialCurve;
     use crate::laws::LawKind;
 
-    /// The in-line first step of the start from the force ([`FromForce::OneStep`]) gives the
-    /// general update's values, bit for bit: bonds softened along 0–50°, then loaded 2–20° off
-    /// that direction, as in a packing.
-    #[test]
-    fn one_step_from_the_force_is_the_general_update() {
+    /// u_e of section 3.1 in the normal direction (m).
+    const U_E: f64 = 35e3 / 33e9;
+
+    /// Section 3.1's exponential bond with the inversion `method`, softened along `alpha` (rad,
+    /// from the normal) in 300 steps of u_e/100: its law and state.
+    fn softened_along(method: InversionMethod, alpha: f64) -> (Law, BondState) {
         let mut params = LawParams::new(
             LawKind::ExponentialSoftening,
             33e9,
@@ -659,42 +660,52 @@ mod tests {
             0.5,
             25.0,
         );
-        params.inversion = InversionMethod::PaperFromForce as u32;
+        params.inversion = method as u32;
         let law = params.validate().unwrap();
-        let fresh = api::create(&params, &Geometry::disk_2d(5e-3, 5e-3, 1.0)).unwrap();
-        let u_e = 35e3 / 33e9;
+        let mut block = api::create(&params, &Geometry::disk_2d(5e-3, 5e-3, 1.0)).unwrap();
+        let st = BondState::from_slice_mut(&mut block);
+        for _ in 0..300 {
+            let d = 0.01 * U_E;
+            crate::laws::update(&law, st, -d * alpha.cos(), [d * alpha.sin(), 0.0, 0.0]);
+        }
+        (law, *st)
+    }
+
+    /// The bits of `st` with `values` stored.
+    fn bits_with(st: &BondState, values: &TensionValues) -> [u64; 16] {
+        let mut s = *st;
+        values.store(&mut s);
+        s.as_array().map(f64::to_bits)
+    }
+
+    /// The in-line first step of the start from the force ([`FromForce::OneStep`]) gives the
+    /// general update's values, bit for bit: bonds softened along 0–45°, then loaded 2–20° off
+    /// that direction, as in a packing.
+    #[test]
+    fn one_step_from_the_force_is_the_general_update() {
         let mut one_step = 0;
         for a in 0..10 {
             let alpha = (a as f64 * 5.0).to_radians();
-            let mut block = fresh;
-            let st = BondState::from_slice_mut(&mut block);
-            for _ in 0..300 {
-                let d = 0.01 * u_e;
-                crate::laws::update(&law, st, -d * alpha.cos(), [d * alpha.sin(), 0.0, 0.0]);
-            }
+            let (law, st) = softened_along(InversionMethod::PaperFromForce, alpha);
             for turn in [2.0f64, 5.0, 10.0, 20.0] {
                 let beta = alpha + turn.to_radians();
-                let mut s = *st;
+                let mut s = st;
                 for _ in 0..50 {
-                    let d = 1e-4 * u_e;
+                    let d = 1e-4 * U_E;
                     let (du_n, du_s) = (-d * beta.cos(), [d * beta.sin(), 0.0, 0.0]);
                     let p = prepare_tension::<ExponentialCurve>(&law, &s, du_n, du_s).unwrap();
                     if let FromForce::OneStep(_) = keep_softening(&law, s.damage, &p.trial) {
                         one_step += 1;
-                        let (_, check) =
-                            p.trial
-                                .curve
-                                .root_check(s.damage, p.trial.guess, &law.newton);
-                        let fast = tension_update(&law, &s, &p.trial, p.approach).values;
+                        let trial = &p.trial;
+                        let (_, check) = trial.curve.root_check(s.damage, trial.guess, &law.newton);
+                        let fast = tension_update(&law, &s, trial, p.approach);
                         let general =
-                            tension_update_general(&law, &s, &p.trial, p.approach, Some(check))
-                                .values;
-                        let mut a = s;
-                        let mut b = s;
-                        fast.store(&mut a);
-                        general.store(&mut b);
-                        let bits = |x: &BondState| x.as_array().map(f64::to_bits);
-                        assert_eq!(bits(&a), bits(&b), "α {a:?}, turned {turn}°");
+                            tension_update_general(&law, &s, trial, p.approach, Some(check));
+                        assert_eq!(
+                            bits_with(&s, &fast.values),
+                            bits_with(&s, &general.values),
+                            "softened along {a}·5°, turned {turn}°"
+                        );
                     }
                     crate::laws::update(&law, &mut s, du_n, du_s);
                 }
@@ -704,38 +715,20 @@ mod tests {
     }
 
     /// [`unloading`]'s elastic step is the update with the inversion of Eq. (15), bit for bit,
-    /// for both starts: bonds softened along 0–50°, then unloaded in steps, 0–20° off that
-    /// direction, down to a tenth of u_e before the plastic approach.
+    /// for both starts: bonds softened along 0–45°, then unloaded in steps of u_e/50, 0–20° off
+    /// that direction, until they reach the compression side.
     #[test]
     fn unloading_is_the_update_with_the_inversion() {
         for method in [InversionMethod::Paper, InversionMethod::PaperFromForce] {
-            let mut params = LawParams::new(
-                LawKind::ExponentialSoftening,
-                33e9,
-                16.5e9,
-                35e3,
-                35e3,
-                0.5,
-                25.0,
-            );
-            params.inversion = method as u32;
-            let law = params.validate().unwrap();
-            let fresh = api::create(&params, &Geometry::disk_2d(5e-3, 5e-3, 1.0)).unwrap();
-            let u_e = 35e3 / 33e9;
             let mut skipped = 0;
             for a in 0..10 {
                 let alpha = (a as f64 * 5.0).to_radians();
-                let mut block = fresh;
-                let st = BondState::from_slice_mut(&mut block);
-                for _ in 0..300 {
-                    let d = 0.01 * u_e;
-                    crate::laws::update(&law, st, -d * alpha.cos(), [d * alpha.sin(), 0.0, 0.0]);
-                }
+                let (law, st) = softened_along(method, alpha);
                 for turn in [0.0f64, 5.0, 20.0] {
                     let beta = alpha + turn.to_radians();
-                    let mut s = *st;
+                    let mut s = st;
                     for _ in 0..40 {
-                        let d = -0.02 * u_e;
+                        let d = -0.02 * U_E;
                         let (du_n, du_s) = (-d * beta.cos(), [d * beta.sin(), 0.0, 0.0]);
                         let Some(p) = prepare_tension::<ExponentialCurve>(&law, &s, du_n, du_s)
                         else {
@@ -744,11 +737,11 @@ mod tests {
                         if let Some(quick) = unloading(&law, &s, &p.trial, p.approach) {
                             skipped += 1;
                             let full = tension_update_general(&law, &s, &p.trial, p.approach, None);
-                            let (mut x, mut y) = (s, s);
-                            quick.values.store(&mut x);
-                            full.values.store(&mut y);
-                            let bits = |b: &BondState| b.as_array().map(f64::to_bits);
-                            assert_eq!(bits(&x), bits(&y), "{method:?}, turned {turn}°");
+                            assert_eq!(
+                                bits_with(&s, &quick.values),
+                                bits_with(&s, &full.values),
+                                "{method:?}, softened along {a}·5°, turned {turn}°"
+                            );
                             assert!(full.step.iterations >= 1 && !full.breaks);
                         }
                         crate::laws::update(&law, &mut s, du_n, du_s);
