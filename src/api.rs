@@ -1050,12 +1050,18 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
     }
 }
 
+/// How many bonds' inversions [`paper_pairs`] interleaves (`ExponentialCurve::newton_paper_lanes`):
+/// four against two, the laws bench's softening row with the paper's start 100–116 against
+/// 117–155 ns (six rounds in turn, shared AMD EPYC, 2026-12-20).
+const PAPER_LANES: usize = 4;
+
 /// The bonds at `indices` (ascending) out of line, for the exponential law with the paper's
 /// inversion from u_e ([`batch_deferred`], [`batch_run_out_of_line`]): the damaged bonds loaded
-/// on the tension side that do not unload (`laws::softening::try_unloading`) go in pairs, whose two Newton–Raphson iterations run interleaved
-/// ([`ExponentialCurve::newton_paper_pair`]: 126–133 against 167–174 ns for two inversions in a
-/// throwaway program); every other bond, and a pair's bond whose result is not finite or that
-/// breaks, as [`update_out_of_line`]. Each result is the single update's, bit for bit, and
+/// on the tension side that do not unload (`laws::softening::try_unloading`) go in groups of
+/// [`PAPER_LANES`], whose Newton–Raphson iterations run interleaved
+/// ([`ExponentialCurve::newton_paper_lanes`]; for two, 126–133 against 167–174 ns for two
+/// inversions in a throwaway program); every other bond, and a grouped bond whose result is not
+/// finite or that breaks, as [`update_out_of_line`]. Each result is the single update's, bit for bit, and
 /// `first` gets the failure of the lowest index. With `stop_at_elastic` it stops after the first
 /// bond whose step is elastic and returns the index after it.
 #[inline(never)]
@@ -1070,8 +1076,10 @@ fn paper_pairs<const DIM: usize>(
 ) -> Option<usize> {
     use laws::exponential_softening::ExponentialCurve;
     use laws::softening::{finish_tension, prepare_tension, try_unloading, PendingTension};
-    // A bond whose inversion waits for a partner: its index and shear increment.
-    let mut held: Option<(usize, [f64; 3], PendingTension<ExponentialCurve>)> = None;
+    // Bonds whose inversions wait for the others of their lanes: index, shear increment, pending.
+    type Held = (usize, [f64; 3], PendingTension<ExponentialCurve>);
+    let mut held: [Option<Held>; PAPER_LANES] = std::array::from_fn(|_| None);
+    let mut count = 0;
     let record = |i: usize, e: Error, first: &mut Option<(usize, Error)>| {
         if first.as_ref().is_none_or(|(j, _)| i < *j) {
             *first = Some((i, e));
@@ -1137,23 +1145,27 @@ fn paper_pairs<const DIM: usize>(
             }
             continue;
         }
-        let Some((j, sj, pj)) = held.take() else {
-            held = Some((i, s, p));
+        held[count] = Some((i, s, p));
+        count += 1;
+        if count < PAPER_LANES {
             continue;
-        };
-        let damage = [
-            BondState::from_slice(&states[j]).damage,
-            BondState::from_slice(&states[i]).damage,
-        ];
-        let [old_j, old_i] =
-            ExponentialCurve::newton_paper_pair([pj.curve(), p.curve()], damage, &law.newton);
-        finish(j, sj, &pj, old_j, states, first);
-        finish(i, s, &p, old_i, states, first);
+        }
+        let lanes: [_; PAPER_LANES] = std::array::from_fn(|k| held[k].take().expect("held"));
+        count = 0;
+        let damage = lanes
+            .each_ref()
+            .map(|(j, _, _)| BondState::from_slice(&states[*j]).damage);
+        let curves = lanes.each_ref().map(|(_, _, pj)| pj.curve());
+        let old = ExponentialCurve::newton_paper_lanes(curves, damage, &law.newton);
+        for ((j, sj, pj), old) in lanes.iter().zip(old) {
+            finish(*j, *sj, pj, old, states, first);
+        }
     }
-    if let Some((j, sj, pj)) = held {
-        let damage = BondState::from_slice(&states[j]).damage;
+    // The last bonds, fewer than the lanes, one by one.
+    for (j, sj, pj) in held.iter().flatten() {
+        let damage = BondState::from_slice(&states[*j]).damage;
         let old = laws::curve::SofteningCurve::kappa_from_damage(pj.curve(), damage, &law.newton);
-        finish(j, sj, &pj, old, states, first);
+        finish(*j, *sj, pj, old, states, first);
     }
     after_elastic
 }

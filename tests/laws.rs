@@ -643,12 +643,12 @@ fn a_long_mixed_batch_equals_the_single_updates_to_the_bit() {
     }
 }
 
-/// Two inversions interleaved (the batch's pairs of damaged bonds with the paper's start at
-/// u_e) give each bond's single inversion to the bit: κ, the iteration count and the fallback
+/// Two or four inversions interleaved (the batch's groups of damaged bonds with the paper's start
+/// at u_e) give each bond's single inversion to the bit: κ, the iteration count and the fallback
 /// flag, for damages up to 1 − 1e-15 (past the paper's cap: the fallback), lanes that stop at
 /// different iterations, and caps of 0, 1, 3 and the default.
 #[test]
-fn two_inversions_in_lockstep_are_each_the_single_one() {
+fn inversions_in_lockstep_are_each_the_single_one() {
     let mut uniform = uniform_from(0x9e37_79b9_7f4a_7c15u64);
     let damages = [
         1e-12,
@@ -672,12 +672,22 @@ fn two_inversions_in_lockstep_are_each_the_single_one() {
                 let s = 1e3 * (1.0 + 99.0 * u);
                 ExponentialCurve::new(s, 19e9, s * s / 19e9 * (0.6 + 40.0 * u))
             };
-            let (a, b) = (curve(uniform()), curve(uniform()));
+            let c: [ExponentialCurve; 4] = std::array::from_fn(|_| curve(uniform()));
             let pick = |u: f64| damages[(u * damages.len() as f64) as usize % damages.len()];
-            let d = [pick(uniform()), pick(uniform())];
-            let pair = ExponentialCurve::newton_paper_pair([&a, &b], d, &newton);
-            for (k, c) in [a, b].iter().enumerate() {
+            let d: [f64; 4] = std::array::from_fn(|_| pick(uniform()));
+            let pair = ExponentialCurve::newton_paper_pair([&c[0], &c[1]], [d[0], d[1]], &newton);
+            let lanes = ExponentialCurve::newton_paper_lanes(c.each_ref(), d, &newton);
+            for (k, c) in c.iter().enumerate() {
                 let single = c.kappa_from_damage(d[k], &newton);
+                let same = (
+                    lanes[k].kappa.to_bits(),
+                    lanes[k].iterations,
+                    lanes[k].fallback,
+                ) == (single.kappa.to_bits(), single.iterations, single.fallback);
+                assert!(same, "four lanes: cap {cap}, D {}", d[k]);
+                if k >= 2 {
+                    continue;
+                }
                 assert_eq!(
                     pair[k].kappa.to_bits(),
                     single.kappa.to_bits(),

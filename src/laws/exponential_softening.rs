@@ -181,30 +181,35 @@ impl ExponentialCurve {
         }
     }
 
-    /// The inversion of [`InversionMethod::Paper`] for two bonds at once: the paper's
-    /// Newton–Raphson from u_e for curve `c[k]` and damage `damage[k]` (0 < D_f < 1), the two
-    /// iterations interleaved so that one's e^x runs while the other's waits (each is a chain of
-    /// dependent steps); each result is [`SofteningCurve::kappa_from_damage`]'s, bit for bit.
+    /// The inversion of [`InversionMethod::Paper`] for two bonds at once ([`Self::newton_paper_lanes`]).
     pub fn newton_paper_pair(c: [&Self; 2], damage: [f64; 2], newton: &Newton) -> [Inversion; 2] {
-        let remaining = [
-            (1.0 - damage[0]) * c[0].inv_u_e,
-            (1.0 - damage[1]) * c[1].inv_u_e,
-        ];
-        let mut u = [c[0].u_e, c[1].u_e];
-        let mut ratio = [
-            c[0].newton_ratio_libm(u[0], remaining[0]),
-            c[1].newton_ratio_libm(u[1], remaining[1]),
-        ];
+        Self::newton_paper_lanes(c, damage, newton)
+    }
+
+    /// The inversion of [`InversionMethod::Paper`] for `N` bonds at once: the paper's
+    /// Newton–Raphson from u_e for curve `c[k]` and damage `damage[k]` (0 < D_f < 1), the `N`
+    /// iterations interleaved so that one's e^x runs while the others wait (each is a chain of
+    /// dependent steps); each result is [`SofteningCurve::kappa_from_damage`]'s, bit for bit.
+    #[inline(always)]
+    pub fn newton_paper_lanes<const N: usize>(
+        c: [&Self; N],
+        damage: [f64; N],
+        newton: &Newton,
+    ) -> [Inversion; N] {
+        let remaining: [f64; N] = std::array::from_fn(|k| (1.0 - damage[k]) * c[k].inv_u_e);
+        let mut u: [f64; N] = std::array::from_fn(|k| c[k].u_e);
+        let mut ratio: [f64; N] =
+            std::array::from_fn(|k| c[k].newton_ratio_libm(u[k], remaining[k]));
         // (κ, iterations, converged) of each lane once it stops, as in newton_paper_after.
-        let mut done: [Option<(f64, u32, bool)>; 2] = [None, None];
-        for k in 0..2 {
+        let mut done: [Option<(f64, u32, bool)>; N] = [None; N];
+        for k in 0..N {
             if newton.max_iterations >= 1 && c[k].ratio_is_root(ratio[k], u[k]) {
                 done[k] = Some((u[k], 1, true));
             }
         }
         let mut it = 1;
-        while it <= newton.max_iterations && (done[0].is_none() || done[1].is_none()) {
-            for k in 0..2 {
+        while it <= newton.max_iterations && done.iter().any(|d| d.is_none()) {
+            for k in 0..N {
                 if done[k].is_some() {
                     continue;
                 }
