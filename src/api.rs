@@ -1033,7 +1033,7 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
 ) {
     let law = &with_kind::<KIND>(law);
     if KIND == 2 && law.newton.method == InversionMethod::Paper {
-        paper_pairs::<DIM>(
+        paper_lanes::<DIM>(
             law,
             states,
             du_n,
@@ -1050,9 +1050,9 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
     }
 }
 
-/// How many bonds' inversions [`paper_pairs`] interleaves (`ExponentialCurve::newton_paper_lanes`):
-/// four against two, the laws bench's softening row with the paper's start 100–116 against
-/// 117–155 ns (six rounds in turn, shared AMD EPYC, 2026-12-20).
+/// How many bonds' inversions [`paper_lanes`] interleaves (`ExponentialCurve::newton_paper_lanes`):
+/// four against two, the laws bench's softening row with the paper's start 98 against 115 ns (the
+/// best of five rounds in turn, shared AMD EPYC, 2026-12-20).
 const PAPER_LANES: usize = 4;
 
 /// The bonds at `indices` (ascending) out of line, for the exponential law with the paper's
@@ -1065,7 +1065,7 @@ const PAPER_LANES: usize = 4;
 /// `first` gets the failure of the lowest index. With `stop_at_elastic` it stops after the first
 /// bond whose step is elastic and returns the index after it.
 #[inline(never)]
-fn paper_pairs<const DIM: usize>(
+fn paper_lanes<const DIM: usize>(
     law: &laws::Law,
     states: &mut [[f64; STATE_LEN]],
     du_n: &[f64],
@@ -1214,7 +1214,7 @@ fn batch_run_out_of_line<const DIM: usize, const KIND: u8>(
     let law = &with_kind::<KIND>(law);
     if KIND == 2 && law.newton.method == InversionMethod::Paper {
         let n = states.len();
-        return paper_pairs::<DIM>(law, states, du_n, du_s, start..n, true, first).unwrap_or(n);
+        return paper_lanes::<DIM>(law, states, du_n, du_s, start..n, true, first).unwrap_or(n);
     }
     for i in start..states.len() {
         if let Some(ahead) = states.get(i + PREFETCH_AHEAD) {

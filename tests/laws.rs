@@ -675,7 +675,7 @@ fn inversions_in_lockstep_are_each_the_single_one() {
             let c: [ExponentialCurve; 4] = std::array::from_fn(|_| curve(uniform()));
             let pick = |u: f64| damages[(u * damages.len() as f64) as usize % damages.len()];
             let d: [f64; 4] = std::array::from_fn(|_| pick(uniform()));
-            let pair = ExponentialCurve::newton_paper_pair([&c[0], &c[1]], [d[0], d[1]], &newton);
+            let pair = ExponentialCurve::newton_paper_lanes([&c[0], &c[1]], [d[0], d[1]], &newton);
             let lanes = ExponentialCurve::newton_paper_lanes(c.each_ref(), d, &newton);
             for (k, c) in c.iter().enumerate() {
                 let single = c.kappa_from_damage(d[k], &newton);

@@ -132,8 +132,8 @@ pub trait SofteningCurve {
     /// Whether `kappa` (m) lies below the κ of the damage `damage` (0 < D_f < 1) by more than the
     /// inversion of Eq. (15) with `newton` can err, so that a trial force whose κ-equivalent it is
     /// lies inside the current yield surface whatever the inversion returns. One evaluation of the
-    /// curve instead of the inversion, for [`InversionMethod::PaperFromForce`]'s unloading bonds.
-    /// False by default (the update then inverts).
+    /// curve instead of the inversion, for an unloading bond (every inversion method). False by
+    /// default (the update then inverts).
     fn clearly_below_root(&self, _damage: f64, _kappa: f64, _newton: &Newton) -> bool {
         false
     }

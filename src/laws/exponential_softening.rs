@@ -181,11 +181,6 @@ impl ExponentialCurve {
         }
     }
 
-    /// The inversion of [`InversionMethod::Paper`] for two bonds at once ([`Self::newton_paper_lanes`]).
-    pub fn newton_paper_pair(c: [&Self; 2], damage: [f64; 2], newton: &Newton) -> [Inversion; 2] {
-        Self::newton_paper_lanes(c, damage, newton)
-    }
-
     /// The inversion of [`InversionMethod::Paper`] for `N` bonds at once: the paper's
     /// Newton–Raphson from u_e for curve `c[k]` and damage `damage[k]` (0 < D_f < 1), the `N`
     /// iterations interleaved so that one's e^x runs while the others wait (each is a chain of

@@ -170,8 +170,8 @@ pub fn try_tension<C: FromBond>(
 }
 
 /// [`try_tension`] up to the inversion of Eq. (15): the trial force and what follows from it
-/// and the state, for a caller that inverts two bonds' damage together
-/// ([`super::exponential_softening::ExponentialCurve::newton_paper_pair`]) and ends each by
+/// and the state, for a caller that inverts several bonds' damage together
+/// ([`super::exponential_softening::ExponentialCurve::newton_paper_lanes`]) and ends each by
 /// [`finish_tension`]. None where `try_tension` is None before it inverts.
 pub struct PendingTension<C> {
     trial: Trial<C>,
