@@ -1050,17 +1050,17 @@ fn batch_deferred<const DIM: usize, const KIND: u8>(
     }
 }
 
-/// How many bonds' inversions [`paper_lanes`] interleaves (`ExponentialCurve::newton_paper_lanes`):
-/// four against two, the laws bench's softening row with the paper's start 98 against 115 ns (the
-/// best of five rounds in turn, shared AMD EPYC, 2026-12-20).
-const PAPER_LANES: usize = 4;
+/// How many bonds' inversions [`paper_lanes`] runs in lockstep (`ExponentialCurve::newton_paper_lanes`,
+/// two vector registers of four with AVX2): eight against four, the laws bench's softening row
+/// with the paper's start 73–93 against 92–113 ns, the mixed row 35–48 against 38–51 (four rounds
+/// in turn); sixteen made the driver slower (shared AMD EPYC, 2026-12-20).
+const PAPER_LANES: usize = 8;
 
 /// The bonds at `indices` (ascending) out of line, for the exponential law with the paper's
 /// inversion from u_e ([`batch_deferred`], [`batch_run_out_of_line`]): the damaged bonds loaded
 /// on the tension side that do not unload (`laws::softening::try_unloading`) go in groups of
-/// [`PAPER_LANES`], whose Newton–Raphson iterations run interleaved
-/// ([`ExponentialCurve::newton_paper_lanes`]; for two, 126–133 against 167–174 ns for two
-/// inversions in a throwaway program); every other bond, and a grouped bond whose result is not
+/// [`PAPER_LANES`], whose Newton–Raphson iterations run in lockstep
+/// ([`ExponentialCurve::newton_paper_lanes`]); every other bond, and a grouped bond whose result is not
 /// finite or that breaks, as [`update_out_of_line`]. Each result is the single update's, bit for bit, and
 /// `first` gets the failure of the lowest index. With `stop_at_elastic` it stops after the first
 /// bond whose step is elastic and returns the index after it.

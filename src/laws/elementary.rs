@@ -6,8 +6,9 @@
 //! than its arithmetic: every floating-point value live across the call is spilled to the stack
 //! and reloaded (the x86-64 ABI saves no xmm register). With libm's e^x the batched update
 //! measured 42 ns, its e^x computed and not used 42, and left out 31; with [`exp`], 40
-//! (`benches/laws.rs`, 2026-12-16). The Newton iterations themselves keep libm's e^x, whose
-//! latency is the shorter on their dependent chain.
+//! (`benches/laws.rs`, 2026-12-16). The Newton iterations of Eq. (15) use [`exp_fused`] (and
+//! [`exp_fused_lanes`] for several bonds at once): with FMA instructions its dependent chain is
+//! as short as libm's, without the call, and several of them pack into vector registers.
 
 /// Beyond this |x| [`exp`] hands over to libm (overflow, subnormal results, NaN).
 const EXP_RANGE: f64 = 700.0;
@@ -115,6 +116,60 @@ pub fn exp(x: f64) -> f64 {
     scale * (1.0 + small)
 }
 
+/// e^x by fused multiply-adds (`f64::mul_add`, rounded once each), within 2 ulps of libm's `exp`
+/// (the test finds at most 1), with no call for |x| ≤ 700: the argument reduction and table of
+/// [`exp`], its polynomial in Estrin's scheme with each product and sum fused. For the
+/// iterations of Eq. (15), whose dependent chain this shortens against [`exp`] (and against a
+/// call to libm) where the caller is compiled with FMA instructions
+/// (`exponential_softening`'s dispatch); elsewhere `mul_add` is correct and slow (a call to
+/// libm's `fma`), with the same result to the bit.
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // the negation sends a NaN to libm: one compare
+pub fn exp_fused(x: f64) -> f64 {
+    if !(x.abs() <= EXP_RANGE) {
+        return x.exp();
+    }
+    exp_fused_in_range([x])[0]
+}
+
+/// [`exp_fused`] of `N` arguments at once, each lane bit for bit `exp_fused(x[k])`: the same
+/// operations lane by lane, which the compiler packs into vector registers (the table read lane
+/// by lane). Where any |x| exceeds 700 (or is a NaN) every lane goes through [`exp_fused`].
+#[inline(always)]
+pub fn exp_fused_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
+    if !x.iter().fold(true, |all, v| all & (v.abs() <= EXP_RANGE)) {
+        return x.map(exp_fused);
+    }
+    exp_fused_in_range(x)
+}
+
+/// The arithmetic of [`exp_fused`] for arguments with |x| ≤ 700.
+#[inline(always)]
+fn exp_fused_in_range<const N: usize>(x: [f64; N]) -> [f64; N] {
+    const SIXTY_FOUR_OVER_LN2: f64 = 64.0 * std::f64::consts::LOG2_E;
+    // ln 2/64 = HI + LO as in exp.
+    const HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000) / 64.0;
+    const LO: f64 = 2.981_585_826_985_293_3e-12;
+    const SHIFTER: f64 = 6_755_399_441_055_744.0;
+    let shifted: [f64; N] = std::array::from_fn(|k| x[k].mul_add(SIXTY_FOUR_OVER_LN2, SHIFTER));
+    let r: [f64; N] = std::array::from_fn(|k| {
+        let kf = shifted[k] - SHIFTER;
+        (-kf).mul_add(LO, (-kf).mul_add(HI, x[k]))
+    });
+    let scale: [f64; N] = std::array::from_fn(|k| {
+        let k_bits = shifted[k].to_bits() as i64;
+        let table = EXP2_SIXTY_FOURTHS[(k_bits & 63) as usize];
+        f64::from_bits(table.wrapping_add(((k_bits >> 6) as u64) << 52))
+    });
+    std::array::from_fn(|k| {
+        let r = r[k];
+        let (r2, r4) = (r * r, (r * r) * (r * r));
+        let low = r2.mul_add(r.mul_add(1.0 / 6.0, 1.0 / 2.0), r);
+        let small = r4.mul_add(r.mul_add(1.0 / 120.0, 1.0 / 24.0), low);
+        scale[k].mul_add(small, scale[k])
+    })
+}
+
 /// Below this |x| [`exp_m1_nonpositive`] is a polynomial: a step of an explicit DEM moves κ by a
 /// small fraction of the decay length δ, and libm's `exp_m1` is the slowest link of the update
 /// (about twice `exp`).
@@ -205,6 +260,43 @@ mod tests {
             assert_eq!(exp(x), x.exp(), "x = {x}");
         }
         assert!(exp(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn the_fused_exp_is_within_two_ulps_of_libm_and_the_same_in_lanes() {
+        let mut worst = 0;
+        let mut seed = 987u64;
+        for i in 0..100_000 {
+            let x: [f64; 4] = std::array::from_fn(|_| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let unit = (seed >> 11) as f64 / (1u64 << 53) as f64;
+                if i % 2 == 0 {
+                    40.0 * unit
+                } else {
+                    EXP_RANGE * (2.0 * unit - 1.0)
+                }
+            });
+            let lanes = exp_fused_lanes(x);
+            for k in 0..4 {
+                assert_eq!(
+                    lanes[k].to_bits(),
+                    exp_fused(x[k]).to_bits(),
+                    "x = {}",
+                    x[k]
+                );
+                worst = worst.max(ulps(lanes[k], x[k].exp()));
+            }
+        }
+        assert!(worst <= 2, "worst {worst} ulps");
+        assert_eq!(exp_fused(0.0), 1.0);
+        for odd in [710.0, -800.0, f64::INFINITY, f64::NEG_INFINITY] {
+            let lanes = exp_fused_lanes([1.0, odd]);
+            assert_eq!(lanes[0].to_bits(), exp_fused(1.0).to_bits());
+            assert_eq!(lanes[1], odd.exp(), "x = {odd}");
+        }
+        assert!(exp_fused_lanes([1.0, f64::NAN])[1].is_nan());
     }
 
     #[test]

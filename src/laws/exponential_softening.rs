@@ -91,28 +91,72 @@ impl ExponentialCurve {
     /// = (u/u_e)e^x needs no division, and uδ/(u + δ) depends on u alone, so no division waits
     /// for the exponential. (It also keeps the digits that 1 − a − D_f loses as D_f → 1.)
     pub fn newton_paper_from(&self, u: f64, damage: f64, newton: &Newton) -> (f64, u32, bool) {
-        let first = self.newton_ratio_libm(u, (1.0 - damage) * self.inv_u_e);
-        self.newton_paper_after(u, first, damage, newton)
+        self.newton_paper_run(u, None, damage, newton)
     }
 
     /// [`Self::newton_paper_from`] whose first iteration's ratio at `u` (`first`, of
     /// [`Self::newton_ratio`]) is known: the check of the from-force start has evaluated it.
     fn newton_paper_after(
         &self,
-        mut u: f64,
+        u: f64,
         first: f64,
         damage: f64,
         newton: &Newton,
     ) -> (f64, u32, bool) {
+        self.newton_paper_run(u, Some(first), damage, newton)
+    }
+
+    /// [`Self::newton_paper_iterate`] compiled with FMA instructions where the CPU has them
+    /// (checked at run time, once per process), else without: the same operations, so the same
+    /// result to the bit, a shorter chain with them.
+    #[inline(always)]
+    fn newton_paper_run(
+        &self,
+        u: f64,
+        first: Option<f64>,
+        damage: f64,
+        newton: &Newton,
+    ) -> (f64, u32, bool) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has the FMA instructions (checked on the line above).
+            return unsafe { self.newton_paper_fma(u, first, damage, newton) };
+        }
+        self.newton_paper_iterate(u, first, damage, newton)
+    }
+
+    /// [`Self::newton_paper_iterate`] with FMA instructions.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    fn newton_paper_fma(
+        &self,
+        u: f64,
+        first: Option<f64>,
+        damage: f64,
+        newton: &Newton,
+    ) -> (f64, u32, bool) {
+        self.newton_paper_iterate(u, first, damage, newton)
+    }
+
+    /// The paper's Newton–Raphson on Eq. (9) from `u`, whose first ratio ([`Self::newton_ratio`])
+    /// is `first` where known; the later ones by [`Self::newton_ratio_fused`].
+    #[inline(always)]
+    fn newton_paper_iterate(
+        &self,
+        mut u: f64,
+        first: Option<f64>,
+        damage: f64,
+        newton: &Newton,
+    ) -> (f64, u32, bool) {
         let (u_e, delta) = (self.u_e, self.delta);
-        if newton.max_iterations >= 1 && self.ratio_is_root(first, u) {
+        let remaining_per_u_e = (1.0 - damage) * self.inv_u_e; // (1 − D_f)/u_e
+        let mut ratio = first.unwrap_or_else(|| self.newton_ratio_fused(u, remaining_per_u_e));
+        if newton.max_iterations >= 1 && self.ratio_is_root(ratio, u) {
             // The start is the root to round-off (the force guess of a bond that stays on its
             // yield surface): it is returned unchanged, so that work begun from it while the
             // iteration checked it stands (`softening::keep_softening`).
             return (u, 1, true);
         }
-        let remaining_per_u_e = (1.0 - damage) * self.inv_u_e; // (1 − D_f)/u_e
-        let mut ratio = first;
         for it in 1..=newton.max_iterations {
             let step = ratio * (u * delta / (u + delta));
             if !step.is_finite() {
@@ -125,7 +169,7 @@ impl ExponentialCurve {
             if converged {
                 return (u, it, true);
             }
-            ratio = self.newton_ratio_libm(u, remaining_per_u_e);
+            ratio = self.newton_ratio_fused(u, remaining_per_u_e);
         }
         (u, newton.max_iterations, false)
     }
@@ -141,13 +185,26 @@ impl ExponentialCurve {
         remaining_per_u_e * u * growth - 1.0
     }
 
-    /// [`Self::newton_ratio`] with libm's e^x, for the iterations: on their chain of dependent
-    /// steps its latency (fused multiply-adds, chosen at run time) beats the inlined one, and
-    /// the inlined one measured 5 % slower on the paper's iteration from u_e.
+    /// [`Self::newton_ratio`] by [`elementary::exp_fused`], for the iterations.
     #[inline(always)]
-    fn newton_ratio_libm(&self, u: f64, remaining_per_u_e: f64) -> f64 {
-        let growth = ((u - self.u_e) * self.inv_delta).exp(); // e^x = (u_e/u)/a
+    fn newton_ratio_fused(&self, u: f64, remaining_per_u_e: f64) -> f64 {
+        let growth = elementary::exp_fused((u - self.u_e) * self.inv_delta);
         remaining_per_u_e * u * growth - 1.0
+    }
+
+    /// [`Self::newton_ratio_fused`] in every lane: at `u[k]` for the curve of u_e = `u_e[k]`, 1/δ =
+    /// `inv_delta[k]` and (1 − D_f)/u_e = `remaining[k]`.
+    #[inline(always)]
+    fn ratio_lanes<const N: usize>(
+        u: &[f64; N],
+        u_e: &[f64; N],
+        inv_delta: &[f64; N],
+        remaining: &[f64; N],
+    ) -> [f64; N] {
+        let growth = elementary::exp_fused_lanes::<N>(std::array::from_fn(|k| {
+            (u[k] - u_e[k]) * inv_delta[k]
+        }));
+        std::array::from_fn(|k| remaining[k] * u[k] * growth[k] - 1.0)
     }
 
     /// |step| ≤ START_IS_ROOT·u for the step of `ratio` at `u`, multiplied out so that no division
@@ -183,18 +240,50 @@ impl ExponentialCurve {
 
     /// The inversion of [`InversionMethod::Paper`] for `N` bonds at once: the paper's
     /// Newton–Raphson from u_e for curve `c[k]` and damage `damage[k]` (0 < D_f < 1), the `N`
-    /// iterations interleaved so that one's e^x runs while the others wait (each is a chain of
-    /// dependent steps); each result is [`SofteningCurve::kappa_from_damage`]'s, bit for bit.
+    /// iterations in lockstep, their exponentials side by side ([`elementary::exp_fused_lanes`],
+    /// four to a register where the CPU has AVX2 and FMA, checked at run time) and a lane that
+    /// has converged held where it stopped (its later exponentials computed and not used); each
+    /// result is [`SofteningCurve::kappa_from_damage`]'s, bit for bit, whichever instructions ran.
     #[inline(always)]
     pub fn newton_paper_lanes<const N: usize>(
         c: [&Self; N],
         damage: [f64; N],
         newton: &Newton,
     ) -> [Inversion; N] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX2 and FMA (checked on the line above).
+            return unsafe { Self::newton_paper_lanes_avx2(c, damage, newton) };
+        }
+        Self::newton_paper_lanes_iterate(c, damage, newton)
+    }
+
+    /// [`Self::newton_paper_lanes_iterate`] with AVX2 and FMA instructions (four lanes to a
+    /// register).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn newton_paper_lanes_avx2<const N: usize>(
+        c: [&Self; N],
+        damage: [f64; N],
+        newton: &Newton,
+    ) -> [Inversion; N] {
+        Self::newton_paper_lanes_iterate(c, damage, newton)
+    }
+
+    /// The lanes of [`Self::newton_paper_lanes`].
+    #[inline(always)]
+    fn newton_paper_lanes_iterate<const N: usize>(
+        c: [&Self; N],
+        damage: [f64; N],
+        newton: &Newton,
+    ) -> [Inversion; N] {
         let remaining: [f64; N] = std::array::from_fn(|k| (1.0 - damage[k]) * c[k].inv_u_e);
-        let mut u: [f64; N] = std::array::from_fn(|k| c[k].u_e);
-        let mut ratio: [f64; N] =
-            std::array::from_fn(|k| c[k].newton_ratio_libm(u[k], remaining[k]));
+        let u_e: [f64; N] = std::array::from_fn(|k| c[k].u_e);
+        let delta: [f64; N] = std::array::from_fn(|k| c[k].delta);
+        let inv_delta: [f64; N] = std::array::from_fn(|k| c[k].inv_delta);
+        let mut u = u_e;
+        let mut ratio: [f64; N] = Self::ratio_lanes(&u, &u_e, &inv_delta, &remaining);
         // (κ, iterations, converged) of each lane once it stops, as in newton_paper_after.
         let mut done: [Option<(f64, u32, bool)>; N] = [None; N];
         for k in 0..N {
@@ -204,24 +293,24 @@ impl ExponentialCurve {
         }
         let mut it = 1;
         while it <= newton.max_iterations && done.iter().any(|d| d.is_none()) {
+            let step: [f64; N] =
+                std::array::from_fn(|k| ratio[k] * (u[k] * delta[k] / (u[k] + delta[k])));
+            let next: [f64; N] = std::array::from_fn(|k| (u[k] - step[k]).max(u_e[k]));
             for k in 0..N {
                 if done[k].is_some() {
                     continue;
                 }
-                let delta = c[k].delta;
-                let step = ratio[k] * (u[k] * delta / (u[k] + delta));
-                if !step.is_finite() {
+                if !step[k].is_finite() {
                     done[k] = Some((u[k], it, false));
                     continue;
                 }
-                let converged = step.abs() <= newton.tolerance;
-                u[k] = (u[k] - step).max(c[k].u_e);
-                if converged {
+                u[k] = next[k];
+                if step[k].abs() <= newton.tolerance {
                     done[k] = Some((u[k], it, true));
-                    continue;
                 }
-                ratio[k] = c[k].newton_ratio_libm(u[k], remaining[k]);
             }
+            // Every lane's exponential, a stopped one's not used (its κ stays where it stopped).
+            ratio = Self::ratio_lanes(&u, &u_e, &inv_delta, &remaining);
             it += 1;
         }
         std::array::from_fn(|k| {
@@ -331,8 +420,10 @@ impl SofteningCurve for ExponentialCurve {
     }
 
     /// The first iteration's ratio ((1 − D_f)/a − 1 of [`Self::newton_paper_from`]) with e^x
-    /// inlined ([`elementary::exp`], within 2 ulps of libm's, which the iteration itself uses):
-    /// at the 16ε threshold the two can disagree, and either answer is the root to round-off.
+    /// inlined ([`elementary::exp`]: the update around it is built without FMA instructions,
+    /// where [`elementary::exp_fused`], which the iterations use, would call libm's `fma`; each
+    /// within 2 ulps of libm's e^x): at the 16ε threshold the two can disagree, and either answer
+    /// is the root to round-off.
     #[inline(always)]
     fn root_check(&self, damage: f64, kappa: f64, newton: &Newton) -> (bool, f64) {
         let ratio = self.newton_ratio(kappa, (1.0 - damage) * self.inv_u_e);
@@ -445,6 +536,42 @@ mod tests {
     fn table1_curve() -> ExponentialCurve {
         // Section 3.1, α = 0: S = 35 kN, K = 33 GN/m, A g_f = 2·5e-3·1·25 J.
         ExponentialCurve::new(35e3, 33e9, 2.0 * 5e-3 * 25.0)
+    }
+
+    /// The iterations give the same bits whether the dispatch picks the build with FMA (and AVX2)
+    /// instructions or the plain one, whose `mul_add` is libm's `fma`: so a result does not depend
+    /// on the CPU, and the lanes are the single inversion on either.
+    #[test]
+    fn the_iterations_do_not_depend_on_the_instructions() {
+        let curves = [
+            table1_curve(),
+            ExponentialCurve::new(35e3, 33e9, 5e-4),
+            ExponentialCurve::new(3.0, 2e7, 40.0),
+        ];
+        let newton = Newton::default();
+        let mut damages: Vec<f64> = (1..400).map(|i| i as f64 / 400.0).collect();
+        damages.extend((1..=15).map(|k| 1.0 - 10f64.powi(-k)));
+        for c in &curves {
+            for &d in &damages {
+                let run = c.newton_paper(d, &newton);
+                let plain = c.newton_paper_iterate(c.u_e, None, d, &newton);
+                assert_eq!(
+                    (run.0.to_bits(), run.1, run.2),
+                    (plain.0.to_bits(), plain.1, plain.2)
+                );
+            }
+            for group in damages.chunks_exact(4) {
+                let d = [group[0], group[1], group[2], group[3]];
+                let dispatched = ExponentialCurve::newton_paper_lanes([c; 4], d, &newton);
+                let plain = ExponentialCurve::newton_paper_lanes_iterate([c; 4], d, &newton);
+                for (a, b) in dispatched.iter().zip(&plain) {
+                    assert_eq!(
+                        (a.kappa.to_bits(), a.iterations, a.fallback),
+                        (b.kappa.to_bits(), b.iterations, b.fallback)
+                    );
+                }
+            }
+        }
     }
 
     #[test]
