@@ -545,9 +545,10 @@ mod tests {
     fn the_iterations_do_not_depend_on_the_instructions() {
         let curves = [
             table1_curve(),
-            ExponentialCurve::new(35e3, 33e9, 5e-4),
-            ExponentialCurve::new(3.0, 2e7, 40.0),
+            ExponentialCurve::new(35e3, 33e9, 0.05), // δ about u_e: a steep tail
+            ExponentialCurve::new(3.0, 2e7, 40.0),   // δ about 1e8 u_e: a long one
         ];
+        assert!(curves.iter().all(|c| c.delta > 0.0)); // no snap-back
         let newton = Newton::default();
         let mut damages: Vec<f64> = (1..400).map(|i| i as f64 / 400.0).collect();
         damages.extend((1..=15).map(|k| 1.0 - 10f64.powi(-k)));
