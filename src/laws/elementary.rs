@@ -82,6 +82,25 @@ static EXP2_SIXTY_FOURTHS: [u64; 64] = [
     0x3fff_a7c1_819e_90d8,
 ];
 
+/// 64/ln 2, for k = the integer nearest to 64x/ln 2 in [`exp`] and [`exp_fused`].
+const SIXTY_FOUR_OVER_LN2: f64 = 64.0 * std::f64::consts::LOG2_E;
+/// ln 2/64 = LN2_64_HI + LN2_64_LO; the first has its low 21 bits clear, so k times it is exact
+/// for |k| < 2²¹ (Cody–Waite).
+const LN2_64_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000) / 64.0;
+const LN2_64_LO: f64 = 2.981_585_826_985_293_3e-12;
+/// Rounds to nearest when added (1.5·2⁵²; the baseline x86-64 target has no `roundsd`); the low
+/// bits of the sum hold k as an integer.
+const SHIFTER: f64 = 6_755_399_441_055_744.0;
+
+/// 2^m·2^(j/64) for k = 64m + j held in the low bits of `shifted` (x·64/ln 2 + [`SHIFTER`]): the
+/// table's entry with m added to its exponent field (the result stays normal for |x| ≤ 700).
+#[inline(always)]
+fn scale_of(shifted: f64) -> f64 {
+    let k_bits = shifted.to_bits() as i64;
+    let table = EXP2_SIXTY_FOURTHS[(k_bits & 63) as usize];
+    f64::from_bits(table.wrapping_add(((k_bits >> 6) as u64) << 52))
+}
+
 /// e^x, within 2 ulps of libm's `exp` (the test finds at most 1), with no call for |x| ≤ 700.
 ///
 /// x = (64m + j)·ln 2/64 + r, with k = 64m + j the integer nearest to 64x/ln 2 and ln 2/64 in
@@ -96,21 +115,10 @@ pub fn exp(x: f64) -> f64 {
     if !(x.abs() <= EXP_RANGE) {
         return x.exp();
     }
-    const SIXTY_FOUR_OVER_LN2: f64 = 64.0 * std::f64::consts::LOG2_E;
-    // ln 2/64 = HI + LO; HI has its low 21 bits clear, so k·HI is exact for |k| < 2²¹.
-    const HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000) / 64.0;
-    const LO: f64 = 2.981_585_826_985_293_3e-12;
-    // Round to nearest by adding 1.5·2⁵² (the baseline x86-64 target has no `roundsd`).
-    const SHIFTER: f64 = 6_755_399_441_055_744.0;
     let shifted = x * SIXTY_FOUR_OVER_LN2 + SHIFTER;
     let k = shifted - SHIFTER;
-    // The low bits of the shifted value hold k as an integer.
-    let k_bits = shifted.to_bits() as i64;
-    let r = (x - k * HI) - k * LO;
-    let table = EXP2_SIXTY_FOURTHS[(k_bits & 63) as usize];
-    // 2^m·2^(j/64): m = ⌊k/64⌋ added to the exponent field (the result stays normal for
-    // |x| ≤ 700).
-    let scale = f64::from_bits(table.wrapping_add(((k_bits >> 6) as u64) << 52));
+    let r = (x - k * LN2_64_HI) - k * LN2_64_LO;
+    let scale = scale_of(shifted);
     let (r2, r4) = (r * r, (r * r) * (r * r));
     let small = (r + r2 * (1.0 / 2.0 + r * (1.0 / 6.0))) + r4 * (1.0 / 24.0 + r * (1.0 / 120.0));
     scale * (1.0 + small)
@@ -146,21 +154,12 @@ pub fn exp_fused_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
 /// The arithmetic of [`exp_fused`] for arguments with |x| ≤ 700.
 #[inline(always)]
 fn exp_fused_in_range<const N: usize>(x: [f64; N]) -> [f64; N] {
-    const SIXTY_FOUR_OVER_LN2: f64 = 64.0 * std::f64::consts::LOG2_E;
-    // ln 2/64 = HI + LO as in exp.
-    const HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000) / 64.0;
-    const LO: f64 = 2.981_585_826_985_293_3e-12;
-    const SHIFTER: f64 = 6_755_399_441_055_744.0;
     let shifted: [f64; N] = std::array::from_fn(|k| x[k].mul_add(SIXTY_FOUR_OVER_LN2, SHIFTER));
     let r: [f64; N] = std::array::from_fn(|k| {
         let kf = shifted[k] - SHIFTER;
-        (-kf).mul_add(LO, (-kf).mul_add(HI, x[k]))
+        (-kf).mul_add(LN2_64_LO, (-kf).mul_add(LN2_64_HI, x[k]))
     });
-    let scale: [f64; N] = std::array::from_fn(|k| {
-        let k_bits = shifted[k].to_bits() as i64;
-        let table = EXP2_SIXTY_FOURTHS[(k_bits & 63) as usize];
-        f64::from_bits(table.wrapping_add(((k_bits >> 6) as u64) << 52))
-    });
+    let scale: [f64; N] = std::array::from_fn(|k| scale_of(shifted[k]));
     std::array::from_fn(|k| {
         let r = r[k];
         let (r2, r4) = (r * r, (r * r) * (r * r));
