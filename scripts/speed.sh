@@ -2,7 +2,7 @@
 # The side-by-side speed comparison (issues 5-6): the same bonded scene, a hexagonal layer of
 # 10,000 disks/spheres with 29,601 bonds pulled in tension for 2,000 steps, in four codes, in
 # particle-steps per second on one thread (rank) and on two:
-#   1. the bundled driver (benches/driver.rs, exponential softening, best of 3);
+#   1. the bundled driver (crates/engine/benches/driver.rs, exponential softening, best of 3);
 #   2. YADE 2023.02a CPM (hosts/yade/bench/run.sh);
 #   3. LAMMPS 22Jul2025 bpm/spring and bpm/rotational, and
 #   4. LAMMPS with the dembond plugin (hosts/lammps/bench/throughput.py; same integrator).

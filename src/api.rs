@@ -132,7 +132,7 @@ pub enum AreaKind {
 
 /// Parameters of one bond type (a host's `bond_coeff`). Plain data.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LawParams {
     /// One of `DEMBOND_LAW_KIND_*` (1 contact bond, 2 linear softening, 3 exponential softening).
     pub law: u32,
@@ -631,7 +631,7 @@ fn increments_finite(du_n: f64, du_s: [f64; 3]) -> bool {
 /// call in it, so that the law's values stay in registers: the loop it replaced kept them on the
 /// stack around the inlined general path, and its speed hung on where the thread's stack lay
 /// (the side-by-side layer in a rayon worker up to 1.7× slower than on the main thread, the same
-/// data; `examples/thread_placement.rs`).
+/// data; `crates/cli/examples/thread_placement.rs`).
 #[inline(always)]
 fn elastic_step<const DIM: usize>(
     law: &laws::Law,

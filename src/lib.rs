@@ -8,8 +8,10 @@
 //! Layers, each knowing only the one below:
 //! - [`laws`]: the physics, pure functions over a caller-owned [`state::BondState`];
 //! - [`api`]: the Rust face of the ABI (plain-data parameters, validation, status codes);
-//! - [`ffi`]: the C ABI, a thin guarded layer over [`api`];
-//! - [`contact`]: the single-contact explorer of section 3.1 (a client of [`api`]).
+//! - [`ffi`]: the C ABI, a thin guarded layer over [`api`].
+//!
+//! The bundled 2D DEM engine (`crates/engine`) and the `dembond` command with the paper's cases
+//! (`crates/cli`) are members of this workspace that use this crate's public API.
 //!
 //! Conventions, stated once: SI units everywhere; the normal force and the normal displacement
 //! count **compression positive** (Eq. (7)); α is the angle of the resultant force from the
@@ -17,11 +19,6 @@
 //! paper's per-unit-thickness stiffnesses, strengths and energies).
 
 pub mod api;
-pub mod contact;
-/// cbindgen:ignore
-pub mod driver;
 pub mod ffi;
-pub mod fracture;
 pub mod laws;
-pub mod plot;
 pub mod state;

@@ -1,4 +1,5 @@
-//! Helpers shared by the integration tests.
+//! Helpers shared by the integration tests of every crate of the workspace (the members'
+//! tests include this file by path).
 #![allow(dead_code)]
 
 use dembond::api::{Geometry, LawParams};
@@ -32,10 +33,19 @@ pub fn target_dir() -> std::path::PathBuf {
         .to_path_buf()
 }
 
+/// The workspace root (where `include/` and `c_examples/` are), from this crate's manifest.
+pub fn workspace_root() -> std::path::PathBuf {
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    here.ancestors()
+        .find(|d| d.join("include").join("dembond.h").exists())
+        .expect("the workspace root holds include/dembond.h")
+        .to_path_buf()
+}
+
 /// Compile a C file of `c_examples/` against the static library with the flags the project
 /// promises (`-std=c99 -Wall -Wextra -Werror`), returning the executable.
 pub fn build_c_example(name: &str) -> std::path::PathBuf {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = workspace_root();
     let target = env!("DEMBOND_TARGET");
     let compiler = cc::Build::new()
         .target(target)
@@ -72,15 +82,15 @@ pub fn build_c_example(name: &str) -> std::path::PathBuf {
     out
 }
 
-/// Build (if needed) and return the static library of this profile: `cargo test` builds only
-/// the rlib, so ask cargo for the staticlib and cdylib too.
+/// Build (if needed) and return the root crate's static library of this profile: `cargo test`
+/// builds only the rlib, so ask cargo for the staticlib and cdylib too.
 pub fn static_library() -> std::path::PathBuf {
     let dir = target_dir();
     let release = dir.file_name().is_some_and(|n| n == "release");
     let mut cargo = std::process::Command::new(env!("CARGO"));
     cargo
-        .args(["build", "--lib", "--quiet"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"));
+        .args(["build", "-p", "dembond", "--lib", "--quiet"])
+        .current_dir(workspace_root());
     if release {
         cargo.arg("--release");
     }

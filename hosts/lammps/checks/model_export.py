@@ -1,4 +1,4 @@
-"""Read a model exported by `dembond paper tension --export-packing FILE` (src/driver/export.rs)
+"""Read a model exported by `dembond paper tension --export-packing FILE` (crates/engine/src/export.rs)
 and write it as a LAMMPS data file for bond_style dembond (atom_style bpm/sphere, 2D)."""
 import struct
 from pathlib import Path

@@ -1,0 +1,44 @@
+//! One three-point-bending run's files: its summary, curve and charts.
+
+use crate::output;
+use crate::plot::Series;
+use dembond_engine::bending::{csv, model_at_peak, Finished};
+
+/// Write one run's files into `dir`: `summary.json`, `curve.csv`, `cmod_load.svg` and
+/// `cracks_at_peak.svg` (Fig. 16 style), each atomically.
+pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let io = |e: std::io::Error| e.to_string();
+    let r = &f.result;
+    let tmp = dir.join(".cmod_load.tmp.svg");
+    output::line_chart(
+        &tmp,
+        &format!(
+            "Three-point bending, D = {:.1} mm, R̄ = {:.3} mm, {}",
+            r.depth_m * 1e3,
+            r.mean_radius_m * 1e3,
+            r.law
+        ),
+        "CMOD (mm)",
+        "load F (N, t = 13 mm)",
+        vec![Series {
+            label: format!("seed {}", r.seed),
+            points: r.rows.iter().map(|w| (w[2] * 1e3, w[3])).collect(),
+            markers: false,
+        }],
+    )?;
+    std::fs::rename(&tmp, dir.join("cmod_load.svg")).map_err(io)?;
+    let tmp = dir.join(".cracks_at_peak.tmp.svg");
+    output::crack_picture(
+        &tmp,
+        &model_at_peak(f),
+        &format!(
+            "At the peak: broken red, softened magenta; L_c/D = {:.3}, L_p/D = {:.3}",
+            r.at_peak.crack_over_depth, r.at_peak.process_zone_over_depth
+        ),
+    )?;
+    std::fs::rename(&tmp, dir.join("cracks_at_peak.svg")).map_err(io)?;
+    output::write_atomic(&dir.join("curve.csv"), csv(&r.rows).as_bytes()).map_err(io)?;
+    let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
+    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)
+}

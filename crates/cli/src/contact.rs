@@ -1,0 +1,299 @@
+//! The single-contact explorer of section 3.1 (Table 1, Fig. 7), a client of [`dembond::api`].
+//!
+//! Displacement is imposed along the direction whose elastic resultant force lies at angle α
+//! from the tensile normal: u = λ·(−cos α/K_n, sin α/K_s) (normal counted compression positive),
+//! so that F = λ(−cos α, sin α) while elastic, and the projected displacement of Eq. (5) is
+//! u_α = λ/K_α. The softening laws keep the force direction (Eq. (17)), so the whole path stays
+//! at angle α. The run stops when the resultant falls below `stop_fraction` of its peak.
+//!
+//! Fracture energies are reported two ways: from the enclosed areas of the F_n–u_n, F_s–u_s and
+//! F_α–u_α curves (the paper's definition, by the trapezoidal rule, less the elastic energy still
+//! stored), and from the law's own closed-form bookkeeping.
+
+use dembond::api::{self, Geometry, LawParams, Response};
+use dembond::laws::curve::SofteningCurve;
+use dembond::laws::direction::Direction;
+use dembond::laws::exponential_softening::ExponentialCurve;
+use dembond::laws::linear_softening::LinearCurve;
+use dembond::laws::LawKind;
+use serde::Serialize;
+
+/// One single-contact experiment.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// The law and its parameters.
+    pub params: LawParams,
+    /// The two particles.
+    pub geometry: Geometry,
+    /// Angle α of the resultant force from the tensile normal (degrees, 0 … 90).
+    pub alpha_deg: f64,
+    /// Number of equal increments up to the expected end of the curve.
+    pub steps: u32,
+    /// Stop when the resultant force is below this fraction of its peak.
+    pub stop_fraction: f64,
+}
+
+/// One point of the path (library sign convention: compression positive).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Point {
+    /// Step number (0 is the unloaded start).
+    pub step: u32,
+    /// Normal increment applied in this step (m).
+    pub du_n: f64,
+    /// Shear increment applied in this step (m).
+    pub du_s: f64,
+    /// Normal displacement u_n (m), compression positive.
+    pub u_n: f64,
+    /// Shear displacement u_s (m).
+    pub u_s: f64,
+    /// Projected displacement u_α of Eq. (5) (m).
+    pub u_alpha: f64,
+    /// Normal force F_n (N), compression positive.
+    pub f_n: f64,
+    /// Shear force F_s (N).
+    pub f_s: f64,
+    /// Resultant force F_α (N).
+    pub f_alpha: f64,
+    /// Damage D_f.
+    pub damage: f64,
+    /// Newton–Raphson iterations of this step.
+    pub newton_iterations: u32,
+}
+
+/// Summary of one experiment (energies per unit bond area, N/m).
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    /// Law key.
+    pub law: String,
+    /// α (degrees).
+    pub alpha_deg: f64,
+    /// Normal fracture energy from the F_n–u_n curve (N/m).
+    pub g_n: f64,
+    /// Shear fracture energy from the F_s–u_s curve (N/m).
+    pub g_s: f64,
+    /// g_n + g_s (N/m).
+    pub g_sum: f64,
+    /// Resultant fracture energy from the F_α–u_α curve (N/m).
+    pub g_alpha: f64,
+    /// Prescribed g_f (N/m); for the contact bond, the theoretical released energy S_α²/(2K_α A).
+    pub g_prescribed: f64,
+    /// Normal fracture energy from the law's bookkeeping (N/m).
+    pub g_n_law: f64,
+    /// Shear fracture energy from the law's bookkeeping (N/m).
+    pub g_s_law: f64,
+    /// Peak resultant force (N).
+    pub peak_force_n: f64,
+    /// Largest Newton–Raphson iteration count of one step.
+    pub newton_iterations_max: u32,
+    /// Steps in which the log-space fallback was needed.
+    pub newton_fallbacks: u32,
+    /// Steps run.
+    pub steps: u32,
+    /// Resultant at the end over the peak.
+    pub final_force_fraction: f64,
+    /// Whether the bond broke.
+    pub broken: bool,
+    /// Bond area A (m²).
+    pub area_m2: f64,
+}
+
+/// The result of one experiment.
+pub struct Run {
+    /// The path, one point per step.
+    pub path: Vec<Point>,
+    /// Its summary.
+    pub summary: Summary,
+}
+
+/// Expected projected displacement u_α at the end of the curve (m), to size the increments.
+fn expected_end(kind: LawKind, dir: Direction, k: f64, s_n: f64, s_s: f64, work: f64) -> f64 {
+    let s = dir.strength(s_n, s_s);
+    match kind {
+        LawKind::ContactBond => {
+            // The rectangle of Fig. 2(a): breaks when F cos α > S_n or F sin α > S_s.
+            let f = (s_n / dir.cos.max(1e-300)).min(s_s / dir.sin.max(1e-300));
+            f / k
+        }
+        LawKind::LinearSoftening => LinearCurve::new(s, k, work).u_f,
+        LawKind::ExponentialSoftening => {
+            let c = ExponentialCurve::new(s, k, work);
+            c.elastic_limit() + c.delta * (1e4f64).ln()
+        }
+    }
+}
+
+/// Run one experiment.
+pub fn run(case: &Case) -> api::Result<Run> {
+    let law = case.params.validate()?;
+    if !(case.alpha_deg.is_finite() && (0.0..=90.0).contains(&case.alpha_deg)) {
+        return Err(api::Error {
+            status: api::Status::InvalidParameter,
+            message: format!(
+                "angle must be within 0 and 90 degrees, got {}",
+                case.alpha_deg
+            ),
+        });
+    }
+    let area = api::bond_area(&case.geometry)?;
+    let strength = api::bond_strength(&case.params, &case.geometry)?;
+    let mut state = api::create(&case.params, &case.geometry)?;
+    let dir = Direction::from_degrees(case.alpha_deg);
+    let k_alpha = dir.stiffness(law.kn, law.ks);
+    let end = expected_end(
+        law.kind,
+        dir,
+        k_alpha,
+        strength.normal,
+        strength.shear,
+        strength.fracture_work,
+    );
+    let steps = case.steps.max(1);
+    // Increment of λ (N): u_α = λ/K_α.
+    let d_lambda = end * 1.02 * k_alpha / steps as f64;
+    let du_n = -d_lambda * dir.cos / law.kn;
+    let du_s = d_lambda * dir.sin / law.ks;
+
+    let mut path = vec![Point {
+        step: 0,
+        du_n: 0.0,
+        du_s: 0.0,
+        u_n: 0.0,
+        u_s: 0.0,
+        u_alpha: 0.0,
+        f_n: 0.0,
+        f_s: 0.0,
+        f_alpha: 0.0,
+        damage: 0.0,
+        newton_iterations: 0,
+    }];
+    let (mut work_n, mut work_s, mut work_alpha) = (0.0, 0.0, 0.0);
+    let (mut peak, mut iter_max, mut fallbacks) = (0.0f64, 0u32, 0u32);
+    let mut last = Response::default();
+    let max_steps = steps.saturating_mul(20);
+    let mut step = 0;
+    while step < max_steps {
+        step += 1;
+        let prev = *path.last().expect("path starts with a point");
+        let r = api::update_2d(&case.params, &mut state, du_n, du_s)?;
+        let (u_n, u_s) = (prev.u_n + du_n, prev.u_s + du_s);
+        let (f_n, f_s) = (r.force_normal, r.force_shear[0]);
+        let f_alpha = f_n.hypot(f_s);
+        let u_alpha = -u_n * dir.cos + u_s * dir.sin; // Eq. (5): projection on the force direction
+        work_n += 0.5 * (prev.f_n + f_n) * du_n;
+        work_s += 0.5 * (prev.f_s + f_s) * du_s;
+        work_alpha += 0.5 * (prev.f_alpha + f_alpha) * (u_alpha - prev.u_alpha);
+        peak = peak.max(f_alpha);
+        iter_max = iter_max.max(r.newton_iterations);
+        fallbacks += r.newton_fallback;
+        path.push(Point {
+            step,
+            du_n,
+            du_s,
+            u_n,
+            u_s,
+            u_alpha,
+            f_n,
+            f_s,
+            f_alpha,
+            damage: r.damage,
+            newton_iterations: r.newton_iterations,
+        });
+        last = r;
+        if r.broken == 1 || (f_alpha < case.stop_fraction * peak && f_alpha < prev.f_alpha) {
+            break;
+        }
+    }
+    let stored_n = 0.5 * last.force_normal * last.force_normal / law.kn;
+    let stored_s = 0.5 * last.force_shear[0] * last.force_shear[0] / law.ks;
+    let g_n = (work_n - stored_n) / area;
+    let g_s = (work_s - stored_s) / area;
+    let g_alpha = (work_alpha - stored_n - stored_s) / area;
+    let g_prescribed = if law.kind.softens() {
+        case.params.fracture_energy
+    } else {
+        let s_break =
+            (strength.normal / dir.cos.max(1e-300)).min(strength.shear / dir.sin.max(1e-300));
+        0.5 * s_break * s_break / k_alpha / area
+    };
+    let summary = Summary {
+        law: law.kind.key().to_string(),
+        alpha_deg: case.alpha_deg,
+        g_n,
+        g_s,
+        g_sum: g_n + g_s,
+        g_alpha,
+        g_prescribed,
+        g_n_law: last.dissipated_normal / area,
+        g_s_law: last.dissipated_shear / area,
+        peak_force_n: peak,
+        newton_iterations_max: iter_max,
+        newton_fallbacks: fallbacks,
+        steps: step,
+        final_force_fraction: path.last().map_or(0.0, |p| p.f_alpha) / peak.max(f64::MIN_POSITIVE),
+        broken: last.broken == 1,
+        area_m2: area,
+    };
+    Ok(Run { path, summary })
+}
+
+/// The section 3.1 parameters (R = 5 mm, K_n = 33 GN/m, K_s = 16.5 GN/m, S_n = S_s = 35 kN,
+/// μ = 0.5, g_f = 25 N/m, t = 1 m) for a law.
+pub fn paper_case(kind: LawKind, alpha_deg: f64, steps: u32) -> Case {
+    Case {
+        params: LawParams::new(kind, 33e9, 16.5e9, 35e3, 35e3, 0.5, 25.0),
+        geometry: Geometry::disk_2d(5e-3, 5e-3, 1.0),
+        alpha_deg,
+        steps,
+        stop_fraction: 1e-4,
+    }
+}
+
+/// Write the path as CSV.
+pub fn write_csv(path: &[Point], out: &mut impl std::io::Write) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "step,u_n_m,u_s_m,u_alpha_m,f_n_n,f_s_n,f_alpha_n,damage,newton_iterations"
+    )?;
+    for p in path {
+        writeln!(
+            out,
+            "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{}",
+            p.step, p.u_n, p.u_s, p.u_alpha, p.f_n, p.f_s, p.f_alpha, p.damage, p.newton_iterations
+        )?;
+    }
+    Ok(())
+}
+
+/// The three panels of Fig. 7 (F_α–u_α, F_n–u_n, F_s–u_s), tension drawn positive, in μm and kN.
+pub fn fig7_panels(runs: &[&Run]) -> Vec<crate::plot::Panel> {
+    use crate::plot::{Panel, Series};
+    let series = |f: &dyn Fn(&Point) -> (f64, f64)| -> Vec<Series> {
+        runs.iter()
+            .map(|r| Series {
+                label: format!("{} α={}°", r.summary.law, r.summary.alpha_deg),
+                points: r.path.iter().map(f).collect(),
+                markers: false,
+            })
+            .collect()
+    };
+    vec![
+        Panel {
+            title: "(a) F_α – u_α".into(),
+            x_label: "u_α (μm)".into(),
+            y_label: "F_α (kN)".into(),
+            series: series(&|p| (p.u_alpha * 1e6, p.f_alpha * 1e-3)),
+        },
+        Panel {
+            title: "(b) F_n – u_n (tension positive)".into(),
+            x_label: "opening −u_n (μm)".into(),
+            y_label: "−F_n (kN)".into(),
+            series: series(&|p| (-p.u_n * 1e6, -p.f_n * 1e-3)),
+        },
+        Panel {
+            title: "(c) F_s – u_s".into(),
+            x_label: "u_s (μm)".into(),
+            y_label: "F_s (kN)".into(),
+            series: series(&|p| (p.u_s * 1e6, p.f_s * 1e-3)),
+        },
+    ]
+}

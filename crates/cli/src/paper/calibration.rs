@@ -1,0 +1,226 @@
+//! Calibration (section 4.1, Table 2): E, ν, f_t and σ_c of each law with the Table 3
+//! parameters, from uniaxial compression and Brazilian disk tests.
+
+use super::*;
+use dembond_engine::calibration as cal;
+
+/// One law's calibrated macro properties.
+#[derive(Clone, Debug, Serialize)]
+pub struct MacroProperties {
+    /// Young's modulus (GPa).
+    pub e_gpa: Option<f64>,
+    /// Poisson ratio.
+    pub nu: Option<f64>,
+    /// Brazilian splitting tensile strength (MPa).
+    pub ft_mpa: f64,
+    /// Uniaxial compressive strength (MPa).
+    pub ucs_mpa: f64,
+}
+
+/// Result of the calibration study (`summary.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Calibration {
+    /// Width of the compression specimen (height twice that) and diameter of the disk (m).
+    pub size_m: f64,
+    /// Mean radius (m).
+    pub mean_radius_m: f64,
+    /// Ours, per law.
+    pub dembond: BTreeMap<String, MacroProperties>,
+    /// The paper's Table 2 (experiment and the three laws), as transcribed.
+    pub paper: toml::Value,
+    /// Where and when.
+    pub provenance: Provenance,
+    /// Every test.
+    pub runs: Vec<dembond_engine::calibration::Outcome>,
+}
+
+/// Section 4.1: compression and Brazilian tests of the three laws with the Table 3 parameters.
+pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
+    let start = Instant::now();
+    let data = paper();
+    let t3 = &data["limestone"]["table3"];
+    let (size, r) = if opts.quick {
+        (0.025, 0.5e-3)
+    } else {
+        (0.05, 0.5e-3)
+    };
+    let mut specs = vec![];
+    for law in LawKind::all() {
+        let t = &t3[law.key()];
+        let micro = [
+            t["sigma_t_pa"].as_float().unwrap_or(0.0),
+            t["sigma_s_pa"].as_float().unwrap_or(0.0),
+            t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
+        ];
+        specs.extend(table2_specs(law, micro, size, r));
+    }
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let bar = if opts.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(specs.len() as u64)
+    };
+    let runs: Vec<cal::Outcome> = specs
+        .par_iter()
+        .with_max_len(1)
+        .map(|s| {
+            let o = cal::run(s);
+            bar.inc(1);
+            o
+        })
+        .collect::<Result<_, _>>()?;
+    bar.finish_and_clear();
+    let mut dembond = BTreeMap::new();
+    for pair in runs.chunks(2) {
+        let (ucs, bz) = (&pair[0], &pair[1]);
+        dembond.insert(
+            ucs.law.clone(),
+            MacroProperties {
+                e_gpa: ucs.youngs_modulus_pa.map(|e| e * 1e-9),
+                nu: ucs.poisson_ratio,
+                ft_mpa: bz.strength_pa * 1e-6,
+                ucs_mpa: ucs.strength_pa * 1e-6,
+            },
+        );
+    }
+    let s = Calibration {
+        size_m: size,
+        mean_radius_m: r,
+        dembond,
+        paper: data["limestone"]["table2"].clone(),
+        provenance: Provenance::since(start),
+        runs,
+    };
+    let mut csv =
+        String::from("law,test,step,displacement_m,stress_pa,lateral_strain,broken,softened\n");
+    for o in &s.runs {
+        for w in &o.rows {
+            csv.push_str(&format!(
+                "{},{:?},{},{:e},{:e},{:e},{},{}\n",
+                o.law, o.test, w[0], w[1], w[2], w[3], w[4], w[5]
+            ));
+        }
+    }
+    write_text(&opts.out.join("curves.csv"), &csv)?;
+    let height = 2.0 * size;
+    let panels = vec![
+        Panel {
+            title: "Uniaxial compression".into(),
+            x_label: "axial strain (‰)".into(),
+            y_label: "stress (MPa)".into(),
+            series: s
+                .runs
+                .iter()
+                .filter(|o| o.test == cal::Test::UniaxialCompression)
+                .map(|o| {
+                    Series::line(
+                        law_label(&o.law),
+                        o.rows
+                            .iter()
+                            .map(|w| (1e3 * w[1] / height, 1e-6 * w[2]))
+                            .collect(),
+                    )
+                })
+                .collect(),
+        },
+        Panel {
+            title: "Brazilian disk".into(),
+            x_label: "platen displacement (mm)".into(),
+            y_label: "2F/(πD) (MPa)".into(),
+            series: s
+                .runs
+                .iter()
+                .filter(|o| o.test == cal::Test::Brazilian)
+                .map(|o| {
+                    Series::line(
+                        law_label(&o.law),
+                        o.rows.iter().map(|w| (1e3 * w[1], 1e-6 * w[2])).collect(),
+                    )
+                })
+                .collect(),
+        },
+    ];
+    svg(&opts.out.join("calibration_curves.svg"), &panels)?;
+    write_json(&opts.out.join("summary.json"), &s)?;
+    write_text(&opts.out.join("report.md"), &calibration_report(&s))?;
+    Ok(s)
+}
+
+fn calibration_report(s: &Calibration) -> String {
+    let p = &s.provenance;
+    let paper = |law: &str, key: &str| {
+        s.paper
+            .get(law)
+            .and_then(|t| t.get(key))
+            .and_then(|v| v.as_float())
+            .map_or("–".into(), |v| format!("{v}"))
+    };
+    let opt = |v: Option<f64>, digits: usize| v.map_or("–".into(), |x| format!("{x:.digits$}"));
+    let mut out = format!(
+        "# Calibration (paper section 4.1, Table 2)\n\n\
+         Uniaxial compression of a {:.0} × {:.0} mm rectangle and Brazilian splitting of a {:.0} mm \
+         disk, R̄ = {:.2} mm, Table 3 micro parameters, frictionless glued platens. E and ν: \
+         secant between 10 % and 50 % of the compressive peak, of the 2D disk assembly. `{}` on \
+         {}, {}; wall time {:.0} s.\n\n\
+         | model | E (GPa) paper / ours | ν paper / ours | f_t (MPa) paper / ours | σ_c (MPa) paper / ours |\n\
+         | --- | ---: | ---: | ---: | ---: |\n\
+         | experiment | 15.3 | 0.15 | 3.45 | – |\n",
+        s.size_m * 1e3,
+        2.0 * s.size_m * 1e3,
+        s.size_m * 1e3,
+        s.mean_radius_m * 1e3,
+        p.command,
+        p.date,
+        p.machine,
+        p.wall_s
+    );
+    for law in ["contact_bond", "linear_softening", "exponential_softening"] {
+        let m = &s.dembond[law];
+        out.push_str(&format!(
+            "| {} | {} / **{}** | {} / **{}** | {} / **{:.2}** | {} / **{:.2}** |\n",
+            law_label(law),
+            paper(law, "e_gpa"),
+            opt(m.e_gpa, 2),
+            paper(law, "nu"),
+            opt(m.nu, 3),
+            paper(law, "ft_mpa"),
+            m.ft_mpa,
+            paper(law, "ucs_mpa"),
+            m.ucs_mpa
+        ));
+    }
+    out.push_str("\n![stress curves](calibration_curves.svg)\n");
+    out
+}
+
+/// The specs of Table 2 for one law: compression and Brazilian, Table 3 parameters.
+pub fn table2_specs(
+    law: LawKind,
+    micro: [f64; 3],
+    size_m: f64,
+    mean_radius_m: f64,
+) -> Vec<cal::Spec> {
+    let base = dembond_engine::bending::BendingScene::parse(super::THREE_POINT_BENDING)
+        .expect("the embedded scene is valid");
+    let mut packing = base.packing.clone();
+    packing.radius_min_m = 2.0 * mean_radius_m / (1.0 + super::RADIUS_RATIO);
+    packing.radius_max_m = super::RADIUS_RATIO * packing.radius_min_m;
+    let mut bond = base.bond.clone();
+    bond.law = law.key().into();
+    bond.tensile_strength_pa = micro[0];
+    bond.shear_strength_pa = micro[1];
+    bond.fracture_energy_n_per_m = if law.softens() { micro[2] } else { 0.0 };
+    [cal::Test::UniaxialCompression, cal::Test::Brazilian]
+        .into_iter()
+        .map(|test| cal::Spec {
+            test,
+            size_m,
+            packing: packing.clone(),
+            bond: bond.clone(),
+            velocity_m_per_s: super::STUDY_VELOCITY_M_PER_S,
+            damping: base.integration.damping,
+            timestep_safety: base.integration.timestep_safety,
+            stop_fraction: 0.7,
+        })
+        .collect()
+}

@@ -1,0 +1,567 @@
+//! The paper's three-point-bending studies: particle-size dependency (section 3.3, Figs. 12–13)
+//! and the size effect (sections 4.2–4.4, Table 4, Figs. 14–16). Each study is a list of
+//! independent beam runs spread over the cores (rayon), then a summary, CSVs, charts and a
+//! Markdown report that puts the paper's numbers beside ours.
+//!
+//! This file holds what the studies share (options, the beams' scenes, running and reusing the
+//! runs, report helpers) and [`all`]; one file per case, re-exported here: `size_dependency.rs`
+//! ([`size_dependency()`]), `size_effect.rs` ([`size_effect()`]), `calibration.rs`
+//! ([`calibration()`]).
+
+use crate::output;
+use crate::plot::{Panel, Series};
+use dembond::laws::LawKind;
+use dembond_engine::bending::{self, BendingResult, BendingScene};
+use dembond_engine::fracture;
+use dembond_engine::model::Particles;
+use dembond_engine::packing::PackingReport;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+mod calibration;
+mod size_dependency;
+mod size_effect;
+
+pub use calibration::*;
+pub use size_dependency::*;
+pub use size_effect::*;
+
+/// The embedded three-point-bending scene (section 3.3 defaults).
+pub const THREE_POINT_BENDING: &str = include_str!("../../../../scenes/three_point_bending.toml");
+
+/// The paper's tables (a copy of `shared/reference/paper_data.toml`).
+pub const PAPER_DATA: &str = include_str!("../../../../reference/paper_data.toml");
+
+/// Ratio R_max/R_min of every packing in these studies (section 3.3).
+pub const RADIUS_RATIO: f64 = 1.6;
+
+/// Platen velocity of the studies (m/s). Measured on D = 50 mm, R̄ = 1 mm, exponential law:
+/// the peak is 250.7 N at 0.0025 m/s, +0.7 % at 0.01, +2.2 % at 0.02 and +6.2 % at 0.04; 0.02
+/// keeps the 36-run size-effect study within the hour on two cores.
+pub const STUDY_VELOCITY_M_PER_S: f64 = 0.02;
+
+/// The studies' platen slows by this factor once a softening beam's first ligament bond breaks
+/// (`loading.slow_after_break`), to 0.005 m/s. Measured on the linear law's 101.6 mm beam, seed 1
+/// (2026-12-18): the quasi-static envelope's peak after such breaks is 442.5, 407.3 and 396.6 N at
+/// 0.02, 0.01 and 0.005 m/s throughout; the load at the first break 370.8, 366.2, 364.6 N.
+pub const STUDY_SLOW_AFTER_BREAK: f64 = 4.0;
+
+/// The studies stop once the load has fallen to this fraction of its peak.
+pub const STUDY_STOP_FRACTION: f64 = 0.7;
+
+/// How to run a study.
+#[derive(Clone, Debug)]
+pub struct StudyOptions {
+    /// Output folder.
+    pub out: PathBuf,
+    /// The quick variant (coarser particles, fewer specimens) for CI.
+    pub quick: bool,
+    /// No progress output.
+    pub quiet: bool,
+    /// Specimens (seeds) per height of the size-effect study, per radius of the size dependency;
+    /// `None`: the study's own (size effect 3, or 1 when quick; size dependency 1).
+    pub seeds: Option<usize>,
+    /// Factor on the softening laws' mean radii (1: the paper's; the contact bond's 0.5 mm of
+    /// the size effect is part of its calibration and stays).
+    pub coarsen: f64,
+    /// Stop each beam once its load has fallen to this fraction of the peak.
+    pub stop_fraction: f64,
+    /// The beams' supports (`punch` or `hinge`, see `bending::Beam::supports`); `None`: the
+    /// embedded scene's (punch).
+    pub supports: Option<String>,
+    /// Graded packings, fine in a band this many D wide around mid-span. Size effect:
+    /// `graded_coarsening` times coarser elsewhere (where that coarse radius is at most D/50);
+    /// size dependency: mean radius D/50 elsewhere for every R̄.
+    pub graded: Option<f64>,
+    /// How much coarser the coarse part of a graded beam is (default [`GRADED_COARSENING`]).
+    pub graded_coarsening: f64,
+    /// Graded beams: `graded.seam_bond_gap`, bond the pairs across the band's edges within this
+    /// many smaller radii (`None`: only touching pairs, as everywhere).
+    pub seam_bond_gap: Option<f64>,
+    /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t matches
+    /// Table 2 (see `calibrate_strengths`).
+    pub calibrate_strengths: bool,
+    /// Most secant rounds of that calibration (1: one proportional step).
+    pub calibration_rounds: usize,
+    /// Size effect: set each law's K_n and K_s so that our packing's E and ν in uniaxial
+    /// compression match Table 2, before any strength calibration (see `calibrate_stiffness`).
+    pub calibrate_stiffness: bool,
+    /// Reuse the finished runs in `out/runs/` whose `scene.toml` is the job's scene (to resume an
+    /// interrupted study, or to add specimens to one). The check is on the scene alone, not on
+    /// the dembond that ran it: after changing dembond, start a new folder.
+    pub reuse_runs: bool,
+    /// Size effect: the laws to run (default all three, [`LawKind::all`]); the paper's ordering
+    /// of the laws is assessed only when all three run.
+    pub laws: Vec<LawKind>,
+}
+
+/// How much coarser than the fine band the coarse part of a graded study beam is, by default.
+pub const GRADED_COARSENING: f64 = 3.0;
+
+/// Make `s` graded per `opts.graded`, where its coarse radius would be at most D/50 and the
+/// scene stays valid (no snap-back); otherwise leave it uniform.
+fn graded_per(opts: &StudyOptions, s: &mut BendingScene) {
+    let Some(width) = opts.graded else { return };
+    let (d, pk) = (s.specimen.depth_m, &s.packing);
+    let coarse_mean = opts.graded_coarsening * 0.5 * (pk.radius_min_m + pk.radius_max_m);
+    if coarse_mean > d / 50.0 * (1.0 + 1e-9) {
+        return;
+    }
+    make_graded(width, coarse_mean, opts, s);
+}
+
+/// Make `s` graded: its `[packing]` radii in a band `width`·D wide around mid-span, coarse disks
+/// of mean radius `coarse_mean` (m) elsewhere; left uniform if that scene would be invalid.
+fn make_graded(width: f64, coarse_mean: f64, opts: &StudyOptions, s: &mut BendingScene) {
+    let d = s.specimen.depth_m;
+    let coarse_min = 2.0 * coarse_mean / (1.0 + RADIUS_RATIO);
+    s.graded = Some(dembond_engine::bending::Graded {
+        band_width_over_depth: width,
+        coarse_radius_min_m: coarse_min,
+        coarse_radius_max_m: RADIUS_RATIO * coarse_min,
+        seam_bond_gap: opts.seam_bond_gap,
+    });
+    if let Err(e) = s.validate() {
+        if !opts.quiet {
+            eprintln!(
+                "dembond: D = {d} m, {}: no graded packing ({e}); uniform instead",
+                s.bond.law
+            );
+        }
+        s.graded = None;
+    }
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        StudyOptions {
+            out: PathBuf::from("out"),
+            quick: false,
+            quiet: false,
+            seeds: None,
+            coarsen: 1.0,
+            stop_fraction: STUDY_STOP_FRACTION,
+            supports: None,
+            graded: None,
+            graded_coarsening: GRADED_COARSENING,
+            seam_bond_gap: None,
+            calibrate_strengths: false,
+            calibration_rounds: CALIBRATION_ROUNDS,
+            calibrate_stiffness: false,
+            reuse_runs: false,
+            laws: LawKind::all().to_vec(),
+        }
+    }
+}
+
+fn paper() -> toml::Table {
+    PAPER_DATA.parse().expect("the embedded paper data parses")
+}
+
+fn floats(v: &toml::Value) -> Vec<f64> {
+    v.as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn table2d(v: &toml::Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .map(|a| a.iter().map(floats).collect())
+        .unwrap_or_default()
+}
+
+/// Bond parameters of a run: K_n, K_s (N/m), σ_t, σ_s (Pa), g_f (N/m).
+#[derive(Clone, Copy, Debug)]
+struct Micro {
+    /// K_n and K_s (N/m, per unit thickness).
+    kn: f64,
+    ks: f64,
+    tensile: f64,
+    shear: f64,
+    fracture_energy: f64,
+}
+
+/// The size-dependency beam (section 3.3: σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m) of depth `d`
+/// and mean radius `r_mean`, seed 1, at the studies' velocity and stop fraction.
+pub fn size_dependency_scene(law: LawKind, d: f64, r_mean: f64) -> BendingScene {
+    let micro = size_dependency_micro(&paper()["size_dependency"]);
+    beam_scene(law, d, r_mean, 1, micro, STUDY_STOP_FRACTION)
+}
+
+/// The bond parameters of section 3.3 from paper_data.toml's `[size_dependency]`.
+fn size_dependency_micro(sd: &toml::Value) -> Micro {
+    Micro {
+        kn: sd["kn_n_per_m"].as_float().unwrap_or(19e9),
+        ks: sd["ks_n_per_m"].as_float().unwrap_or(13.57e9),
+        tensile: sd["tensile_strength_pa"].as_float().unwrap_or(6e6),
+        shear: sd["shear_strength_pa"].as_float().unwrap_or(12e6),
+        fracture_energy: sd["fracture_energy_n_per_m"].as_float().unwrap_or(61.0),
+    }
+}
+
+/// A beam scene from the embedded defaults with depth `d`, mean radius `r_mean`, seed and law.
+fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro, stop: f64) -> BendingScene {
+    let mut s = BendingScene::parse(THREE_POINT_BENDING).expect("the embedded scene is valid");
+    s.specimen.depth_m = d;
+    s.packing.radius_min_m = 2.0 * r_mean / (1.0 + RADIUS_RATIO);
+    s.packing.radius_max_m = RADIUS_RATIO * s.packing.radius_min_m;
+    s.packing.seed = seed;
+    s.bond.law = law.key().into();
+    if m.kn != s.bond.kn_n_per_m {
+        // Calibrated stiffnesses: the packing stays the one of the scene's K_n.
+        s.packing.generation_stiffness_n_per_m = Some(s.bond.kn_n_per_m);
+    }
+    s.bond.kn_n_per_m = m.kn;
+    s.bond.ks_n_per_m = m.ks;
+    s.bond.tensile_strength_pa = m.tensile;
+    s.bond.shear_strength_pa = m.shear;
+    s.bond.fracture_energy_n_per_m = if law.softens() {
+        m.fracture_energy
+    } else {
+        0.0
+    };
+    s.loading.max_deflection_m = 0.02 * d;
+    s.loading.velocity_m_per_s = STUDY_VELOCITY_M_PER_S;
+    s.loading.slow_after_break = STUDY_SLOW_AFTER_BREAK;
+    s.loading.stop_force_fraction = stop;
+    s
+}
+
+/// One run of a study.
+pub(crate) struct Job {
+    name: String,
+    scene: BendingScene,
+    /// Index of a shared packing and the factor to scale it by, if the packing is shared.
+    packing: Option<(usize, f64)>,
+    /// Write the crack picture at the peak.
+    picture: bool,
+}
+
+impl Job {
+    /// A run of `scene` with its own packing and no crack picture.
+    pub(crate) fn new(name: String, scene: BendingScene) -> Self {
+        Job {
+            name,
+            scene,
+            packing: None,
+            picture: false,
+        }
+    }
+
+    /// Write the crack picture at the peak too.
+    pub(crate) fn with_picture(mut self) -> Self {
+        self.picture = true;
+        self
+    }
+
+    /// The run on the shared packing `index` of [`run_jobs`]' list (at its own scale).
+    pub(crate) fn on_packing(mut self, index: usize) -> Self {
+        self.packing = Some((index, 1.0));
+        self
+    }
+
+    /// Relative cost, for scheduling the largest runs first: particles × steps ∝ (D/R̄)³, the
+    /// particles of a graded beam's coarse part fewer by (R̄/R̄_coarse)².
+    fn cost(&self) -> f64 {
+        let s = &self.scene;
+        let r = 0.5 * (s.packing.radius_min_m + s.packing.radius_max_m);
+        let particles = match &s.graded {
+            Some(g) => {
+                let band = g.band_width_over_depth / s.specimen.length_over_depth;
+                let coarse = 0.5 * (g.coarse_radius_min_m + g.coarse_radius_max_m);
+                band + (1.0 - band) * (r / coarse).powi(2)
+            }
+            None => 1.0,
+        };
+        particles * (s.specimen.depth_m / r).powi(3)
+    }
+}
+
+/// Run the jobs over the cores, largest first; each run's files go to `out/runs/NAME/`.
+pub(crate) fn run_jobs(
+    jobs: Vec<Job>,
+    packings: &[(Particles, PackingReport)],
+    opts: &StudyOptions,
+) -> Result<Vec<BendingResult>, String> {
+    let (runs, rejected) = run_jobs_rejecting(jobs, packings, opts)?;
+    if let Some(why) = rejected.first() {
+        return Err(why.clone());
+    }
+    Ok(runs
+        .into_iter()
+        .map(|r| r.expect("every job ran"))
+        .collect())
+}
+
+/// [`run_jobs`], where a specimen rejected at build time (a defective packing) or whose run
+/// lost its load to a mechanism ([`bending::mechanism`]) is left out (`None`) and named in the
+/// second list ("NAME: why") instead of stopping the study.
+pub(crate) fn run_jobs_rejecting(
+    jobs: Vec<Job>,
+    packings: &[(Particles, PackingReport)],
+    opts: &StudyOptions,
+) -> Result<(Vec<Option<BendingResult>>, Vec<String>), String> {
+    let mut jobs = jobs;
+    if let Some(kind) = &opts.supports {
+        for j in &mut jobs {
+            if kind == "hinge" {
+                j.scene.specimen.hinge();
+            } else {
+                j.scene.specimen.supports = Some(kind.clone());
+            }
+        }
+    }
+    let bar = if opts.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(jobs.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs  {msg}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by(|&a, &b| jobs[b].cost().total_cmp(&jobs[a].cost()));
+    let results: Mutex<Vec<Option<BendingResult>>> = Mutex::new(vec![None; jobs.len()]);
+    let rejected: Mutex<Vec<String>> = Mutex::new(vec![]);
+    // Largest first, each worker taking the next job when it is free (rayon's splitting of a
+    // slice would start the second worker half-way down the list).
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let failure: Mutex<Option<String>> = Mutex::new(None);
+    let workers = rayon::current_num_threads().min(jobs.len()).max(1);
+    // A run that lost its load to a mechanism rejects its specimen, as a defective packing does.
+    let keep = |k: usize, r: BendingResult| match &r.mechanism {
+        Some(m) => {
+            let why = format!("{}: {}: {m}", jobs[k].name, bending::REJECTED);
+            if !opts.quiet {
+                eprintln!("dembond: {why}");
+            }
+            rejected.lock().expect("lock").push(why);
+        }
+        None => results.lock().expect("lock")[k] = Some(r),
+    };
+    let run_one = |k: usize| -> Result<(), String> {
+        let job = &jobs[k];
+        let dir = opts.out.join("runs").join(&job.name);
+        let scene_text = toml::to_string(&job.scene).map_err(|e| e.to_string())?;
+        if opts.reuse_runs {
+            if let Some(mut r) = finished_run(&dir, &scene_text) {
+                bar.inc(1);
+                if bar.is_hidden() && !opts.quiet {
+                    eprintln!("dembond: {}: reused (same scene)", job.name);
+                }
+                // Judged again: a run stored before the check was written has none.
+                let stop = job.scene.loading.stop_force_fraction;
+                r.mechanism = bending::mechanism(&r.rows, r.peak_load_n, stop);
+                keep(k, r);
+                return Ok(());
+            }
+        }
+        let start = Instant::now();
+        let mut quiet = |_: &str| {};
+        let beam = match job.packing {
+            Some((i, factor)) => {
+                let (p, report) = &packings[i];
+                let pk = &job.scene.packing;
+                let scaled = bending::scale_packing(
+                    p,
+                    factor,
+                    pk.density_kg_per_m3,
+                    job.scene.bond.thickness_m,
+                );
+                bending::assemble(&job.scene, scaled, report.clone(), &mut quiet)
+            }
+            None => bending::build(&job.scene, &mut quiet),
+        };
+        let beam = match beam {
+            Err(e) if e.starts_with(bending::REJECTED) => {
+                let why = format!("{}: {e}", job.name);
+                if !opts.quiet {
+                    eprintln!("dembond: {why}");
+                }
+                rejected.lock().expect("lock").push(why);
+                bar.inc(1);
+                return Ok(());
+            }
+            other => other.map_err(|e| format!("{}: {e}", job.name))?,
+        };
+        let mut beam = beam;
+        // Runs share the cores; each stays serial.
+        beam.model.parallel_min_bonds = usize::MAX;
+        let finished = bending::load(&job.scene, beam, start, &mut quiet)
+            .map_err(|e| format!("{}: {e}", job.name))?;
+        if job.picture {
+            crate::bending_output::write_run(&dir, &finished)?;
+        } else {
+            write_run_data(&dir, &finished.result)?;
+        }
+        // Last, so that a run folder with this scene file is a finished run.
+        output::write_atomic(&dir.join("scene.toml"), scene_text.as_bytes())
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
+        let r = &finished.result;
+        let line = format!(
+            "{}: peak {:.1} N, {} particles, {} steps, {:.0} s",
+            job.name, r.peak_load_n, r.n_particles, r.steps, r.wall_s
+        );
+        bar.inc(1);
+        if bar.is_hidden() && !opts.quiet {
+            // No terminal (a log file): one line per finished run.
+            eprintln!("dembond: {line}");
+        }
+        bar.set_message(line);
+        keep(k, finished.result);
+        Ok(())
+    };
+    (0..workers).into_par_iter().for_each(|_| loop {
+        let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        if i >= order.len() || failure.lock().expect("lock").is_some() {
+            break;
+        }
+        if let Err(e) = run_one(order[i]) {
+            *failure.lock().expect("lock") = Some(e);
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = failure.into_inner().expect("lock") {
+        return Err(e);
+    }
+    let mut rejected = rejected.into_inner().expect("lock");
+    rejected.sort();
+    Ok((results.into_inner().expect("lock"), rejected))
+}
+
+/// The result of a finished run in `dir` (for `--reuse-runs`): its summary and curve, if the
+/// folder's `scene.toml` is `scene_text` (the same beam, packing seed and loading) and both read.
+/// The summary's figures come back bit for bit (serde_json's `float_roundtrip`); the curve as
+/// `curve.csv` holds it, to ten significant digits (it only draws Fig. 12).
+fn finished_run(dir: &Path, scene_text: &str) -> Option<BendingResult> {
+    if std::fs::read_to_string(dir.join("scene.toml")).ok()? != scene_text {
+        return None;
+    }
+    let mut r: BendingResult =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
+    let curve = std::fs::read_to_string(dir.join("curve.csv")).ok()?;
+    for line in curve.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.trim().parse())
+            .collect::<Result<_, _>>()
+            .ok()?;
+        r.rows.push(v.try_into().ok()?);
+    }
+    Some(r)
+}
+
+/// A run's summary and curve, without the pictures.
+fn write_run_data(dir: &Path, r: &BendingResult) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let io = |e: std::io::Error| e.to_string();
+    output::write_atomic(&dir.join("curve.csv"), bending::csv(&r.rows).as_bytes()).map_err(io)?;
+    let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
+    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)
+}
+
+/// Generate shared packings over the cores.
+fn shared_packings(
+    scenes: &[BendingScene],
+    opts: &StudyOptions,
+) -> Vec<(Particles, PackingReport)> {
+    if !opts.quiet {
+        eprintln!("dembond: generating {} shared packings", scenes.len());
+    }
+    scenes
+        .par_iter()
+        .with_max_len(1)
+        .map(|s| bending::generate_packing(s, &mut |_: &str| {}))
+        .collect()
+}
+
+pub use crate::output::Provenance;
+
+fn write_json(path: &Path, value: &impl Serialize) -> Result<(), String> {
+    let json = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
+    output::write_atomic(path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), String> {
+    output::write_atomic(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
+    crate::plot::write_svg(path, panels)
+}
+
+fn law_label(law: &str) -> &'static str {
+    match law {
+        "contact_bond" => "contact bond",
+        "linear_softening" => "linear softening",
+        _ => "exponential softening",
+    }
+}
+
+fn cmod_series(r: &BendingResult, label: String) -> Series {
+    Series::line(label, r.rows.iter().map(|w| (w[2] * 1e3, w[3])).collect())
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+// ---------------------------------------------------------------------------------------------
+// Everything
+
+/// Run every case into sub-folders of `opts.out` (`tension/`, `size_dependency/`,
+/// `calibration/`, `size_effect/`) and write the one report, `report.md`, over everything in
+/// `opts.out` ([`crate::report`]). `tension` runs the tension case
+/// into the folder it is given (the caller owns the scene choice).
+pub fn all(
+    opts: &StudyOptions,
+    tension: &dyn Fn(&Path) -> Result<(), String>,
+) -> Result<(), String> {
+    let start = Instant::now();
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let sub = |name: &str| StudyOptions {
+        out: opts.out.join(name),
+        ..opts.clone()
+    };
+    let say = |m: &str| {
+        if !opts.quiet {
+            eprintln!("dembond: {m}");
+        }
+    };
+    say("uniaxial tension (section 3.2)");
+    tension(&opts.out.join("tension"))?;
+    say("particle-size dependency (section 3.3)");
+    let sd = size_dependency(&sub("size_dependency"))?;
+    say("calibration (section 4.1)");
+    let cal = calibration(&sub("calibration"))?;
+    say("size effect (sections 4.2-4.4)");
+    let se = size_effect(&sub("size_effect"))?;
+    let p = Provenance::since(start);
+    let preamble = format!(
+        "`{}` on {}, {}{}: wall time {:.0} s ({:.1} min) for the four cases. This run: \
+         exponential K_IC spread {:.1} % over R̄ (mean {:.3} MPa√m, paper 0.777); exponential \
+         f_t {:.2} MPa with Table 3's parameters (Table 2: 3.44); size-effect average error {:.1} N (paper 7.9).",
+        p.command,
+        p.date,
+        p.machine,
+        if opts.quick { " (quick variant)" } else { "" },
+        p.wall_s,
+        p.wall_s / 60.0,
+        100.0 * sd.exponential_kic_spread_rel,
+        mean(&sd.kic_mpa_sqrt_m["exponential_softening"]),
+        cal.dembond["exponential_softening"].ft_mpa,
+        se.average_error_n["exponential_softening"],
+    );
+    crate::report::write(&opts.out, &preamble).map(|_| ())
+}
