@@ -19,6 +19,30 @@ pub mod linear_softening;
 pub mod softening;
 
 use crate::state::{BondState, STATE_MAGIC};
+use std::ffi::CStr;
+
+/// A key of the names tables as `&str` (every key is ASCII).
+pub(crate) fn str_of(key: &'static CStr) -> &'static str {
+    key.to_str().unwrap_or("")
+}
+
+/// Whether `given` names the key `key`: the same text, with `-` accepted for `_`.
+pub(crate) fn key_matches(key: &str, given: &str) -> bool {
+    key.len() == given.len()
+        && key
+            .bytes()
+            .zip(given.bytes())
+            .all(|(k, g)| k == g || (k == b'_' && g == b'-'))
+}
+
+/// "a, b or c".
+pub(crate) fn key_list<const N: usize>(keys: [&str; N]) -> String {
+    match keys.split_last() {
+        Some((last, [])) => last.to_string(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
+    }
+}
 
 /// Which law a bond follows. The discriminants are the ABI's `DEMBOND_LAW_KIND_*` values.
 #[repr(u32)]
@@ -52,13 +76,31 @@ impl LawKind {
         self != LawKind::ContactBond
     }
 
-    /// The key used in scene files, reports and paper_data.toml.
-    pub fn key(self) -> &'static str {
+    /// The law's key, as a C string (`dembond_law_kind_key`): the one name of the law in scene
+    /// files, the CLI, reports, paper_data.toml and the hosts' inputs.
+    pub const fn c_key(self) -> &'static CStr {
         match self {
-            LawKind::ContactBond => "contact_bond",
-            LawKind::LinearSoftening => "linear_softening",
-            LawKind::ExponentialSoftening => "exponential_softening",
+            LawKind::ContactBond => c"contact_bond",
+            LawKind::LinearSoftening => c"linear_softening",
+            LawKind::ExponentialSoftening => c"exponential_softening",
         }
+    }
+
+    /// The law's key ([`LawKind::c_key`]).
+    pub fn key(self) -> &'static str {
+        str_of(self.c_key())
+    }
+
+    /// The law of a key ([`LawKind::key`]; `-` may stand for `_`, as on a command line).
+    pub fn from_key(key: &str) -> Option<LawKind> {
+        LawKind::all()
+            .into_iter()
+            .find(|k| key_matches(k.key(), key))
+    }
+
+    /// Every key, for messages: "contact_bond, linear_softening or exponential_softening".
+    pub fn key_list() -> String {
+        key_list(LawKind::all().map(LawKind::key))
     }
 
     /// The value that tags a state block of this law.
@@ -109,15 +151,33 @@ impl InversionMethod {
         InversionMethod::all().into_iter().find(|m| *m as u32 == id)
     }
 
-    /// A short name for reports.
-    pub fn key(self) -> &'static str {
+    /// The method's key, as a C string (`dembond_inversion_method_key`): its one name in scene
+    /// files, the CLI, reports and the hosts' inputs.
+    pub const fn c_key(self) -> &'static CStr {
         match self {
-            InversionMethod::Paper => "paper_newton",
-            InversionMethod::PaperFromEstimate => "paper_newton_from_estimate",
-            InversionMethod::LogNewton => "log_newton",
-            InversionMethod::LambertW => "lambert_w",
-            InversionMethod::PaperFromForce => "paper_newton_from_force",
+            InversionMethod::Paper => c"paper_newton",
+            InversionMethod::PaperFromEstimate => c"paper_newton_from_estimate",
+            InversionMethod::LogNewton => c"log_newton",
+            InversionMethod::LambertW => c"lambert_w",
+            InversionMethod::PaperFromForce => c"paper_newton_from_force",
         }
+    }
+
+    /// The method's key ([`InversionMethod::c_key`]).
+    pub fn key(self) -> &'static str {
+        str_of(self.c_key())
+    }
+
+    /// The method of a key ([`InversionMethod::key`]; `-` may stand for `_`).
+    pub fn from_key(key: &str) -> Option<InversionMethod> {
+        InversionMethod::all()
+            .into_iter()
+            .find(|m| key_matches(m.key(), key))
+    }
+
+    /// Every key, for messages.
+    pub fn key_list() -> String {
+        key_list(InversionMethod::all().map(InversionMethod::key))
     }
 }
 

@@ -19,21 +19,14 @@ struct Cli {
     command: Command,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum Law {
-    ContactBond,
-    LinearSoftening,
-    ExponentialSoftening,
-}
-
-impl From<Law> for LawKind {
-    fn from(l: Law) -> LawKind {
-        match l {
-            Law::ContactBond => LawKind::ContactBond,
-            Law::LinearSoftening => LawKind::LinearSoftening,
-            Law::ExponentialSoftening => LawKind::ExponentialSoftening,
-        }
-    }
+/// A `--law` value: a key of the laws' one table ([`LawKind::key`]), `-` accepted for `_`.
+fn law_parser() -> impl clap::builder::TypedValueParser<Value = LawKind> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    let values = LawKind::all().map(|k| {
+        let hyphenated: &'static str = Box::leak(k.key().replace('_', "-").into_boxed_str());
+        PossibleValue::new(k.key()).alias(hyphenated)
+    });
+    PossibleValuesParser::new(values).map(|key| LawKind::from_key(&key).expect("a listed key"))
 }
 
 #[derive(clap::Args)]
@@ -164,9 +157,8 @@ enum Command {
         reuse_runs: bool,
         /// Size effect: run only these laws (comma-separated; default all three). The paper's
         /// ordering of the laws needs all three and is not assessed otherwise.
-        #[arg(long, value_name = "LAW,...", value_delimiter = ',',
-              value_parser = ["contact_bond", "linear_softening", "exponential_softening"])]
-        laws: Vec<String>,
+        #[arg(long, value_name = "LAW,...", value_delimiter = ',', value_parser = law_parser())]
+        laws: Vec<LawKind>,
         #[command(flatten)]
         flags: RunFlags,
     },
@@ -202,8 +194,8 @@ enum Command {
     #[command(allow_negative_numbers = true)]
     Contact {
         /// Bond law.
-        #[arg(long, value_enum, default_value = "exponential-softening")]
-        law: Law,
+        #[arg(long, value_parser = law_parser(), default_value = "exponential_softening")]
+        law: LawKind,
         /// Angle α of the resultant force from the tensile normal (degrees), or a comma list.
         #[arg(long, value_delimiter = ',', default_value = "30")]
         angle: Vec<f64>,
@@ -404,7 +396,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 true => LawKind::all().to_vec(),
                 false => LawKind::all()
                     .into_iter()
-                    .filter(|l| laws.iter().any(|k| k == l.key()))
+                    .filter(|l| laws.contains(l))
                     .collect(),
             };
             use dembond_cli::paper;
@@ -491,7 +483,7 @@ fn run(cli: Cli) -> Result<(), String> {
             plot,
         } => {
             let params = LawParams::new(
-                law.into(),
+                law,
                 kn,
                 ks,
                 tensile_strength,

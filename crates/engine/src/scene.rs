@@ -242,16 +242,13 @@ impl Scene {
 
 /// The law of a `[bond]` table.
 pub fn law_kind(b: &Bond) -> Result<LawKind, SceneError> {
-    LawKind::all()
-        .into_iter()
-        .find(|k| k.key() == b.law)
-        .ok_or_else(|| {
-            SceneError(format!(
-                "scene key `bond.law` must be contact_bond, linear_softening or \
-                 exponential_softening, got {:?}",
-                b.law
-            ))
-        })
+    LawKind::from_key(&b.law).ok_or_else(|| {
+        SceneError(format!(
+            "scene key `bond.law` must be {}, got {:?}",
+            LawKind::key_list(),
+            b.law
+        ))
+    })
 }
 
 /// The ABI parameters of a `[bond]` table (strengths as stresses).
@@ -267,16 +264,12 @@ pub fn bond_params(b: &Bond) -> Result<LawParams, SceneError> {
     )
     .with_stress_strengths();
     if let Some(key) = &b.inversion {
-        let method = InversionMethod::all()
-            .into_iter()
-            .find(|m| m.key() == key)
-            .ok_or_else(|| {
-                let keys: Vec<&str> = InversionMethod::all().iter().map(|m| m.key()).collect();
-                SceneError(format!(
-                    "scene key `bond.inversion` must be one of {}, got {key:?}",
-                    keys.join(", ")
-                ))
-            })?;
+        let method = InversionMethod::from_key(key).ok_or_else(|| {
+            SceneError(format!(
+                "scene key `bond.inversion` must be one of {}, got {key:?}",
+                InversionMethod::key_list()
+            ))
+        })?;
         p.inversion = method as u32;
     }
     Ok(p)
