@@ -10,6 +10,7 @@ cargo fmt --check
 cargo clippy --release --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet   # the API docs build without broken links
 cargo test --release
+bash scripts/check_install.sh  # install into a temporary prefix; CMake and pkg-config consumers
 bash hosts/yade/check.sh       # YADE cross-checks (hosts/yade/README.md); YADE missing fails
 bash hosts/lammps/check.sh     # the LAMMPS plugin host and BPM check (hosts/lammps/README.md)
 bash scripts/sanitize.sh --quick
