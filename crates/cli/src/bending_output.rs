@@ -23,7 +23,7 @@ pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
         "load F (N, t = 13 mm)",
         vec![Series {
             label: format!("seed {}", r.seed),
-            points: r.rows.iter().map(|w| (w[2] * 1e3, w[3])).collect(),
+            points: r.rows.iter().map(|w| (w.cmod_m * 1e3, w.load_n)).collect(),
             markers: false,
         }],
     )?;

@@ -2,7 +2,7 @@
 
 use crate::plot::{Panel, Series};
 use dembond_engine::model::Model;
-pub use dembond_engine::output::{csv, write_atomic};
+pub use dembond_engine::output::{csv, parse_csv, write_atomic};
 use plotters::prelude::*;
 use std::path::Path;
 

@@ -4,10 +4,9 @@
 
 use crate::output;
 use crate::plot::Series;
-use dembond_engine::checkpoint::Checkpoint;
 use dembond_engine::packing::PackingReport;
 use dembond_engine::scene::{Scene, SceneError};
-use dembond_engine::tension::{build, Run, CURVE_COLUMNS};
+use dembond_engine::tension::{build, Run, TensionCheckpoint, TensionRow};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -127,10 +126,6 @@ impl Default for PaperTension {
     }
 }
 
-fn csv(rows: &[[f64; 13]]) -> String {
-    output::csv(&CURVE_COLUMNS, rows, &[0, 11, 12])
-}
-
 /// Run a tension scene into `opts.out`. Returns the summary. Every output file is written
 /// atomically at the end, so a failed run leaves nothing half-written in the folder.
 pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary, String> {
@@ -144,62 +139,23 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
             eprintln!("dembond: {m}");
         }
     };
-    let (mut run, packing_report, critical_dt) = if let Some(path) = &opts.resume {
-        let ck = Checkpoint::read(path)?;
+    let (mut run, packing_report) = if let Some(path) = &opts.resume {
+        let ck = TensionCheckpoint::read(path)?;
         if ck.scene != scene_text {
             return Err(format!(
                 "{}: the checkpoint was made from another scene",
                 path.display()
             ));
         }
-        let rows = ck
-            .rows
-            .chunks_exact(13)
-            .map(|c| c.try_into().expect("13"))
-            .collect();
-        let s = &ck.scalars;
-        if s.len() != 5 {
-            return Err(format!(
-                "{}: checkpoint scalars have the wrong length",
-                path.display()
-            ));
-        }
         say(&format!("resuming at step {}", ck.model.step));
-        let run = Run {
-            model: ck.model,
-            rows,
-            peak_force: s[0],
-            peak_displacement: s[1],
-            elastic0: s[2],
-            kinetic0: s[3],
-            velocity: scene.loading.velocity_m_per_s,
-            width: scene.specimen.width_m,
-            thickness: scene.bond.thickness_m,
-            mid: 0.5 * scene.specimen.length_m,
-            grips: [vec![], vec![]],
-        };
-        (run, None, s[4])
+        (Run::resume(ck, scene), None)
     } else {
         let mut progress = |m: &str| say(m);
         let specimen = build(scene, &mut progress)?;
-        let elastic0 = specimen.model.bond_totals().elastic;
-        let kinetic0 = specimen.model.particles.kinetic_energy();
-        let run = Run {
-            model: specimen.model,
-            rows: vec![],
-            peak_force: 0.0,
-            peak_displacement: 0.0,
-            elastic0,
-            kinetic0,
-            velocity: scene.loading.velocity_m_per_s,
-            width: scene.specimen.width_m,
-            thickness: scene.bond.thickness_m,
-            mid: 0.5 * scene.specimen.length_m,
-            grips: [vec![], vec![]],
-        };
-        (run, Some(specimen.packing), specimen.critical_dt)
+        let run = Run::start(specimen.model, specimen.critical_dt, scene);
+        (run, Some(specimen.packing))
     };
-    run.find_grips();
+    let critical_dt = run.critical_dt;
     if let Some(path) = &opts.export_packing {
         dembond_engine::export::write(path, &run.model, run.mid, run.velocity)
             .map_err(|e| format!("{}: {e}", path.display()))?;
@@ -253,14 +209,8 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
         }
         if let Some(n) = opts.checkpoint_every {
             if step.is_multiple_of(n) {
-                let ck = Checkpoint {
-                    scene: scene_text.to_string(),
-                    model: run.model.clone(),
-                    scalars: [run.scalars(), vec![critical_dt]].concat(),
-                    rows: run.rows.iter().flatten().copied().collect(),
-                    row_len: 13,
-                };
-                ck.write(&opts.out.join("checkpoint.bin"))
+                run.checkpoint(scene_text)
+                    .write(&opts.out.join("checkpoint.bin"))
                     .map_err(|e| e.to_string())?;
             }
         }
@@ -278,15 +228,20 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
 
     // Summary and balance.
     let last = *run.rows.last().expect("rows");
-    let (w, u, g, fr, damp, k) = (last[5], last[6], last[7], last[8], last[9], last[10]);
+    let (w, u, g) = (last.external_work_j, last.elastic_energy_j, last.g_micro_j);
+    let (fr, damp, k) = (
+        last.friction_work_j,
+        last.damping_work_j,
+        last.kinetic_energy_j,
+    );
     let g_macro = w - (u - run.elastic0);
     let totals = run.model.bond_totals();
     // Over the rows before the peak that carry more than half of it (earlier, the start of the
     // loading's velocity field dominates K while U is still the small locked-in energy).
     let kinetic_ratio = dembond_engine::model::kinetic_ratio_before_peak(
         &run.rows,
-        |r| r[2] <= run.peak_displacement,
-        |r| r[3] > 0.5 * run.peak_force,
+        |r| r.displacement_m <= run.peak_displacement,
+        |r| r.force_n > 0.5 * run.peak_force,
     );
     let summary = Summary {
         case: scene.case.clone(),
@@ -311,7 +266,7 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
         peak_stress_pa: run.peak_force / (run.width * run.thickness),
         peak_displacement_m: run.peak_displacement,
         final_displacement_m: run.displacement(),
-        final_force_fraction: last[3] / run.peak_force.max(f64::MIN_POSITIVE),
+        final_force_fraction: last.force_n / run.peak_force.max(f64::MIN_POSITIVE),
         n_particles: run.model.particles.len(),
         n_bonds: run.model.bonds.len(),
         broken_bonds: totals.broken,
@@ -435,10 +390,10 @@ fn report(s: &Summary) -> String {
 fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String> {
     let io = |e: std::io::Error| e.to_string();
     let json = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())?;
-    let col = |i: usize, scale: f64| -> Vec<(f64, f64)> {
+    let col = |value: fn(&TensionRow) -> f64, scale: f64| -> Vec<(f64, f64)> {
         run.rows
             .iter()
-            .map(|r| (r[2] * 1e3, r[i] * scale))
+            .map(|r| (r.displacement_m * 1e3, value(r) * scale))
             .collect()
     };
     // Charts first (into temporary names), so that a failure leaves no partial set.
@@ -457,7 +412,7 @@ fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String>
                 "stress F/(width·t) (MPa)",
                 vec![Series {
                     label: format!("dembond, {}", summary.law),
-                    points: col(4, 1e-6),
+                    points: col(|r| r.stress_pa, 1e-6),
                     markers: false,
                 }],
             )?,
@@ -469,32 +424,32 @@ fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String>
                 vec![
                     Series {
                         label: "W external work".into(),
-                        points: col(5, 1.0),
+                        points: col(|r| r.external_work_j, 1.0),
                         markers: false,
                     },
                     Series {
                         label: "U elastic".into(),
-                        points: col(6, 1.0),
+                        points: col(|r| r.elastic_energy_j, 1.0),
                         markers: false,
                     },
                     Series {
                         label: "G_micro fracture".into(),
-                        points: col(7, 1.0),
+                        points: col(|r| r.g_micro_j, 1.0),
                         markers: false,
                     },
                     Series {
                         label: "damping".into(),
-                        points: col(9, 1.0),
+                        points: col(|r| r.damping_work_j, 1.0),
                         markers: false,
                     },
                     Series {
                         label: "kinetic".into(),
-                        points: col(10, 1.0),
+                        points: col(|r| r.kinetic_energy_j, 1.0),
                         markers: false,
                     },
                     Series {
                         label: "friction".into(),
-                        points: col(8, 1.0),
+                        points: col(|r| r.friction_work_j, 1.0),
                         markers: false,
                     },
                 ],
@@ -507,7 +462,7 @@ fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String>
         }
         std::fs::rename(&tmp, dir.join(name)).map_err(io)?;
     }
-    output::write_atomic(&dir.join("curve.csv"), csv(&run.rows).as_bytes()).map_err(io)?;
+    output::write_atomic(&dir.join("curve.csv"), output::csv(&run.rows).as_bytes()).map_err(io)?;
     output::write_atomic(&dir.join("report.md"), report(summary).as_bytes()).map_err(io)?;
     output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)?;
     Ok(())

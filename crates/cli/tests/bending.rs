@@ -105,7 +105,12 @@ fn a_notched_beam_balances_its_energy_and_reports_consistent_figures() {
     assert!((kic - r.kic_mpa_sqrt_m).abs() < 1e-12);
     // Energy: W = ΔU + G + friction + damping + K at the end, within 1 % of W.
     let last = r.rows.last().unwrap();
-    let (w, du, g, fr, damp, k) = (last[5], last[6], last[7], last[8], last[9], last[10]);
+    let (w, du, g) = (last.external_work_j, last.elastic_energy_j, last.g_micro_j);
+    let (fr, damp, k) = (
+        last.friction_work_j,
+        last.damping_work_j,
+        last.kinetic_energy_j,
+    );
     assert!(w > 0.0 && g > 0.0);
     let residual = (w - du - g - fr - damp - k) / w;
     assert!(residual.abs() < 0.01, "energy residual {residual}");
@@ -561,42 +566,37 @@ fn a_hinged_support_is_a_disk_held_by_three_bonds_or_more() {
     }
 }
 
-/// A run that loses its load with no bond failed is a mechanism, not a fracture test: the rows
-/// of `bending::mechanism` are (step, deflection, cmod, load, ..., broken, softened).
+/// A run that loses its load with no bond failed is a mechanism, not a fracture test.
 #[test]
 fn a_load_lost_without_a_failed_bond_is_a_mechanism() {
-    let row = |step: f64, load: f64, failed: f64| {
-        let mut r = [0.0; 13];
-        (r[0], r[1], r[3], r[12]) = (step, step * 1e-9, load, failed);
-        r
+    let row = |step: u64, load: f64, softened: usize| bending::BendingRow {
+        step,
+        deflection_m: step as f64 * 1e-9,
+        load_n: load,
+        softened_bonds: softened,
+        ..Default::default()
     };
     // The platen's start rings (a dip at a few per cent of the peak), the load rises, bonds
     // soften before the peak and it falls: a fracture test.
-    let sound: Vec<_> = [
-        (0.7, 0.0),
-        (0.2, 0.0),
-        (60.0, 0.0),
-        (130.0, 3.0),
-        (135.0, 9.0),
-    ]
-    .iter()
-    .chain(&[(90.0, 20.0), (40.0, 30.0)])
-    .enumerate()
-    .map(|(k, &(load, failed))| row(k as f64 * 4000.0, load, failed))
-    .collect();
+    let sound: Vec<_> = [(0.7, 0), (0.2, 0), (60.0, 0), (130.0, 3), (135.0, 9)]
+        .iter()
+        .chain(&[(90.0, 20), (40.0, 30)])
+        .enumerate()
+        .map(|(k, &(load, failed))| row(k as u64 * 4000, load, failed))
+        .collect();
     assert_eq!(bending::mechanism(&sound, 135.0, 0.7), None);
     // The size dependency's R̄ = 0.5 mm beam of seed 24: its load fell from 135 N to below the
     // stop fraction with no bond failed (a support rolled out), then rose again.
     let loose: Vec<_> = [0.7, 0.2, 60.0, 133.0, 135.5, 113.0, 93.0, 57.0, -18.0, 80.0]
         .iter()
         .enumerate()
-        .map(|(k, &load)| row(k as f64 * 4000.0, load, 0.0))
+        .map(|(k, &load)| row(k as u64 * 4000, load, 0))
         .collect();
     let why = bending::mechanism(&loose, 135.5, 0.7).expect("a mechanism");
     assert!(why.contains("69 %") && why.contains("step 24000"), "{why}");
     // The same fall after a bond failed is fracture.
     let mut cracked = loose.clone();
-    cracked[5][12] = 1.0;
+    cracked[5].softened_bonds = 1;
     assert_eq!(bending::mechanism(&cracked, 135.5, 0.7), None);
 }
 

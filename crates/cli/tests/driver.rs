@@ -358,18 +358,12 @@ fn quick_paper_tension_balances_energy_and_the_c_host_matches_it() {
         })
         .collect();
     let csv = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
-    let rust_rows: Vec<(u64, f64, f64)> = csv
-        .lines()
-        .skip(1)
-        .map(|l| {
-            let w: Vec<&str> = l.split(',').collect();
-            (
-                w[0].parse().unwrap(),
-                w[2].parse().unwrap(),
-                w[3].parse().unwrap(),
-            )
-        })
-        .collect();
+    let rust_rows: Vec<(u64, f64, f64)> =
+        dembond_engine::output::parse_csv::<tension::TensionRow>(&csv)
+            .expect("curve.csv reads")
+            .iter()
+            .map(|r| (r.step, r.displacement_m, r.force_n))
+            .collect();
     let peak = rust_rows.iter().map(|r| r.2).fold(0.0, f64::max);
     let mut compared = 0;
     for (step, u, f) in &rust_rows {

@@ -15,28 +15,63 @@
 //! - **Loads** are per unit thickness in the 2D model (t = 1 m, like the stiffnesses) and are
 //!   reported for the specimen thickness `report_thickness_m` (13 mm), the paper's convention.
 
+use crate::csv_row;
 use crate::fracture;
-use crate::model::{Bonds, Fixity, Model, Particles};
+use crate::model::{Bonds, EnergyRow, Fixity, Model, Particles};
 use crate::packing::{self, PackingReport, PackingSpec};
 use crate::scene::{self, SceneError};
 use serde::{Deserialize, Serialize};
 
-/// Columns of a bending run's curve.
-pub const CURVE_COLUMNS: [&str; 13] = [
-    "step",
-    "deflection_m",
-    "cmod_m",
-    "load_n",
-    "load_per_thickness_n_per_m",
-    "external_work_j",
-    "elastic_energy_j",
-    "g_micro_j",
-    "friction_work_j",
-    "damping_work_j",
-    "kinetic_energy_j",
-    "broken_bonds",
-    "softened_bonds",
-];
+csv_row! {
+    /// One row of a bending run's curve (`curve.csv`): the platen's deflection, the CMOD and the
+    /// load, then the energy balance W = U + G + friction + damping + K (J per m of thickness,
+    /// U counted from the start of loading) and the failed bonds.
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct BendingRow {
+        /// Loading steps done.
+        pub step: u64,
+        /// Platen deflection (m).
+        pub deflection_m: f64,
+        /// Crack mouth opening displacement (m).
+        pub cmod_m: f64,
+        /// Load for the report thickness (N): the mean over the output interval.
+        pub load_n: f64,
+        /// The same load per unit thickness of the 2D model (N/m).
+        pub load_per_thickness_n_per_m: f64,
+        /// External work W of the platen and supports (J).
+        pub external_work_j: f64,
+        /// Elastic energy of all bonds less that at the start of loading, U − U_0 (J).
+        pub elastic_energy_j: f64,
+        /// Fracture energy G_micro dissipated by all bonds (J).
+        pub g_micro_j: f64,
+        /// Friction work of all bonds (J).
+        pub friction_work_j: f64,
+        /// Local damping work (J).
+        pub damping_work_j: f64,
+        /// Kinetic energy K (J).
+        pub kinetic_energy_j: f64,
+        /// Broken bonds.
+        pub broken_bonds: usize,
+        /// Partially softened bonds.
+        pub softened_bonds: usize,
+    }
+}
+
+impl BendingRow {
+    /// Whether any bond of the beam has softened or broken.
+    pub fn failed(&self) -> bool {
+        self.broken_bonds + self.softened_bonds > 0
+    }
+}
+
+impl EnergyRow for BendingRow {
+    fn elastic_energy_j(&self) -> f64 {
+        self.elastic_energy_j
+    }
+    fn kinetic_energy_j(&self) -> f64 {
+        self.kinetic_energy_j
+    }
+}
 
 /// A run also stops once failed bonds exist and the deflection exceeds this multiple of the
 /// deflection at the peak (the brittle contact bond's load rings about a mean after its first
@@ -738,9 +773,9 @@ pub struct BendingResult {
     pub dt_s: f64,
     /// Wall-clock time of generation and loading (s).
     pub wall_s: f64,
-    /// Curve rows, see [`CURVE_COLUMNS`].
+    /// The curve.
     #[serde(skip)]
-    pub rows: Vec<[f64; 13]>,
+    pub rows: Vec<BendingRow>,
 }
 
 /// The ligament band above the notch: within D/4 of mid-span and below 0.85D (clear of the
@@ -754,7 +789,7 @@ fn in_ligament(c: [f64; 2], mid: f64, d: f64) -> bool {
 /// while the beam gathers speed, at a few per cent of the peak).
 pub const MECHANISM_PEAK_FRACTION: f64 = 0.5;
 
-/// Whether a run lost its load without fracture, from its curve (`rows`, [`CURVE_COLUMNS`]):
+/// Whether a run lost its load without fracture, from its curve `rows`:
 /// before any bond of the beam softened or broke, the load fell below `stop_fraction` of the
 /// largest load so far, once that had reached [`MECHANISM_PEAK_FRACTION`] of the peak `peak_n`
 /// (N, for the report thickness). A fracture test loses load only as bonds fail; this one lost
@@ -764,18 +799,18 @@ pub const MECHANISM_PEAK_FRACTION: f64 = 0.5;
 /// beam's end dropped; its "peak" was 135 N, K_IC 0.26 against 0.69 for the other beams (with
 /// the support rule of [`HINGE_MIN_BONDS`] since, it loads soundly). Returns the reason, or `None`
 /// for a sound run.
-pub fn mechanism(rows: &[[f64; 13]], peak_n: f64, stop_fraction: f64) -> Option<String> {
+pub fn mechanism(rows: &[BendingRow], peak_n: f64, stop_fraction: f64) -> Option<String> {
     let mut largest = 0.0f64;
-    for r in rows.iter().take_while(|r| r[11] + r[12] == 0.0) {
-        largest = largest.max(r[3]);
-        if largest >= MECHANISM_PEAK_FRACTION * peak_n && r[3] < stop_fraction * largest {
+    for r in rows.iter().take_while(|r| !r.failed()) {
+        largest = largest.max(r.load_n);
+        if largest >= MECHANISM_PEAK_FRACTION * peak_n && r.load_n < stop_fraction * largest {
             return Some(format!(
                 "mechanism: the load fell to {:.0} % of {largest:.1} N at step {} (deflection \
                  {:.4} mm) with no bond softened or broken (a loose disk, e.g. a support, gave \
                  way)",
-                100.0 * r[3] / largest,
-                r[0],
-                r[1] * 1e3
+                100.0 * r.load_n / largest,
+                r.step,
+                r.deflection_m * 1e3
             ));
         }
     }
@@ -943,7 +978,7 @@ pub fn load(
     ];
     let elastic0 = model.bond_totals().elastic;
     let mut deflection = 0.0;
-    let mut rows: Vec<[f64; 13]> = vec![];
+    let mut rows: Vec<BendingRow> = vec![];
     let (mut peak, mut peak_defl, mut peak_cmod) = (0.0f64, 0.0, 0.0);
     let mut snapshot = Snapshot::default();
     let (mut load_sum, mut load_count) = (0.0, 0u64);
@@ -959,25 +994,25 @@ pub fn load(
             .map(|&q| m.particles.force[q][1])
             .sum::<f64>()
     };
-    let row = |m: &Model, deflection: f64, load: f64| -> [f64; 13] {
+    let row = |m: &Model, deflection: f64, load: f64| -> BendingRow {
         let t = m.bond_totals();
         let p = &m.particles;
         let cmod = (p.x[beam.mouth[1]][0] - p.x[beam.mouth[0]][0]) - (x0[1] - x0[0]);
-        [
-            m.step as f64,
-            deflection,
-            cmod,
-            load * t_report,
-            load,
-            m.energy.external_work,
-            t.elastic - elastic0,
-            t.fracture,
-            t.friction,
-            m.energy.damping_work,
-            p.kinetic_energy(),
-            t.broken as f64,
-            t.softened as f64,
-        ]
+        BendingRow {
+            step: m.step,
+            deflection_m: deflection,
+            cmod_m: cmod,
+            load_n: load * t_report,
+            load_per_thickness_n_per_m: load,
+            external_work_j: m.energy.external_work,
+            elastic_energy_j: t.elastic - elastic0,
+            g_micro_j: t.fracture,
+            friction_work_j: t.friction,
+            damping_work_j: m.energy.damping_work,
+            kinetic_energy_j: p.kinetic_energy(),
+            broken_bonds: t.broken,
+            softened_bonds: t.softened,
+        }
     };
     rows.push(row(&model, 0.0, load_of(&model)));
     loop {
@@ -1015,14 +1050,14 @@ pub fn load(
             // softening beam goes on loading after its notch-tip bonds have broken: its peak is
             // the largest value of the quasi-static envelope, and the platen slows after the
             // first break (`slow_after_break`).
-            if !ligament_broken && r[11] > 0.0 {
+            if !ligament_broken && r.broken_bonds > 0 {
                 ligament_broken = broken_in_ligament(&model, mid, d);
                 if ligament_broken {
                     break_step = Some(model.step);
                 }
             }
             let candidate = if softening {
-                envelope.next(deflection, load, r[11] + r[12] > 0.0)
+                envelope.next(deflection, load, r.failed())
             } else if ligament_broken {
                 f64::NEG_INFINITY
             } else {
@@ -1031,7 +1066,7 @@ pub fn load(
             if candidate > peak {
                 peak = candidate;
                 peak_defl = deflection;
-                peak_cmod = r[2];
+                peak_cmod = r.cmod_m;
                 snapshot = Snapshot {
                     x: model.particles.x.clone(),
                     states: model.bonds.states.clone(),
@@ -1041,7 +1076,7 @@ pub fn load(
             // of the load while the beam gathers speed is not a peak).
             let post = deflection > 1.2 * peak_defl && load < l.stop_force_fraction * peak;
             let far_past = peak > 0.0 && deflection > POST_PEAK_DEFLECTION_FACTOR * peak_defl;
-            done = (post || far_past) && r[11] + r[12] > 0.0;
+            done = (post || far_past) && r.failed();
             rows.push(r);
             if model.step.is_multiple_of(20 * every) {
                 progress(&format!(
@@ -1065,8 +1100,8 @@ pub fn load(
     let report_t = scene.specimen.report_thickness_m;
     let kinetic_ratio = crate::model::kinetic_ratio_before_peak(
         &rows,
-        |r| r[1] <= peak_defl,
-        |r| r[4] > 0.5 * peak,
+        |r| r.deflection_m <= peak_defl,
+        |r| r.load_per_thickness_n_per_m > 0.5 * peak,
     );
     let last = *rows.last().expect("rows");
     let at_peak = crack_extent(&model, &snapshot.x, &snapshot.states, mid, a, d);
@@ -1082,8 +1117,8 @@ pub fn load(
         kic_mpa_sqrt_m: 1e-6 * fracture::kic_three_point_bending(peak_load, report_t, d, a),
         nominal_strength_mpa: 1e-6 * fracture::nominal_strength(peak_load, d, report_t),
         at_peak,
-        external_work_j: last[5],
-        g_micro_j: last[7],
+        external_work_j: last.external_work_j,
+        g_micro_j: last.g_micro_j,
         kinetic_over_elastic_max_prepeak: kinetic_ratio,
         warnings: crate::model::loading_rate_warning(kinetic_ratio, l.velocity_m_per_s)
             .into_iter()
@@ -1108,8 +1143,8 @@ pub fn load(
 }
 
 /// The curve as CSV.
-pub fn csv(rows: &[[f64; 13]]) -> String {
-    crate::output::csv(&CURVE_COLUMNS, rows, &[0, 11, 12])
+pub fn csv(rows: &[BendingRow]) -> String {
+    crate::output::csv(rows)
 }
 
 /// The model with the particles and bonds of the snapshot at the peak (for pictures).

@@ -64,9 +64,30 @@ pub struct Outcome {
     pub steps: u64,
     /// Wall time (s).
     pub wall_s: f64,
-    /// Rows: step, axial displacement (m), stress (Pa), lateral strain, broken, softened.
+    /// The curve, one row every [`OUTPUT_EVERY`] steps.
     #[serde(skip)]
-    pub rows: Vec<[f64; 6]>,
+    pub rows: Vec<CalibrationRow>,
+}
+
+/// Steps between the rows of a calibration curve.
+pub const OUTPUT_EVERY: u64 = 200;
+
+/// One row of a calibration curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CalibrationRow {
+    /// Loading steps done.
+    pub step: u64,
+    /// Axial displacement of the top platen (m).
+    pub displacement_m: f64,
+    /// Stress (Pa): force / (w t) in compression, 2F/(π D t) for the Brazilian disk; the mean
+    /// over the output interval.
+    pub stress_pa: f64,
+    /// Lateral strain of the middle third's edges (widening positive).
+    pub lateral_strain: f64,
+    /// Broken bonds.
+    pub broken_bonds: usize,
+    /// Partially softened bonds.
+    pub softened_bonds: usize,
 }
 
 /// Run one calibration test.
@@ -155,8 +176,8 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
     // Ramp over two periods of the specimen's first axial mode, T = 4H/c with c = √(E/ρ).
     let c = (spec.bond.kn_n_per_m / spec.bond.thickness_m / pk.density_kg_per_m3).sqrt();
     let ramp = ((2.0 * 4.0 * height / c) / model.dt).ceil();
-    let every = 200u64;
-    let mut rows: Vec<[f64; 6]> = vec![];
+    let every = OUTPUT_EVERY;
+    let mut rows: Vec<CalibrationRow> = vec![];
     let (mut disp, mut peak, mut peak_disp) = (0.0f64, 0.0f64, 0.0f64);
     let (mut sum, mut count) = (0.0, 0u64);
     let max_disp = 0.02 * height;
@@ -186,14 +207,14 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
             let p = &model.particles;
             let lateral = (mean_x(p, &right) - mean_x(p, &left) - width0) / width0;
             let t = model.bond_totals();
-            rows.push([
-                model.step as f64,
-                disp,
-                stress,
-                lateral,
-                t.broken as f64,
-                t.softened as f64,
-            ]);
+            rows.push(CalibrationRow {
+                step: model.step,
+                displacement_m: disp,
+                stress_pa: stress,
+                lateral_strain: lateral,
+                broken_bonds: t.broken,
+                softened_bonds: t.softened,
+            });
             if stress > peak {
                 peak = stress;
                 peak_disp = disp;
@@ -207,13 +228,16 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
     let (mut e, mut nu) = (None, None);
     if spec.test == Test::UniaxialCompression {
         // Secant over the pre-peak rows between 10 % and 50 % of the peak stress.
-        let pre: Vec<&[f64; 6]> = rows.iter().take_while(|r| r[1] <= peak_disp).collect();
-        let at = |frac: f64| pre.iter().find(|r| r[2] >= frac * peak).copied();
+        let pre: Vec<&CalibrationRow> = rows
+            .iter()
+            .take_while(|r| r.displacement_m <= peak_disp)
+            .collect();
+        let at = |frac: f64| pre.iter().find(|r| r.stress_pa >= frac * peak).copied();
         if let (Some(a), Some(b)) = (at(0.1), at(0.5)) {
-            let de = (b[1] - a[1]) / height;
+            let de = (b.displacement_m - a.displacement_m) / height;
             if de > 0.0 {
-                e = Some((b[2] - a[2]) / de);
-                nu = Some((b[3] - a[3]) / de);
+                e = Some((b.stress_pa - a.stress_pa) / de);
+                nu = Some((b.lateral_strain - a.lateral_strain) / de);
             }
         }
     }

@@ -2,8 +2,13 @@
 //! bit-identically. Layout: magic, format version, then length-prefixed little-endian arrays, and
 //! a trailing FNV-1a checksum of everything before it. Written to a temporary file and renamed, so
 //! a crash never leaves a half-written checkpoint; a truncated or corrupt file is refused.
+//!
+//! The case's scalars and curve rows are typed records ([`CsvRow`]); the file holds them as
+//! floats, the scalars as one array and the rows flattened after their length, so that a record
+//! of other columns is refused rather than misread.
 
 use crate::model::{Bonds, Energy, Fixity, Model, Particles};
+use crate::output::CsvRow;
 use dembond::api::LawParams;
 use dembond::state::STATE_LEN;
 use serde::{Deserialize, Serialize};
@@ -33,19 +38,18 @@ struct ParamsWire(#[serde(with = "LawParamsDef")] LawParams);
 
 const MAGIC: &[u8; 8] = b"DEMBCKP1";
 
-/// Everything a run needs to continue.
+/// Everything a run needs to continue: the scene, the model, the case's scalars `S` (peak
+/// force, baselines, ...) and the curve rows `R` written so far.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Checkpoint {
+pub struct Checkpoint<S, R> {
     /// The scene text the run was started from (a resume must use the same scene).
     pub scene: String,
     /// The model.
     pub model: Model,
-    /// Run-level scalars of the case (peak force, baselines, ...), in the case's order.
-    pub scalars: Vec<f64>,
-    /// Curve rows written so far, flattened, with `row_len` values per row.
-    pub rows: Vec<f64>,
-    /// Values per curve row.
-    pub row_len: u64,
+    /// Run-level scalars of the case.
+    pub scalars: S,
+    /// Curve rows written so far.
+    pub rows: Vec<R>,
 }
 
 struct Writer(Vec<u8>);
@@ -118,75 +122,28 @@ fn pairs(v: Vec<f64>) -> Result<Vec<[f64; 2]>, String> {
     Ok(v.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
 }
 
-impl Checkpoint {
+impl<S: CsvRow, R: CsvRow> Checkpoint<S, R> {
     /// Serialize.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut w = Writer(MAGIC.to_vec());
         w.bytes(self.scene.as_bytes());
-        let m = &self.model;
-        let p = &m.particles;
+        write_model(&mut w, &self.model);
+        w.f64s(self.scalars.to_floats().into_iter());
+        w.u64(R::COLUMNS.len() as u64);
         w.f64s(
-            [
-                m.dt,
-                m.damping,
-                m.step as f64,
-                m.energy.external_work,
-                m.energy.damping_work,
-            ]
-            .into_iter(),
-        );
-        w.f64s(
-            p.x.iter()
-                .flatten()
-                .copied()
-                .collect::<Vec<_>>()
-                .into_iter(),
-        );
-        w.f64s(
-            p.v.iter()
-                .flatten()
-                .copied()
-                .collect::<Vec<_>>()
-                .into_iter(),
-        );
-        w.f64s(p.omega.iter().copied());
-        w.f64s(p.theta.iter().copied());
-        w.f64s(p.r.iter().copied());
-        w.f64s(p.mass.iter().copied());
-        w.f64s(p.inertia.iter().copied());
-        w.f64s(p.fixity.iter().map(|f| *f as u8 as f64));
-        w.f64s(
-            m.driven_force_prev()
+            self.rows
                 .iter()
-                .flatten()
-                .copied()
+                .flat_map(|r| r.to_floats())
                 .collect::<Vec<_>>()
                 .into_iter(),
         );
-        let b = &m.bonds;
-        w.f64s(b.i.iter().map(|&i| i as f64));
-        w.f64s(b.j.iter().map(|&j| j as f64));
-        w.f64s(
-            b.states
-                .iter()
-                .flatten()
-                .copied()
-                .collect::<Vec<_>>()
-                .into_iter(),
-        );
-        // JSON is exact here: serde_json writes floats that round-trip.
-        let params = serde_json::to_vec(&ParamsWire(b.params)).expect("params serialize");
-        w.bytes(&params);
-        w.f64s(self.scalars.iter().copied());
-        w.u64(self.row_len);
-        w.f64s(self.rows.iter().copied());
         let sum = fnv1a(&w.0);
         w.u64(sum);
         w.0
     }
 
     /// Deserialize, checking the magic, the lengths and the checksum.
-    pub fn from_bytes(data: &[u8]) -> Result<Checkpoint, String> {
+    pub fn from_bytes(data: &[u8]) -> Result<Self, String> {
         if data.len() < MAGIC.len() + 8 || &data[..8] != MAGIC {
             return Err("not a dembond checkpoint (bad magic)".into());
         }
@@ -196,79 +153,26 @@ impl Checkpoint {
         }
         let mut r = Reader { data: body, at: 8 };
         let scene = String::from_utf8(r.bytes()?).map_err(|_| "checkpoint scene is not UTF-8")?;
-        let head = r.f64s()?;
-        if head.len() != 5 {
-            return Err("checkpoint header has the wrong length".into());
-        }
-        let x = pairs(r.f64s()?)?;
-        let v = pairs(r.f64s()?)?;
-        let (omega, theta, radius, mass, inertia) =
-            (r.f64s()?, r.f64s()?, r.f64s()?, r.f64s()?, r.f64s()?);
-        let fixity = r
-            .f64s()?
-            .into_iter()
-            .map(|f| {
-                Fixity::from_code(f).ok_or_else(|| format!("checkpoint: unknown fixity code {f}"))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let driven_prev = pairs(r.f64s()?)?;
-        let bi: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();
-        let bj: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();
-        let flat = r.f64s()?;
-        let ParamsWire(params) =
-            serde_json::from_slice(&r.bytes()?).map_err(|e| format!("checkpoint params: {e}"))?;
-        let scalars = r.f64s()?;
+        let model = read_model(&mut r)?;
+        let scalars =
+            S::from_floats(&r.f64s()?).ok_or("checkpoint scalars have the wrong length")?;
         let row_len = r.u64()?;
-        let rows = r.f64s()?;
-        let n = x.len();
-        let consistent = [
-            v.len(),
-            omega.len(),
-            theta.len(),
-            radius.len(),
-            mass.len(),
-            inertia.len(),
-            driven_prev.len(),
-        ]
-        .iter()
-        .all(|&l| l == n)
-            && bi.len() == bj.len()
-            && flat.len() == bi.len() * STATE_LEN
-            && bi.iter().chain(&bj).all(|&q| (q as usize) < n);
-        if !consistent {
-            return Err("checkpoint arrays have inconsistent lengths".into());
+        let flat = r.f64s()?;
+        if row_len != R::COLUMNS.len() as u64 || !flat.len().is_multiple_of(R::COLUMNS.len()) {
+            return Err(format!(
+                "checkpoint rows have {row_len} values, this case's have {}",
+                R::COLUMNS.len()
+            ));
         }
-        let particles = Particles {
-            x,
-            v,
-            omega,
-            theta,
-            r: radius,
-            mass,
-            inertia,
-            force: vec![[0.0; 2]; n],
-            torque: vec![0.0; n],
-            fixity,
-        };
-        let mut bonds = Bonds::new(params);
-        for (k, (&a, &b)) in bi.iter().zip(&bj).enumerate() {
-            let mut s = [0.0; STATE_LEN];
-            s.copy_from_slice(&flat[k * STATE_LEN..(k + 1) * STATE_LEN]);
-            bonds.push_raw(a, b, s);
-        }
-        let mut model = Model::new(particles, bonds, head[0], head[1]);
-        model.step = head[2] as u64;
-        model.energy = Energy {
-            external_work: head[3],
-            damping_work: head[4],
-        };
-        model.set_driven_force_prev(driven_prev);
+        let rows = flat
+            .chunks_exact(R::COLUMNS.len())
+            .map(|c| R::from_floats(c).expect("the row length was checked"))
+            .collect();
         Ok(Checkpoint {
             scene,
             model,
             scalars,
             rows,
-            row_len,
         })
     }
 
@@ -278,8 +182,133 @@ impl Checkpoint {
     }
 
     /// Read and check.
-    pub fn read(path: &Path) -> Result<Checkpoint, String> {
+    pub fn read(path: &Path) -> Result<Self, String> {
         let data = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Checkpoint::from_bytes(&data).map_err(|e| format!("{}: {e}", path.display()))
+        Self::from_bytes(&data).map_err(|e| format!("{}: {e}", path.display()))
     }
+}
+
+/// The model: time step, damping, step and energies, the particles, then the bonds and their
+/// shared parameters.
+fn write_model(w: &mut Writer, m: &Model) {
+    let p = &m.particles;
+    w.f64s(
+        [
+            m.dt,
+            m.damping,
+            m.step as f64,
+            m.energy.external_work,
+            m.energy.damping_work,
+        ]
+        .into_iter(),
+    );
+    w.f64s(
+        p.x.iter()
+            .flatten()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_iter(),
+    );
+    w.f64s(
+        p.v.iter()
+            .flatten()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_iter(),
+    );
+    w.f64s(p.omega.iter().copied());
+    w.f64s(p.theta.iter().copied());
+    w.f64s(p.r.iter().copied());
+    w.f64s(p.mass.iter().copied());
+    w.f64s(p.inertia.iter().copied());
+    w.f64s(p.fixity.iter().map(|f| *f as u8 as f64));
+    w.f64s(
+        m.driven_force_prev()
+            .iter()
+            .flatten()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_iter(),
+    );
+    let b = &m.bonds;
+    w.f64s(b.i.iter().map(|&i| i as f64));
+    w.f64s(b.j.iter().map(|&j| j as f64));
+    w.f64s(
+        b.states
+            .iter()
+            .flatten()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_iter(),
+    );
+    // JSON is exact here: serde_json writes floats that round-trip.
+    let params = serde_json::to_vec(&ParamsWire(b.params)).expect("params serialize");
+    w.bytes(&params);
+}
+
+/// The model that [`write_model`] wrote.
+fn read_model(r: &mut Reader) -> Result<Model, String> {
+    let head = r.f64s()?;
+    if head.len() != 5 {
+        return Err("checkpoint header has the wrong length".into());
+    }
+    let x = pairs(r.f64s()?)?;
+    let v = pairs(r.f64s()?)?;
+    let (omega, theta, radius, mass, inertia) =
+        (r.f64s()?, r.f64s()?, r.f64s()?, r.f64s()?, r.f64s()?);
+    let fixity = r
+        .f64s()?
+        .into_iter()
+        .map(|f| Fixity::from_code(f).ok_or_else(|| format!("checkpoint: unknown fixity code {f}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let driven_prev = pairs(r.f64s()?)?;
+    let bi: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();
+    let bj: Vec<u32> = r.f64s()?.into_iter().map(|v| v as u32).collect();
+    let flat = r.f64s()?;
+    let ParamsWire(params) =
+        serde_json::from_slice(&r.bytes()?).map_err(|e| format!("checkpoint params: {e}"))?;
+    let n = x.len();
+    let consistent = [
+        v.len(),
+        omega.len(),
+        theta.len(),
+        radius.len(),
+        mass.len(),
+        inertia.len(),
+        driven_prev.len(),
+    ]
+    .iter()
+    .all(|&l| l == n)
+        && bi.len() == bj.len()
+        && flat.len() == bi.len() * STATE_LEN
+        && bi.iter().chain(&bj).all(|&q| (q as usize) < n);
+    if !consistent {
+        return Err("checkpoint arrays have inconsistent lengths".into());
+    }
+    let particles = Particles {
+        x,
+        v,
+        omega,
+        theta,
+        r: radius,
+        mass,
+        inertia,
+        force: vec![[0.0; 2]; n],
+        torque: vec![0.0; n],
+        fixity,
+    };
+    let mut bonds = Bonds::new(params);
+    for (k, (&a, &b)) in bi.iter().zip(&bj).enumerate() {
+        let mut s = [0.0; STATE_LEN];
+        s.copy_from_slice(&flat[k * STATE_LEN..(k + 1) * STATE_LEN]);
+        bonds.push_raw(a, b, s);
+    }
+    let mut model = Model::new(particles, bonds, head[0], head[1]);
+    model.step = head[2] as u64;
+    model.energy = Energy {
+        external_work: head[3],
+        damping_work: head[4],
+    };
+    model.set_driven_force_prev(driven_prev);
+    Ok(model)
 }

@@ -15,20 +15,27 @@ use rayon::prelude::*;
 /// this; the tension tests hold it under 0.05 as well). Runs that pass it say so in their summary.
 pub const QUASI_STATIC_KINETIC_RATIO: f64 = 0.05;
 
-/// The largest kinetic/elastic energy ratio (columns 10 and 6 of both cases' curve rows) over the
-/// rows before the peak (`before`) that carry more than half of it (`loaded`): earlier, the start
-/// of the loading dominates K while U is still small. When none does, the peak came within an
-/// output interval of the start, and every row before it counts, so that too fast a loading is
-/// still caught.
-pub fn kinetic_ratio_before_peak(
-    rows: &[[f64; 13]],
-    before: impl Fn(&[f64; 13]) -> bool,
-    loaded: impl Fn(&[f64; 13]) -> bool,
+/// A curve row that records the energies of the quasi-static check (both cases' rows do).
+pub trait EnergyRow {
+    /// Elastic energy U of the bonds (J).
+    fn elastic_energy_j(&self) -> f64;
+    /// Kinetic energy K of the particles (J).
+    fn kinetic_energy_j(&self) -> f64;
+}
+
+/// The largest kinetic/elastic energy ratio K/U over the rows before the peak (`before`) that
+/// carry more than half of it (`loaded`): earlier, the start of the loading dominates K while U
+/// is still small. When none does, the peak came within an output interval of the start, and
+/// every row before it counts, so that too fast a loading is still caught.
+pub fn kinetic_ratio_before_peak<R: EnergyRow>(
+    rows: &[R],
+    before: impl Fn(&R) -> bool,
+    loaded: impl Fn(&R) -> bool,
 ) -> f64 {
-    let over = |keep: &dyn Fn(&[f64; 13]) -> bool| {
+    let over = |keep: &dyn Fn(&R) -> bool| {
         rows.iter()
-            .filter(|r| r[6] > 0.0 && before(r) && keep(r))
-            .map(|r| r[10] / r[6])
+            .filter(|r| r.elastic_energy_j() > 0.0 && before(r) && keep(r))
+            .map(|r| r.kinetic_energy_j() / r.elastic_energy_j())
             .reduce(f64::max)
     };
     over(&loaded).or_else(|| over(&|_| true)).unwrap_or(0.0)

@@ -97,7 +97,14 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
         for w in &o.rows {
             csv.push_str(&format!(
                 "{},{:?},{},{:e},{:e},{:e},{},{}\n",
-                o.law, o.test, w[0], w[1], w[2], w[3], w[4], w[5]
+                o.law,
+                o.test,
+                w.step,
+                w.displacement_m,
+                w.stress_pa,
+                w.lateral_strain,
+                w.broken_bonds,
+                w.softened_bonds
             ));
         }
     }
@@ -117,7 +124,7 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
                         law_label(&o.law),
                         o.rows
                             .iter()
-                            .map(|w| (1e3 * w[1] / height, 1e-6 * w[2]))
+                            .map(|w| (1e3 * w.displacement_m / height, 1e-6 * w.stress_pa))
                             .collect(),
                     )
                 })
@@ -134,7 +141,10 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
                 .map(|o| {
                     Series::line(
                         law_label(&o.law),
-                        o.rows.iter().map(|w| (1e3 * w[1], 1e-6 * w[2])).collect(),
+                        o.rows
+                            .iter()
+                            .map(|w| (1e3 * w.displacement_m, 1e-6 * w.stress_pa))
+                            .collect(),
                     )
                 })
                 .collect(),

@@ -451,14 +451,7 @@ fn finished_run(dir: &Path, scene_text: &str) -> Option<BendingResult> {
     let mut r: BendingResult =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
     let curve = std::fs::read_to_string(dir.join("curve.csv")).ok()?;
-    for line in curve.lines().skip(1) {
-        let v: Vec<f64> = line
-            .split(',')
-            .map(|x| x.trim().parse())
-            .collect::<Result<_, _>>()
-            .ok()?;
-        r.rows.push(v.try_into().ok()?);
-    }
+    r.rows = output::parse_csv(&curve)?;
     Some(r)
 }
 
@@ -510,7 +503,10 @@ fn law_label(law: &str) -> &'static str {
 }
 
 fn cmod_series(r: &BendingResult, label: String) -> Series {
-    Series::line(label, r.rows.iter().map(|w| (w[2] * 1e3, w[3])).collect())
+    Series::line(
+        label,
+        r.rows.iter().map(|w| (w.cmod_m * 1e3, w.load_n)).collect(),
+    )
 }
 
 fn mean(v: &[f64]) -> f64 {
