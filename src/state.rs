@@ -9,7 +9,7 @@
 //! **compression positive**. Tension is a negative normal force.
 
 /// Number of doubles in one bond state (`DEMBOND_STATE_LEN` in the header).
-pub const STATE_LEN: usize = 16;
+pub const STATE_LEN: usize = 18;
 
 /// Magic added to the law id in slot [`BondState::tag`], so that a block that was never filled by
 /// `create`, or was overwritten by the host, is rejected instead of being read as a bond.
@@ -54,6 +54,15 @@ pub struct BondState {
     /// creation; moved only when softening scales the forces (Eq. (17)), never by crack closure,
     /// so a bond unloaded past it and reloaded finds its force again where it left it.
     pub approach_plastic: f64,
+    /// Bond area A (m²) fixed at creation (2R̄t in 2D, πR̄² for spheres, or the host's own):
+    /// the area that turned the strengths σ into forces and g_f into the fracture work.
+    pub area: f64,
+    /// Fingerprint of the law parameters the bond was created with (an integer below 2^52 held
+    /// as a double): every entry compares it with the parameters it is called with and refuses a
+    /// mismatch, so that a state is never advanced by another bond type's stiffnesses or
+    /// strengths by mistake. The inversion options are not in it: they may change on a live
+    /// bond.
+    pub fingerprint: f64,
 }
 
 const _: () = assert!(std::mem::size_of::<BondState>() == STATE_LEN * 8);
@@ -95,25 +104,60 @@ impl BondState {
     }
 }
 
-/// Slot indices of the state block, for hosts that read a value directly (exported to the header).
+/// Slot indices of the state block, for hosts that read a value directly (exported to the header
+/// as `DEMBOND_SLOT_*`), and the slots' keys (`dembond_state_slot_key`).
 pub mod slot {
-    use super::BondState;
+    use super::{BondState, STATE_LEN};
+    use std::ffi::CStr;
     use std::mem::offset_of;
-    macro_rules! slot {
-        ($name:ident, $field:ident) => {
-            pub const $name: usize = offset_of!(BondState, $field) / 8;
+    macro_rules! slots {
+        ($($name:ident, $field:ident;)*) => {
+            $(
+                #[doc = concat!("Slot of `BondState::", stringify!($field), "`.")]
+                pub const $name: usize = offset_of!(BondState, $field) / 8;
+            )*
+            /// Each named slot's index and key, in slot order (the shear force's first slot
+            /// only: its components are `force_shear` + 0, 1, 2).
+            pub const KEYS: &[(usize, &CStr)] = &[
+                $(($name, {
+                    // SAFETY: a literal with one NUL, at its end.
+                    unsafe { CStr::from_bytes_with_nul_unchecked(concat!(stringify!($field), "\0").as_bytes()) }
+                }),)*
+            ];
         };
     }
-    slot!(TAG, tag);
-    slot!(FORCE_NORMAL, force_normal);
-    slot!(FORCE_SHEAR, force_shear);
-    slot!(APPROACH, approach);
-    slot!(DAMAGE, damage);
-    slot!(BROKEN, broken);
-    slot!(STRENGTH_NORMAL, strength_normal);
-    slot!(STRENGTH_SHEAR, strength_shear);
-    slot!(FRACTURE_WORK, fracture_work);
-    slot!(DISSIPATED_NORMAL, dissipated_normal);
-    slot!(DISSIPATED_SHEAR, dissipated_shear);
-    slot!(FRICTION_WORK, friction_work);
+    slots! {
+        TAG, tag;
+        FORCE_NORMAL, force_normal;
+        FORCE_SHEAR, force_shear;
+        APPROACH, approach;
+        DAMAGE, damage;
+        BROKEN, broken;
+        STRENGTH_NORMAL, strength_normal;
+        STRENGTH_SHEAR, strength_shear;
+        FRACTURE_WORK, fracture_work;
+        DISSIPATED_NORMAL, dissipated_normal;
+        DISSIPATED_SHEAR, dissipated_shear;
+        FRICTION_WORK, friction_work;
+        APPROACH_REFERENCE, approach_reference;
+        APPROACH_PLASTIC, approach_plastic;
+        AREA, area;
+        FINGERPRINT, fingerprint;
+    }
+
+    /// The key of slot `index`: the field's name, with `_1` and `_2` for the shear force's
+    /// second and third components. None past the block.
+    pub fn key(index: usize) -> Option<&'static CStr> {
+        match index {
+            i if i == FORCE_SHEAR + 1 => Some(c"force_shear_1"),
+            i if i == FORCE_SHEAR + 2 => Some(c"force_shear_2"),
+            i if i < STATE_LEN => KEYS.iter().find(|(s, _)| *s == i).map(|(_, k)| *k),
+            _ => None,
+        }
+    }
+
+    /// The slot of a key ([`key`]).
+    pub fn from_key(key: &str) -> Option<usize> {
+        (0..STATE_LEN).find(|&i| self::key(i).is_some_and(|k| k.to_bytes() == key.as_bytes()))
+    }
 }

@@ -30,7 +30,8 @@ fn created(kind: LawKind) -> (LawParams, Geometry, [f64; DEMBOND_STATE_LEN]) {
 fn version_and_sizes() {
     assert_eq!(dembond_abi_version(), ABI_VERSION);
     assert_eq!(dembond_abi_version(), DEMBOND_ABI_VERSION);
-    assert_eq!(dembond_state_len(), 16);
+    assert_eq!(dembond_state_len(), DEMBOND_STATE_LEN);
+    assert_eq!(DEMBOND_STATE_LEN, 18);
     let v = unsafe { CStr::from_ptr(dembond_version()) }
         .to_str()
         .unwrap();
@@ -68,7 +69,10 @@ fn null_pointers_are_refused_by_name() {
         dembond_admissible_radius(&p, &g, &mut lo, null_mut()),
         Status::NullPointer
     );
-    assert_eq!(dembond_bond_project_shear(sp, null()), Status::NullPointer);
+    assert_eq!(
+        dembond_bond_project_shear(&p, sp, null()),
+        Status::NullPointer
+    );
     let dn = [0.0];
     assert_eq!(
         dembond_bond_update_batch_2d(
@@ -335,7 +339,7 @@ fn query_and_shear_projection() {
     let a = 30f64.to_radians();
     let normal = [a.sin(), 0.0, a.cos()];
     assert_eq!(
-        dembond_bond_project_shear(state.as_mut_ptr(), normal.as_ptr()),
+        dembond_bond_project_shear(&p, state.as_mut_ptr(), normal.as_ptr()),
         Status::Ok
     );
     assert_eq!(dembond_bond_query(&p, state.as_ptr(), &mut q), Status::Ok);
@@ -346,7 +350,7 @@ fn query_and_shear_projection() {
     assert!((mag - r.force_shear[0]).abs() < 1e-9 * mag);
     let bad = [0.0, 0.0, 0.0];
     assert_eq!(
-        dembond_bond_project_shear(state.as_mut_ptr(), bad.as_ptr()),
+        dembond_bond_project_shear(&p, state.as_mut_ptr(), bad.as_ptr()),
         Status::NonFiniteInput
     );
 }

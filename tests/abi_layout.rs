@@ -5,7 +5,10 @@
 
 mod common;
 
-use dembond::api::{AreaKind, Geometry, LawParams, Response, Status, StrengthUnit, ABI_VERSION};
+use dembond::api::{
+    AreaKind, BondProperties, DirectionLimits, Geometry, LawParams, Response, Status, StrengthUnit,
+    ABI_VERSION,
+};
 use dembond::ffi::*;
 use dembond::laws::{InversionMethod, LawKind};
 use std::collections::BTreeMap;
@@ -20,39 +23,42 @@ fn parse(text: &str) -> BTreeMap<String, u64> {
         .collect()
 }
 
-fn rust_side() -> BTreeMap<String, u64> {
-    let mut m = BTreeMap::new();
-    let mut put = |k: &str, v: usize| {
-        m.insert(k.to_string(), v as u64);
-    };
+/// The constants: version, state length and slots, enum values.
+fn constants(put: &mut impl FnMut(&str, usize)) {
     put("DEMBOND_ABI_VERSION", DEMBOND_ABI_VERSION as usize);
     put("dembond_abi_version()", dembond_abi_version() as usize);
     put("DEMBOND_STATE_LEN", DEMBOND_STATE_LEN);
-    put("DEMBOND_SLOT_FORCE_NORMAL", DEMBOND_SLOT_FORCE_NORMAL);
-    put("DEMBOND_SLOT_FORCE_SHEAR", DEMBOND_SLOT_FORCE_SHEAR);
-    put("DEMBOND_SLOT_DAMAGE", DEMBOND_SLOT_DAMAGE);
-    put("DEMBOND_SLOT_BROKEN", DEMBOND_SLOT_BROKEN);
+    let slots = [
+        ("TAG", DEMBOND_SLOT_TAG),
+        ("FORCE_NORMAL", DEMBOND_SLOT_FORCE_NORMAL),
+        ("FORCE_SHEAR", DEMBOND_SLOT_FORCE_SHEAR),
+        ("APPROACH", DEMBOND_SLOT_APPROACH),
+        ("DAMAGE", DEMBOND_SLOT_DAMAGE),
+        ("BROKEN", DEMBOND_SLOT_BROKEN),
+        ("STRENGTH_NORMAL", DEMBOND_SLOT_STRENGTH_NORMAL),
+        ("STRENGTH_SHEAR", DEMBOND_SLOT_STRENGTH_SHEAR),
+        ("FRACTURE_WORK", DEMBOND_SLOT_FRACTURE_WORK),
+        ("DISSIPATED_NORMAL", DEMBOND_SLOT_DISSIPATED_NORMAL),
+        ("DISSIPATED_SHEAR", DEMBOND_SLOT_DISSIPATED_SHEAR),
+        ("FRICTION_WORK", DEMBOND_SLOT_FRICTION_WORK),
+        ("APPROACH_REFERENCE", DEMBOND_SLOT_APPROACH_REFERENCE),
+        ("APPROACH_PLASTIC", DEMBOND_SLOT_APPROACH_PLASTIC),
+        ("AREA", DEMBOND_SLOT_AREA),
+        ("FINGERPRINT", DEMBOND_SLOT_FINGERPRINT),
+    ];
+    for (name, slot) in slots {
+        put(&format!("DEMBOND_SLOT_{name}"), slot);
+    }
+    let newton = DEMBOND_NEWTON_DEFAULT_MAX_ITERATIONS as usize;
+    put("DEMBOND_NEWTON_DEFAULT_MAX_ITERATIONS", newton);
     put(
-        "DEMBOND_SLOT_DISSIPATED_NORMAL",
-        DEMBOND_SLOT_DISSIPATED_NORMAL,
+        "DEMBOND_NEWTON_MAX_ITERATIONS",
+        DEMBOND_NEWTON_MAX_ITERATIONS as usize,
     );
-    put(
-        "DEMBOND_SLOT_DISSIPATED_SHEAR",
-        DEMBOND_SLOT_DISSIPATED_SHEAR,
-    );
-    put("DEMBOND_SLOT_FRICTION_WORK", DEMBOND_SLOT_FRICTION_WORK);
-    put(
-        "DEMBOND_LAW_KIND_CONTACT_BOND",
-        LawKind::ContactBond as usize,
-    );
-    put(
-        "DEMBOND_LAW_KIND_LINEAR_SOFTENING",
-        LawKind::LinearSoftening as usize,
-    );
-    put(
-        "DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING",
-        LawKind::ExponentialSoftening as usize,
-    );
+    for kind in LawKind::all() {
+        let name = kind.key().to_uppercase();
+        put(&format!("DEMBOND_LAW_KIND_{name}"), kind as usize);
+    }
     for (m, name) in InversionMethod::all().iter().zip([
         "PAPER",
         "PAPER_FROM_ESTIMATE",
@@ -81,11 +87,17 @@ fn rust_side() -> BTreeMap<String, u64> {
         "INVALID_STATE",
         "LAW_MISMATCH",
         "PANIC",
+        "PARAMETER_MISMATCH",
     ];
+    assert_eq!(names.len(), Status::all().len());
     for (s, name) in Status::all().iter().zip(names) {
         put(&format!("DEMBOND_STATUS_{name}"), *s as i32 as usize);
     }
     put("sizeof(DembondStatus)", size_of::<Status>());
+}
+
+/// sizeof and the field offsets of every public struct.
+fn layouts(put: &mut impl FnMut(&str, usize)) {
     macro_rules! fields {
         ($c:literal, $t:ty, $($f:ident),*) => {
             put(concat!("sizeof(", $c, ")"), size_of::<$t>());
@@ -103,7 +115,7 @@ fn rust_side() -> BTreeMap<String, u64> {
         shear_strength,
         friction,
         fracture_energy,
-        newton_tolerance,
+        newton_relative_tolerance,
         newton_max_iterations,
         inversion
     );
@@ -133,8 +145,37 @@ fn rust_side() -> BTreeMap<String, u64> {
         broken,
         newton_iterations,
         newton_fallback,
-        reserved
+        status
     );
+    fields!(
+        "DembondBondProperties",
+        BondProperties,
+        strength_normal,
+        strength_shear,
+        area,
+        fracture_work,
+        law,
+        broken
+    );
+    fields!(
+        "DembondDirectionLimits",
+        DirectionLimits,
+        alpha,
+        stiffness,
+        strength,
+        elastic_limit,
+        softening_limit,
+        fracture_energy
+    );
+}
+
+fn rust_side() -> BTreeMap<String, u64> {
+    let mut m = BTreeMap::new();
+    let mut put = |k: &str, v: usize| {
+        m.insert(k.to_string(), v as u64);
+    };
+    constants(&mut put);
+    layouts(&mut put);
     m
 }
 
@@ -154,7 +195,7 @@ fn header_rust_and_the_frozen_table_agree() {
     let table = parse(&std::fs::read_to_string(&table_path).unwrap_or_else(|_| {
         panic!("no frozen table {table_path}: a new ABI version needs its own table")
     }));
-    assert_eq!(c.len(), 68, "every fact printed");
+    assert_eq!(c.len(), rust.len(), "every fact printed");
     assert_eq!(c, rust, "the header (C) and the Rust types agree");
     assert_eq!(
         c, table,

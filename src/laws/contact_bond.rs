@@ -7,6 +7,7 @@
 //! 1.64 N/m for the limestone of Table 3 with R̄ = 0.5 mm), and the rest of the step is taken by
 //! the frictional contact that remains (Coulomb friction in compression, nothing in tension).
 
+use super::direction::Direction;
 use super::{frictional_contact, Law, Step};
 use crate::state::BondState;
 
@@ -14,11 +15,21 @@ use crate::state::BondState;
 /// is not convex in compression, so a segment can leave it and come back).
 const SAMPLES: usize = 16;
 
+/// More halvings than any interval of [0, 1] needs to reach adjacent doubles (1074 below the
+/// smallest subnormal, plus the 52 bits of the mantissa).
+const MAX_HALVINGS: usize = 1200;
+
 #[inline(always)]
 pub(crate) fn fails(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
     // |F_s| > cap compared as squares (cap > 0): no square root on the common path.
     let cap = st.strength_shear + law.friction * f_n.max(0.0);
     -f_n > st.strength_normal || f_s[0] * f_s[0] + f_s[1] * f_s[1] + f_s[2] * f_s[2] > cap * cap
+}
+
+/// The strength S_α (N) in the tension-side direction `dir`: the rectangle of Fig. 2(a) that
+/// `fails` draws there, where F cos α reaches S_n or F sin α reaches S_s.
+pub fn strength_in_direction(st: &BondState, dir: Direction) -> f64 {
+    (st.strength_normal / dir.cos).min(st.strength_shear / dir.sin)
 }
 
 /// Update with trial forces `f_n`, `f_s` reached by the increments `du_n`, `du_s` (the state's
@@ -77,8 +88,14 @@ fn break_on_path(
             }
             lo = l;
         }
-        for _ in 0..60 {
+        // Halve to adjacent doubles: the break then lies on the surface to the round-off of the
+        // force itself, and so does the elastic energy it releases, whatever the step's size (a
+        // crossing near λ = 0 of a huge step takes up to about a thousand halvings).
+        for _ in 0..MAX_HALVINGS {
             let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
             let (a, b) = at(mid);
             if fails(law, st, a, b) {
                 hi = mid;

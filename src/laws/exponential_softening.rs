@@ -149,6 +149,7 @@ impl ExponentialCurve {
         newton: &Newton,
     ) -> (f64, u32, bool) {
         let (u_e, delta) = (self.u_e, self.delta);
+        let tolerance = newton.tolerance_for(u_e);
         let remaining_per_u_e = (1.0 - damage) * self.inv_u_e; // (1 − D_f)/u_e
         let mut ratio = first.unwrap_or_else(|| self.newton_ratio_fused(u, remaining_per_u_e));
         if newton.max_iterations >= 1 && self.ratio_is_root(ratio, u) {
@@ -162,7 +163,7 @@ impl ExponentialCurve {
             if !step.is_finite() {
                 return (u, it, false);
             }
-            let converged = step.abs() <= newton.tolerance;
+            let converged = step.abs() <= tolerance;
             // Never below u_e: from the paper's start at u_e the iterates rise monotonically and
             // this never binds; from a guess to the right it keeps the first step in range.
             u = (u - step).max(u_e);
@@ -282,6 +283,7 @@ impl ExponentialCurve {
         let u_e: [f64; N] = std::array::from_fn(|k| c[k].u_e);
         let delta: [f64; N] = std::array::from_fn(|k| c[k].delta);
         let inv_delta: [f64; N] = std::array::from_fn(|k| c[k].inv_delta);
+        let tolerance: [f64; N] = std::array::from_fn(|k| newton.tolerance_for(u_e[k]));
         let mut u = u_e;
         let mut ratio: [f64; N] = Self::ratio_lanes(&u, &u_e, &inv_delta, &remaining);
         // (κ, iterations, converged) of each lane once it stops, as in newton_paper_after.
@@ -305,7 +307,7 @@ impl ExponentialCurve {
                     continue;
                 }
                 u[k] = next[k];
-                if step[k].abs() <= newton.tolerance {
+                if step[k].abs() <= tolerance[k] {
                     done[k] = Some((u[k], it, true));
                 }
             }
@@ -444,7 +446,7 @@ impl SofteningCurve for ExponentialCurve {
     fn clearly_below_root(&self, damage: f64, kappa: f64, newton: &Newton) -> bool {
         let f = self.newton_ratio(kappa, (1.0 - damage) * self.inv_u_e);
         let margin = 64.0 * f64::EPSILON * kappa * self.delta
-            + 2.0 * newton.tolerance * (kappa + self.delta);
+            + 2.0 * newton.tolerance_for(self.u_e) * (kappa + self.delta);
         damage > 0.0 && damage < 1.0 && kappa > 0.0 && -f * kappa * self.delta > margin
     }
 
@@ -465,7 +467,7 @@ impl SofteningCurve for ExponentialCurve {
             && guess >= self.u_e
             && newton.max_iterations >= 1
             && step.is_finite()
-            && step.abs() <= newton.tolerance;
+            && step.abs() <= newton.tolerance_for(self.u_e);
         converged.then(|| (guess - step).max(self.u_e))
     }
 
@@ -605,9 +607,9 @@ mod tests {
     }
 
     /// Every method inverts Eq. (9) to the conditioning of D_f itself (a rounding of D_f moves κ
-    /// by ε/(dD_f/dκ)). The paper's iteration stops at its 1e-12 m tolerance, hence its wider
-    /// allowance (its step form keeps the digits of 1 − D_f; the 1 − (u_e/κ)e^(…) form of the
-    /// first sessions lost about 2e-7 of κ at κ = u_e + 20δ).
+    /// by ε/(dD_f/dκ)). The paper's iteration stops at its tolerance (1e-6 u_e, about 1e-12 m
+    /// here), hence its wider allowance (its step form keeps the digits of 1 − D_f; an earlier
+    /// 1 − (u_e/κ)e^(…) form lost about 2e-7 of κ at κ = u_e + 20δ).
     #[test]
     fn every_inversion_method_is_an_exact_inverse() {
         let c = table1_curve();

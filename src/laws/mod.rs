@@ -12,11 +12,16 @@
 pub mod contact_bond;
 pub mod curve;
 pub mod direction;
+pub mod elastic;
 pub mod elementary;
 pub mod exponential_softening;
 pub mod frictional_contact;
+pub mod limits;
 pub mod linear_softening;
+pub mod lockstep;
 pub mod softening;
+
+pub use elastic::{inside_initial_strength, stays_elastic, try_elastic, ElasticTrial};
 
 use crate::state::{BondState, STATE_MAGIC};
 use std::ffi::CStr;
@@ -67,8 +72,13 @@ impl LawKind {
     }
 
     /// From the ABI value.
-    pub fn from_id(id: u32) -> Option<LawKind> {
-        LawKind::all().into_iter().find(|k| *k as u32 == id)
+    pub const fn from_id(id: u32) -> Option<LawKind> {
+        match id {
+            1 => Some(LawKind::ContactBond),
+            2 => Some(LawKind::LinearSoftening),
+            3 => Some(LawKind::ExponentialSoftening),
+            _ => None,
+        }
     }
 
     /// Whether the law softens (and so needs a fracture energy).
@@ -184,19 +194,45 @@ impl InversionMethod {
 /// Options of the inversion of Eq. (15).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Newton {
-    /// Stop when the Newton step is below this displacement (m). The paper: 1e-6 μm.
+    /// Stop when the Newton step is below this fraction of the elastic limit u_e of the
+    /// direction (dimensionless), so that the accuracy scales with the bond. The paper's
+    /// 1e-6 μm is 0.94e-6 of the u_e of its section 3.1 bond (1.06 μm): the default
+    /// [`Newton::DEFAULT_TOLERANCE`] is that tolerance at the paper's scale.
     pub tolerance: f64,
-    /// Iteration cap before the log-space fallback takes over.
+    /// Iteration cap before the log-space fallback takes over (at most
+    /// [`Newton::MAX_ITERATIONS`]).
     pub max_iterations: u32,
     /// Which inversion (the tolerance and cap apply to the paper's Newton–Raphson).
     pub method: InversionMethod,
 }
 
+/// The ABI exports these as `DEMBOND_NEWTON_*`.
+///
+/// cbindgen:ignore
+impl Newton {
+    /// The default tolerance, relative to u_e.
+    pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+    /// The loosest tolerance accepted, relative to u_e: a looser stop is not an inversion.
+    pub const LOOSEST_TOLERANCE: f64 = 1e-3;
+    /// The default iteration cap.
+    pub const DEFAULT_MAX_ITERATIONS: u32 = 50;
+    /// The largest iteration cap accepted: the paper's iteration needs about one iteration per
+    /// unit of (κ − u_e)/(u_f − u_e), and the fallback converges in a few from anywhere, so a
+    /// larger cap only lets a bond near full damage cost more.
+    pub const MAX_ITERATIONS: u32 = 1000;
+
+    /// The tolerance in metres for a curve whose elastic limit is `u_e` (m).
+    #[inline(always)]
+    pub fn tolerance_for(&self, u_e: f64) -> f64 {
+        self.tolerance * u_e
+    }
+}
+
 impl Default for Newton {
     fn default() -> Self {
         Newton {
-            tolerance: 1e-12,
-            max_iterations: 50,
+            tolerance: Newton::DEFAULT_TOLERANCE,
+            max_iterations: Newton::DEFAULT_MAX_ITERATIONS,
             method: InversionMethod::Paper,
         }
     }
@@ -220,6 +256,9 @@ pub struct Law {
     pub compliance_normal: f64,
     /// Shear compliance 1/K_s (m/N), filled by validation.
     pub compliance_shear: f64,
+    /// The fingerprint of the parameters this law was validated from, which a state created
+    /// with them carries ([`BondState::fingerprint`]); the laws do not read it.
+    pub fingerprint: f64,
 }
 
 /// The per-bond constants fixed at creation from the geometry (section 2.3).
@@ -231,6 +270,8 @@ pub struct BondStrength {
     pub shear: f64,
     /// Fracture work A·g_f (J); zero for the contact bond.
     pub fracture_work: f64,
+    /// Bond area A (m²).
+    pub area: f64,
 }
 
 /// What one update did, beyond the state it wrote.
@@ -244,12 +285,16 @@ pub struct Step {
 
 /// The snap-back condition of section 2.3: the regularized u_f must exceed the elastic limit
 /// u_e in every direction. Both softening laws need A·g_f > S_α²/(2K_α) for all α; S_α²/K_α is a
-/// ratio of affine functions of cos²α, so its maximum is at α = 0 or 90°.
+/// ratio of affine functions of cos²α, so its maximum is at α = 0 or 90°. This is that maximum,
+/// max(S_n²/(2K_n), S_s²/(2K_s)) (J), for the strengths `s_n`, `s_s` (N); with strengths per unit
+/// area (σ in Pa) it is that need per A², since S = Aσ.
+pub fn snap_back_need(law: &Law, s_n: f64, s_s: f64) -> f64 {
+    0.5 * (s_n * s_n / law.kn).max(s_s * s_s / law.ks)
+}
+
+/// A·g_f over [`snap_back_need`] for a bond: it does not snap back where this exceeds 1.
 pub fn snap_back_margin(law: &Law, strength: &BondStrength) -> f64 {
-    let need = 0.5
-        * (strength.normal * strength.normal / law.kn)
-            .max(strength.shear * strength.shear / law.ks);
-    strength.fracture_work / need
+    strength.fracture_work / snap_back_need(law, strength.normal, strength.shear)
 }
 
 /// Fill a new state. `overlap` is the geometric overlap at creation (m, negative for a gap);
@@ -264,6 +309,8 @@ pub fn create(law: &Law, strength: &BondStrength, overlap: f64) -> BondState {
         strength_normal: strength.normal,
         strength_shear: strength.shear,
         fracture_work: strength.fracture_work,
+        area: strength.area,
+        fingerprint: law.fingerprint,
         ..BondState::default()
     }
 }
@@ -295,46 +342,6 @@ pub fn update(law: &Law, st: &mut BondState, du_n: f64, du_s: [f64; 3]) -> Step 
         LawKind::ExponentialSoftening => {
             softening::update::<exponential_softening::ExponentialCurve>(law, st, f_n, f_s)
         }
-    }
-}
-
-/// The common case of [`update`] without touching the state: an intact bond whose elastic trial
-/// forces stay inside the initial yield surface (Eq. (7); the contact bond's strength). Returns
-/// those trial forces (F_n, F_s), or None when the general update is needed. [`update`] gives the
-/// same forces in that case; a caller that stores them and adds `du_n` to the approach has done
-/// the whole update.
-#[inline(always)]
-pub fn try_elastic(
-    law: &Law,
-    st: &BondState,
-    du_n: f64,
-    du_s: [f64; 3],
-) -> Option<(f64, [f64; 3])> {
-    let f_n = st.force_normal + law.kn * du_n;
-    let f_s = [
-        st.force_shear[0] + law.ks * du_s[0],
-        st.force_shear[1] + law.ks * du_s[1],
-        st.force_shear[2] + law.ks * du_s[2],
-    ];
-    stays_elastic(law, st, f_n, f_s).then_some((f_n, f_s))
-}
-
-/// [`try_elastic`] for given trial forces `f_n`, `f_s` (N): whether the bond is intact and
-/// undamaged and they stay inside its initial surface, so that storing them is the whole update.
-/// For a caller that builds the trial forces itself (a 2D batch, with constant zeros).
-#[inline(always)]
-pub fn stays_elastic(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
-    !st.is_broken() && st.damage == 0.0 && inside_initial_strength(law, st, f_n, f_s)
-}
-
-/// Whether the trial forces `f_n`, `f_s` (N) stay inside the bond's initial strength: the yield
-/// surface of Eq. (7) for the softening laws, the contact bond's strengths for it. Says nothing
-/// of whether the bond is intact ([`stays_elastic`] does).
-#[inline(always)]
-pub fn inside_initial_strength(law: &Law, st: &BondState, f_n: f64, f_s: [f64; 3]) -> bool {
-    match law.kind {
-        LawKind::ContactBond => !contact_bond::fails(law, st, f_n, f_s),
-        _ => softening::inside_initial_surface(law, st, f_n, f_s),
     }
 }
 

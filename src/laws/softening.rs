@@ -672,7 +672,7 @@ mod tests {
     }
 
     /// The bits of `st` with `values` stored.
-    fn bits_with(st: &BondState, values: &TensionValues) -> [u64; 16] {
+    fn bits_with(st: &BondState, values: &TensionValues) -> [u64; crate::state::STATE_LEN] {
         let mut s = *st;
         values.store(&mut s);
         s.as_array().map(f64::to_bits)

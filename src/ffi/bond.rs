@@ -1,162 +1,10 @@
-//! The C ABI: a thin layer over [`crate::api`]. Every export checks its pointers, catches any
-//! panic (none may cross into the host), records a readable message for
-//! `dembond_last_error_message`, and returns a [`Status`]. On any error the bond state is left
-//! untouched.
-//!
-//! Pointer contract (for C callers): every pointer is either null, which is refused with
-//! `DEMBOND_STATUS_NULL_POINTER`, or points to valid memory of the documented size. The functions
-//! are plain `extern "C"` rather than `unsafe` so that the Rust tests call them as C does.
-#![allow(clippy::not_unsafe_ptr_arg_deref)]
+//! The bond entries of the C ABI: validate, create, update (one bond or a batch), query and the
+//! 3D shear projection. Each is [`crate::api`]'s function behind the guards of the parent module.
 
-use crate::api::{self, Geometry, LawParams, Response, Status};
-use crate::state::{slot, STATE_LEN};
-use std::cell::RefCell;
-use std::ffi::c_char;
+use super::{fail, null, remember};
+use crate::api::{self, BondProperties, DirectionLimits, Geometry, LawParams, Response, Status};
+use crate::state::STATE_LEN;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-/// ABI version of this library; compare with `dembond_abi_version()` at run time.
-pub const DEMBOND_ABI_VERSION: u32 = 2;
-/// Number of doubles in one bond state block.
-pub const DEMBOND_STATE_LEN: usize = 16;
-/// Slot of the normal force F_n (N, compression positive) in the state block.
-pub const DEMBOND_SLOT_FORCE_NORMAL: usize = 1;
-/// First of the three slots of the shear force vector (N).
-pub const DEMBOND_SLOT_FORCE_SHEAR: usize = 2;
-/// Slot of the damage D_f.
-pub const DEMBOND_SLOT_DAMAGE: usize = 6;
-/// Slot of the broken flag (0 or 1).
-pub const DEMBOND_SLOT_BROKEN: usize = 7;
-/// Slot of the fracture energy dissipated by the normal spring (J).
-pub const DEMBOND_SLOT_DISSIPATED_NORMAL: usize = 11;
-/// Slot of the fracture energy dissipated by the shear spring (J).
-pub const DEMBOND_SLOT_DISSIPATED_SHEAR: usize = 12;
-/// Slot of the friction work (J).
-pub const DEMBOND_SLOT_FRICTION_WORK: usize = 13;
-
-const _: () = {
-    assert!(DEMBOND_ABI_VERSION == api::ABI_VERSION);
-    assert!(DEMBOND_STATE_LEN == STATE_LEN);
-    assert!(DEMBOND_SLOT_FORCE_NORMAL == slot::FORCE_NORMAL);
-    assert!(DEMBOND_SLOT_FORCE_SHEAR == slot::FORCE_SHEAR);
-    assert!(DEMBOND_SLOT_DAMAGE == slot::DAMAGE);
-    assert!(DEMBOND_SLOT_BROKEN == slot::BROKEN);
-    assert!(DEMBOND_SLOT_DISSIPATED_NORMAL == slot::DISSIPATED_NORMAL);
-    assert!(DEMBOND_SLOT_DISSIPATED_SHEAR == slot::DISSIPATED_SHEAR);
-    assert!(DEMBOND_SLOT_FRICTION_WORK == slot::FRICTION_WORK);
-};
-
-thread_local! {
-    static LAST_ERROR: RefCell<String> = const { RefCell::new(String::new()) };
-}
-
-fn remember(message: &str) {
-    LAST_ERROR.with(|e| {
-        let mut e = e.borrow_mut();
-        e.clear();
-        e.push_str(message);
-    });
-}
-
-fn fail(e: api::Error) -> Status {
-    remember(&e.message);
-    e.status
-}
-
-fn null(name: &str) -> Status {
-    remember(&format!("{name} is null"));
-    Status::NullPointer
-}
-
-/// Run `body` with every panic turned into `Status::Panic`; clear the last error on success.
-macro_rules! guard {
-    ($body:expr) => {{
-        let outcome = catch_unwind(AssertUnwindSafe(|| -> Status { $body }));
-        match outcome {
-            Ok(Status::Ok) => {
-                remember("");
-                Status::Ok
-            }
-            Ok(status) => status,
-            Err(_) => {
-                remember("internal error: a panic was caught at the dembond ABI boundary");
-                Status::Panic
-            }
-        }
-    }};
-}
-
-/// Dereference a pointer argument or return `NullPointer` naming it.
-macro_rules! arg {
-    ($ptr:ident) => {
-        match unsafe { $ptr.as_ref() } {
-            Some(v) => v,
-            None => return null(stringify!($ptr)),
-        }
-    };
-    (mut $ptr:ident) => {
-        match unsafe { $ptr.as_mut() } {
-            Some(v) => v,
-            None => return null(stringify!($ptr)),
-        }
-    };
-}
-
-/// View `state` as one block of `DEMBOND_STATE_LEN` doubles.
-macro_rules! state_block {
-    ($ptr:ident) => {
-        match unsafe { ($ptr as *mut [f64; STATE_LEN]).as_mut() } {
-            Some(v) => v,
-            None => return null(stringify!($ptr)),
-        }
-    };
-}
-
-/// The ABI version of the loaded library (`DEMBOND_ABI_VERSION` of its header).
-#[no_mangle]
-pub extern "C" fn dembond_abi_version() -> u32 {
-    DEMBOND_ABI_VERSION
-}
-
-/// The number of doubles in one state block (`DEMBOND_STATE_LEN`).
-#[no_mangle]
-pub extern "C" fn dembond_state_len() -> usize {
-    STATE_LEN
-}
-
-/// The library version as a static NUL-terminated string.
-#[no_mangle]
-pub extern "C" fn dembond_version() -> *const c_char {
-    concat!(env!("CARGO_PKG_VERSION"), "\0").as_ptr().cast()
-}
-
-/// A static description of a status code (never null).
-#[no_mangle]
-pub extern "C" fn dembond_status_message(status: i32) -> *const c_char {
-    match Status::all().iter().find(|s| **s as i32 == status) {
-        Some(s) => s.c_description().as_ptr(),
-        None => c"unknown status code".as_ptr(),
-    }
-}
-
-/// Copy the message of the last failed call on this thread into `buf` (NUL-terminated, truncated
-/// to `len`). Returns the length the full message needs, including the NUL. An empty message
-/// means the last call succeeded.
-#[no_mangle]
-pub extern "C" fn dembond_last_error_message(buf: *mut c_char, len: usize) -> usize {
-    LAST_ERROR.with(|e| {
-        let e = e.borrow();
-        let bytes = e.as_bytes();
-        if !buf.is_null() && len > 0 {
-            let n = bytes.len().min(len - 1);
-            // SAFETY: the caller gives a buffer of `len` bytes; we write n + 1 <= len of them.
-            unsafe {
-                std::ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), n);
-                *buf.add(n) = 0;
-            }
-        }
-        bytes.len() + 1
-    })
-}
 
 /// Check the parameters and geometry of a bond without creating it (snap-back included).
 #[no_mangle]
@@ -272,6 +120,11 @@ pub extern "C" fn dembond_bond_update_3d(
     })
 }
 
+/// The largest batch whose arrays fit in the address space: `count` blocks of
+/// `DEMBOND_STATE_LEN` doubles, the largest of its arrays (a count beyond it is a caller's bug,
+/// refused before any pointer is read).
+const MAX_BATCH: usize = isize::MAX as usize / std::mem::size_of::<[f64; STATE_LEN]>();
+
 fn batch<const DIM: usize>(
     params: *const LawParams,
     count: usize,
@@ -284,6 +137,14 @@ fn batch<const DIM: usize>(
     let p = arg!(params);
     if count == 0 {
         return Status::Ok;
+    }
+    if count > MAX_BATCH {
+        return fail(api::Error {
+            status: Status::InvalidParameter,
+            message: format!(
+                "count {count} exceeds what an array of state blocks can hold ({MAX_BATCH})"
+            ),
+        });
     }
     if states.is_null() {
         return null("states");
@@ -320,8 +181,10 @@ fn batch<const DIM: usize>(
 
 /// Batched 2D update of `count` bonds of one type: `states` holds `count` blocks, `du_n` and
 /// `du_s` one increment each. Every bond is processed; bonds with bad input are left untouched and
-/// the first failure is returned, with its index in `*failed_index` (may be null). `out` may be
-/// null or hold `count` responses.
+/// the first failure is returned, with its index in `*failed_index` (may be null; untouched on
+/// success). `out` may be null or hold `count` responses, each with its bond's status: a failed
+/// bond's response is its untouched state's (as `dembond_bond_query` gives it), or zeros where
+/// that state is not valid.
 #[no_mangle]
 pub extern "C" fn dembond_bond_update_batch_2d(
     params: *const LawParams,
@@ -373,11 +236,7 @@ pub extern "C" fn dembond_bond_query(
     out: *mut Response,
 ) -> Status {
     guard!({
-        let p = arg!(params);
-        let s = match unsafe { (state as *const [f64; STATE_LEN]).as_ref() } {
-            Some(s) => s,
-            None => return null("state"),
-        };
+        let (p, s) = (arg!(params), state_view!(state));
         let o = arg!(mut out);
         match api::query(p, s) {
             Ok(r) => {
@@ -390,15 +249,64 @@ pub extern "C" fn dembond_bond_query(
 }
 
 /// Turn the stored shear force into the tangent plane of the new contact normal `normal[3]`,
-/// keeping its magnitude (3D hosts call it when the contact frame rotates).
+/// keeping its magnitude (3D hosts call it when the contact frame rotates). The state is checked
+/// against `params` as by every entry; it is untouched on error.
 #[no_mangle]
-pub extern "C" fn dembond_bond_project_shear(state: *mut f64, normal: *const f64) -> Status {
+pub extern "C" fn dembond_bond_project_shear(
+    params: *const LawParams,
+    state: *mut f64,
+    normal: *const f64,
+) -> Status {
     guard!({
-        let s = state_block!(state);
+        let (p, s) = (arg!(params), state_block!(state));
         let n = match unsafe { (normal as *const [f64; 3]).as_ref() } {
             Some(n) => *n,
             None => return null("normal"),
         };
-        api::project_shear(s, n).map_or_else(fail, |_| Status::Ok)
+        api::project_shear(p, s, n).map_or_else(fail, |_| Status::Ok)
+    })
+}
+
+/// The bond's constants fixed at creation: its strengths S_n, S_s (N), area A (m²) and fracture
+/// work A·g_f (J), into `*out`.
+#[no_mangle]
+pub extern "C" fn dembond_bond_properties(
+    params: *const LawParams,
+    state: *const f64,
+    out: *mut BondProperties,
+) -> Status {
+    guard!({
+        let (p, s) = (arg!(params), state_view!(state));
+        let o = arg!(mut out);
+        match api::bond_properties(p, s) {
+            Ok(r) => {
+                *o = r;
+                Status::Ok
+            }
+            Err(e) => fail(e),
+        }
+    })
+}
+
+/// The bond's spring and strength curve in the tension-side loading direction at angle `alpha`
+/// (rad from the tensile normal, in [0, π/2]): K_α, S_α, u_e = S_α/K_α, u_f and the energy a
+/// breakage there dissipates, into `*out`.
+#[no_mangle]
+pub extern "C" fn dembond_bond_direction(
+    params: *const LawParams,
+    state: *const f64,
+    alpha: f64,
+    out: *mut DirectionLimits,
+) -> Status {
+    guard!({
+        let (p, s) = (arg!(params), state_view!(state));
+        let o = arg!(mut out);
+        match api::direction_limits(p, s, alpha) {
+            Ok(r) => {
+                *o = r;
+                Status::Ok
+            }
+            Err(e) => fail(e),
+        }
     })
 }
