@@ -1,21 +1,22 @@
 // Tells the tests which target they run on, so that they can find a C compiler for it with `cc`,
 // and gives the shared library its versioned soname on Linux: `libdembond.so.N` with N the
-// `DEMBOND_ABI_VERSION` of src/ffi.rs (read from the source, so that a bump of the ABI moves the
-// soname with it; scripts/install.sh installs the library under that name).
+// `DEMBOND_ABI_VERSION` of the ffi module (src/ffi/mod.rs or src/ffi.rs, read from the source, so
+// that a bump of the ABI moves the soname with it; scripts/install.sh installs it under that name).
 use std::path::Path;
 
 fn main() {
     let target = std::env::var("TARGET").unwrap_or_default();
     println!("cargo:rustc-env=DEMBOND_TARGET={target}");
     println!("cargo:rerun-if-changed=build.rs");
-    println!("cargo:rerun-if-changed=src/ffi.rs");
 
     if std::env::var("CARGO_CFG_TARGET_OS").as_deref() != Ok("linux") {
         return;
     }
-    let ffi = std::fs::read_to_string("src/ffi.rs").expect("build.rs reads src/ffi.rs");
-    let abi = abi_version(&ffi)
-        .expect("src/ffi.rs defines `pub const DEMBOND_ABI_VERSION: u32 = N;` (build.rs reads N)");
+    let (ffi, abi) = ["src/ffi/mod.rs", "src/ffi.rs"]
+        .into_iter()
+        .find_map(|path| Some((path, abi_version(&std::fs::read_to_string(path).ok()?)?)))
+        .expect("src/ffi/mod.rs or src/ffi.rs defines `pub const DEMBOND_ABI_VERSION: u32 = N;`");
+    println!("cargo:rerun-if-changed={ffi}");
     let soname = format!("libdembond.so.{abi}");
     println!("cargo:rustc-cdylib-link-arg=-Wl,-soname,{soname}");
     link_soname_in_profile_dir(&soname);

@@ -18,9 +18,10 @@ prefix="$tmp/prefix"
 bash scripts/install.sh --prefix "$prefix"
 lib="$prefix/lib"
 
-# The soname: libdembond.so.N, N = DEMBOND_ABI_VERSION of src/ffi.rs and of the installed header.
-abi=$(sed -n 's/^pub const DEMBOND_ABI_VERSION: u32 = \([0-9_]*\);.*/\1/p' src/ffi.rs | tr -d _)
-[ -n "$abi" ] || fail "no DEMBOND_ABI_VERSION in src/ffi.rs"
+# The soname: libdembond.so.N, N = DEMBOND_ABI_VERSION of the ffi module (build.rs) and of the installed header.
+ffi=src/ffi/mod.rs; [ -f "$ffi" ] || ffi=src/ffi.rs
+abi=$(sed -n 's/^pub const DEMBOND_ABI_VERSION: u32 = \([0-9_]*\);.*/\1/p' "$ffi" | tr -d _)
+[ -n "$abi" ] || fail "no DEMBOND_ABI_VERSION in $ffi"
 [ -f "$lib/libdembond.so.$abi.0.0" ] && [ ! -L "$lib/libdembond.so.$abi.0.0" ] || fail "no $lib/libdembond.so.$abi.0.0"
 [ "$(readlink "$lib/libdembond.so.$abi")" = "libdembond.so.$abi.0.0" ] || fail "libdembond.so.$abi is not a link to libdembond.so.$abi.0.0"
 [ "$(readlink "$lib/libdembond.so")" = "libdembond.so.$abi" ] || fail "libdembond.so is not a link to libdembond.so.$abi"
