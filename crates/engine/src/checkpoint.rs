@@ -27,7 +27,7 @@ struct LawParamsDef {
     shear_strength: f64,
     friction: f64,
     fracture_energy: f64,
-    newton_tolerance: f64,
+    newton_relative_tolerance: f64,
     newton_max_iterations: u32,
     inversion: u32,
 }
