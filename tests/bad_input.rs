@@ -112,7 +112,8 @@ fn every_entry_refuses_the_states_that_update_refuses() {
 #[test]
 fn a_state_is_refused_by_other_parameters_and_accepted_with_other_inversion_options() {
     let (p, s0) = softened();
-    let changed: [(&str, fn(&mut LawParams)); 7] = [
+    type Change = (&'static str, fn(&mut LawParams));
+    let changed: [Change; 7] = [
         ("kn", |q| q.kn *= 1.0 + 1e-15),
         ("ks", |q| q.ks *= 2.0),
         ("tensile_strength", |q| q.tensile_strength *= 1.01),
