@@ -33,18 +33,22 @@ def main():
     ap.add_argument("paths", nargs="*")
     args = ap.parse_args()
     root = pathlib.Path(__file__).resolve().parent.parent
-    paths = [pathlib.Path(p) for p in args.paths] or [
-        p for p in root.rglob("*.rs") if "target" not in p.relative_to(root).parts
+    given = [pathlib.Path(p).resolve() for p in args.paths] or [root]
+    paths = [
+        f
+        for g in given
+        for f in ([g] if g.is_file() else g.rglob("*.rs"))
+        if "target" not in f.relative_to(root).parts
     ]
     long = []
     for path in sorted(paths):
         for name, line, length in functions(path):
             if length > args.limit:
-                long.append((length, f"{path.relative_to(root) if path.is_absolute() else path}:{line}", name))
+                long.append((length, f"{path.relative_to(root)}:{line}", name))
     for length, where, name in sorted(long, reverse=True):
         print(f"{length:5d} lines  {where}  fn {name}")
     if long:
-        print(f"{len(long)} functions over {args.limit} lines", file=sys.stderr)
+        print(f"{len(long)} functions over {args.limit} lines")
         return 1
     print(f"no function over {args.limit} lines")
     return 0
