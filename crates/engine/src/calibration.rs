@@ -93,16 +93,51 @@ pub struct CalibrationRow {
 /// Run one calibration test.
 pub fn run(spec: &Spec) -> Result<Outcome, String> {
     let start = std::time::Instant::now();
+    let height = spec.height();
+    let mut model = specimen(spec)?;
+    let platens = Platens::glue(spec, &mut model.particles);
+    let p = &mut model.particles;
+    p.v.iter_mut().for_each(|v| *v = [0.0; 2]);
+    p.omega.iter_mut().for_each(|o| *o = 0.0);
+    model.reset_accounting();
+    model.parallel_min_bonds = usize::MAX;
+    let (rows, peak, peak_disp) = load(spec, &mut model, &platens)?;
+    let (mut e, mut nu) = (None, None);
+    if spec.test == Test::UniaxialCompression {
+        (e, nu) = elastic_constants(&rows, peak, peak_disp, height);
+    }
+    Ok(Outcome {
+        test: spec.test,
+        law: spec.bond.law.clone(),
+        strength_pa: peak,
+        youngs_modulus_pa: e,
+        poisson_ratio: nu,
+        n_particles: model.particles.len(),
+        steps: model.step,
+        wall_s: start.elapsed().as_secs_f64(),
+        rows,
+    })
+}
+
+impl Spec {
+    /// The specimen's height (m): twice its width for compression, its diameter for the disk.
+    fn height(&self) -> f64 {
+        match self.test {
+            Test::UniaxialCompression => 2.0 * self.size_m,
+            Test::Brazilian => self.size_m,
+        }
+    }
+}
+
+/// The bonded specimen, relaxed: a packing of the w × height vessel (the disk inscribed in it
+/// for the Brazilian test), a bond at every contact.
+fn specimen(spec: &Spec) -> Result<Model, String> {
     let w = spec.size_m;
-    let height = match spec.test {
-        Test::UniaxialCompression => 2.0 * w,
-        Test::Brazilian => w,
-    };
     let pk = &spec.packing;
     scene::validate_packing(pk, w).map_err(|e| e.to_string())?;
     scene::validate_bond(&spec.bond, pk).map_err(|e| e.to_string())?;
     let ps = PackingSpec {
-        size: [w, height],
+        size: [w, spec.height()],
         radius_min: pk.radius_min_m,
         radius_max: pk.radius_max_m,
         porosity: pk.porosity,
@@ -141,39 +176,71 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
     for _ in 0..3000 {
         model.cycle().map_err(|e| e.to_string())?;
     }
-    let p = &mut model.particles;
-    let slice = pk.radius_min_m;
-    let (top, bottom) = match spec.test {
-        Test::UniaxialCompression => (
-            packing::surface(p, 1, 1.0, 0.0, w, slice),
-            packing::surface(p, 1, -1.0, 0.0, w, slice),
-        ),
-        Test::Brazilian => {
-            // Platens over a tenth of the diameter (a loading arc of about 11°).
-            let (lo, hi) = (0.45 * w, 0.55 * w);
-            (
-                packing::surface(p, 1, 1.0, lo, hi, slice),
-                packing::surface(p, 1, -1.0, lo, hi, slice),
-            )
+    Ok(model)
+}
+
+/// The glued platens and the lateral edges whose spread gives ν.
+struct Platens {
+    /// Surface particles under the top platen (driven) and over the bottom one (fixed).
+    top: Vec<usize>,
+    bottom: Vec<usize>,
+    /// Surface particles of the left and right edges over the middle third of the height.
+    left: Vec<usize>,
+    right: Vec<usize>,
+    /// The edges' distance at the start (m).
+    width0: f64,
+}
+
+impl Platens {
+    /// Glue the platens to the specimen's surface particles (vertical velocity prescribed,
+    /// horizontal motion free): over the whole width in compression, over a tenth of the
+    /// diameter for the disk (a loading arc of about 11°).
+    fn glue(spec: &Spec, p: &mut Particles) -> Platens {
+        let (w, height) = (spec.size_m, spec.height());
+        let slice = spec.packing.radius_min_m;
+        let (lo, hi) = match spec.test {
+            Test::UniaxialCompression => (0.0, w),
+            Test::Brazilian => (0.45 * w, 0.55 * w),
+        };
+        let top = packing::surface(p, 1, 1.0, lo, hi, slice);
+        let bottom = packing::surface(p, 1, -1.0, lo, hi, slice);
+        for &q in top.iter().chain(&bottom) {
+            p.fixity[q] = Fixity::DrivenY;
         }
-    };
-    for &q in top.iter().chain(&bottom) {
-        p.fixity[q] = Fixity::DrivenY;
+        let (left, right) = (
+            packing::surface(p, 0, -1.0, height / 3.0, 2.0 * height / 3.0, slice),
+            packing::surface(p, 0, 1.0, height / 3.0, 2.0 * height / 3.0, slice),
+        );
+        let mut platens = Platens {
+            top,
+            bottom,
+            left,
+            right,
+            width0: 0.0,
+        };
+        platens.width0 = platens.width(p);
+        platens
     }
-    // Lateral edges over the middle third of the height, for ν.
-    let (left, right) = (
-        packing::surface(p, 0, -1.0, height / 3.0, 2.0 * height / 3.0, slice),
-        packing::surface(p, 0, 1.0, height / 3.0, 2.0 * height / 3.0, slice),
-    );
-    let mean_x = |p: &Particles, set: &[usize]| {
-        set.iter().map(|&q| p.x[q][0]).sum::<f64>() / set.len().max(1) as f64
-    };
-    let width0 = mean_x(p, &right) - mean_x(p, &left);
-    p.v.iter_mut().for_each(|v| *v = [0.0; 2]);
-    p.omega.iter_mut().for_each(|o| *o = 0.0);
-    model.reset_accounting();
-    model.parallel_min_bonds = usize::MAX;
-    // Ramp over two periods of the specimen's first axial mode, T = 4H/c with c = √(E/ρ).
+
+    /// The distance between the mean x of the two edges (m).
+    fn width(&self, p: &Particles) -> f64 {
+        let mean_x =
+            |set: &[usize]| set.iter().map(|&q| p.x[q][0]).sum::<f64>() / set.len().max(1) as f64;
+        mean_x(&self.right) - mean_x(&self.left)
+    }
+}
+
+/// Drive the top platen down (after a ramp over two periods of the specimen's first axial
+/// mode, T = 4H/c with c = √(E/ρ)) until the stress, past its peak and with bonds failed, falls
+/// below the stop fraction, or the displacement reaches 2 % of the height. Returns the curve,
+/// the peak stress (Pa) and the displacement there (m).
+fn load(
+    spec: &Spec,
+    model: &mut Model,
+    platens: &Platens,
+) -> Result<(Vec<CalibrationRow>, f64, f64), String> {
+    let (w, height) = (spec.size_m, spec.height());
+    let pk = &spec.packing;
     let c = (spec.bond.kn_n_per_m / spec.bond.thickness_m / pk.density_kg_per_m3).sqrt();
     let ramp = ((2.0 * 4.0 * height / c) / model.dt).ceil();
     let every = OUTPUT_EVERY;
@@ -184,7 +251,7 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
     loop {
         let s = ((model.step + 1) as f64 / ramp).min(1.0);
         let v = -spec.velocity_m_per_s * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
-        for &q in &top {
+        for &q in &platens.top {
             model.particles.v[q][1] = v;
         }
         model
@@ -193,8 +260,8 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
         disp -= v * model.dt;
         // Compressive force on the specimen: the mean of what the two platens carry.
         let f = &model.particles.force;
-        let f_top: f64 = top.iter().map(|&q| f[q][1]).sum();
-        let f_bottom: f64 = bottom.iter().map(|&q| f[q][1]).sum();
+        let f_top: f64 = platens.top.iter().map(|&q| f[q][1]).sum();
+        let f_bottom: f64 = platens.bottom.iter().map(|&q| f[q][1]).sum();
         sum += 0.5 * (f_top - f_bottom);
         count += 1;
         if model.step.is_multiple_of(every) {
@@ -204,8 +271,7 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
                 Test::UniaxialCompression => force / (w * spec.bond.thickness_m),
                 Test::Brazilian => 2.0 * force / (std::f64::consts::PI * w * spec.bond.thickness_m),
             };
-            let p = &model.particles;
-            let lateral = (mean_x(p, &right) - mean_x(p, &left) - width0) / width0;
+            let lateral = (platens.width(&model.particles) - platens.width0) / platens.width0;
             let t = model.bond_totals();
             rows.push(CalibrationRow {
                 step: model.step,
@@ -221,35 +287,34 @@ pub fn run(spec: &Spec) -> Result<Outcome, String> {
             }
             let past = disp > 1.2 * peak_disp && stress < spec.stop_fraction * peak;
             if (past && t.broken + t.softened > 0) || disp > max_disp {
-                break;
+                return Ok((rows, peak, peak_disp));
             }
         }
     }
-    let (mut e, mut nu) = (None, None);
-    if spec.test == Test::UniaxialCompression {
-        // Secant over the pre-peak rows between 10 % and 50 % of the peak stress.
-        let pre: Vec<&CalibrationRow> = rows
-            .iter()
-            .take_while(|r| r.displacement_m <= peak_disp)
-            .collect();
-        let at = |frac: f64| pre.iter().find(|r| r.stress_pa >= frac * peak).copied();
-        if let (Some(a), Some(b)) = (at(0.1), at(0.5)) {
-            let de = (b.displacement_m - a.displacement_m) / height;
-            if de > 0.0 {
-                e = Some((b.stress_pa - a.stress_pa) / de);
-                nu = Some((b.lateral_strain - a.lateral_strain) / de);
-            }
+}
+
+/// Young's modulus (Pa) and the Poisson ratio of a compression curve: secants over the
+/// pre-peak rows between 10 % and 50 % of the peak stress `peak` (at displacement `peak_disp`),
+/// the axial strain over the specimen's `height` (m).
+fn elastic_constants(
+    rows: &[CalibrationRow],
+    peak: f64,
+    peak_disp: f64,
+    height: f64,
+) -> (Option<f64>, Option<f64>) {
+    let pre: Vec<&CalibrationRow> = rows
+        .iter()
+        .take_while(|r| r.displacement_m <= peak_disp)
+        .collect();
+    let at = |frac: f64| pre.iter().find(|r| r.stress_pa >= frac * peak).copied();
+    if let (Some(a), Some(b)) = (at(0.1), at(0.5)) {
+        let de = (b.displacement_m - a.displacement_m) / height;
+        if de > 0.0 {
+            return (
+                Some((b.stress_pa - a.stress_pa) / de),
+                Some((b.lateral_strain - a.lateral_strain) / de),
+            );
         }
     }
-    Ok(Outcome {
-        test: spec.test,
-        law: spec.bond.law.clone(),
-        strength_pa: peak,
-        youngs_modulus_pa: e,
-        poisson_ratio: nu,
-        n_particles: model.particles.len(),
-        steps: model.step,
-        wall_s: start.elapsed().as_secs_f64(),
-        rows,
-    })
+    (None, None)
 }

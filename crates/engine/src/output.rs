@@ -1,6 +1,6 @@
 //! Output files: atomic writes, and the typed rows of the cases' CSV tables.
 //!
-//! A curve row is a struct declared with [`csv_row!`]: its field names are the CSV header, in
+//! A curve row is a struct declared with [`csv_row!`](crate::csv_row): its field names are the CSV header, in
 //! order, and each field's type says how it is written ([`Cell`]): counts (`u64`, `usize`) as
 //! plain integers, measures (`f64`) with ten significant digits (`{:.9e}`). The same
 //! declaration gives the row as floats for a checkpoint ([`CsvRow::to_floats`]) and back.
@@ -64,7 +64,7 @@ macro_rules! count_cell {
 }
 count_cell!(u64, usize);
 
-/// A row of a CSV table, declared with [`csv_row!`].
+/// A row of a CSV table, declared with [`csv_row!`](crate::csv_row).
 pub trait CsvRow: Sized {
     /// The column names, in order: the header.
     const COLUMNS: &'static [&'static str];
