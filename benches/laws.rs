@@ -34,7 +34,7 @@ use dembond::api::{self, LawParams};
 use dembond::ffi;
 use dembond::laws::curve::SofteningCurve;
 use dembond::laws::exponential_softening::{lambert_w0_of_exp, ExponentialCurve};
-use dembond::laws::{InversionMethod, LawKind, Newton};
+use dembond::laws::{InversionMethod, Law, LawKind, Newton};
 use dembond::state::{BondState, STATE_LEN};
 use std::hint::black_box;
 use std::time::Instant;
@@ -129,120 +129,136 @@ fn prepare(law: LawKind, kind: Kind, n: usize) -> Option<Batch> {
         return None;
     }
     if kind == Kind::Mixed {
-        let (elastic, softening) = (
-            prepare(law, Kind::Elastic, n)?,
-            prepare(law, Kind::SofteningTurning, n)?,
-        );
-        let mut rng = Lcg(11);
-        let mut mixed = elastic;
-        for i in 0..n {
-            if rng.next() < 1.0 / 3.0 {
-                mixed.states[i] = softening.states[i];
-                mixed.du_n[i] = softening.du_n[i];
-                mixed.du_s[i] = softening.du_s[i];
-            }
-        }
-        // The elastic bonds load on without alternating: 1e-4 u_e per repetition from half the
-        // elastic limit stays elastic over every repetition of a timing.
-        mixed.alternate = false;
-        return Some(mixed);
+        return mixed(law, n);
     }
     let p = params(law);
     let checked = p.validate().expect("valid parameters");
     let geometry = api::Geometry::disk_2d(RADIUS, RADIUS, 1.0);
     let fresh = api::create(&p, &geometry).expect("bond");
-    let u_e = 35e3 / 33e9;
-    let mut rng = Lcg(7);
-    let mut states = Vec::with_capacity(n);
-    let mut du_n = Vec::with_capacity(n);
-    let mut du_s = Vec::with_capacity(n);
     // One prepared bond per distinct angle (64 of them), copied: preparing 1e6 bonds one by one
     // along their own paths would take longer than the measurement.
-    let mut templates = Vec::new();
-    for a in 0..64 {
-        let alpha = (a as f64 / 64.0) * 50f64.to_radians(); // tension directions 0–50°
-        let (c, s) = (alpha.cos(), alpha.sin());
-        let mut st = fresh;
-        let go = |st: &mut [f64; STATE_LEN], dn: f64, ds: f64, steps: usize| {
-            for _ in 0..steps {
-                api::update_validated(
-                    &checked,
-                    st,
-                    dn / steps as f64,
-                    [ds / steps as f64, 0.0, 0.0],
-                )
-                .expect("prepare");
-            }
-        };
-        let (dn, ds, alternate) = match kind {
-            // Half the elastic limit, then ± a small opening.
-            Kind::Elastic => {
-                go(&mut st, -0.5 * u_e * c, 0.5 * u_e * s, 1);
-                (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
-            }
-            // Into the softening branch (κ ≈ u_e + a fraction of the decay length), then keep opening.
-            Kind::Softening => {
-                go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
-                (-1e-5 * u_e * c, 1e-5 * u_e * s, false)
-            }
-            Kind::Mixed => unreachable!("made from the elastic and softening-turning batches"),
-            Kind::SofteningTurning => {
-                go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
-                let turned = alpha + 10f64.to_radians();
-                (-1e-5 * u_e * turned.cos(), 1e-5 * u_e * turned.sin(), false)
-            }
-            Kind::Unloaded => {
-                go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
-                go(&mut st, 0.2 * u_e * c, -0.2 * u_e * s, 20);
-                (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
-            }
-            // Far past failure, then ± a small opening (no contact).
-            Kind::Broken => {
-                go(&mut st, -400.0 * u_e * c, 400.0 * u_e * s, 4000);
-                (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
-            }
-            // Compressed to half the tensile strength, sheared onto the Mohr–Coulomb branch (the
-            // contact bond to half its shear cap), then keep shearing.
-            Kind::CompressionShear => {
-                go(&mut st, 0.5 * u_e, 0.0, 1);
-                if law == LawKind::ContactBond {
-                    go(&mut st, 0.0, 0.5 * u_e * (1.0 + 0.25), 1);
-                    (0.0, 1e-4 * u_e, true)
-                } else {
-                    go(&mut st, 0.0, 4.0 * u_e * 2.0, 400);
-                    (0.0, 1e-5 * u_e, false)
-                }
-            }
-        };
-        let b = BondState::from_slice(&st);
-        let ok = match kind {
-            Kind::Elastic => b.damage == 0.0 && !b.is_broken(),
-            Kind::Softening | Kind::SofteningTurning | Kind::Unloaded | Kind::CompressionShear
-                if law != LawKind::ContactBond =>
-            {
-                b.damage > 0.0 && !b.is_broken()
-            }
-            Kind::CompressionShear => b.damage == 0.0 && !b.is_broken(),
-            Kind::Broken => b.is_broken(),
-            Kind::Softening | Kind::SofteningTurning | Kind::Mixed | Kind::Unloaded => false,
-        };
-        assert!(ok, "{} {}: state not reached", law.key(), kind.name());
-        templates.push((st, dn, ds, alternate));
-    }
-    let mut alternate_all = true;
+    let templates: Vec<Template> = (0..64)
+        .map(|a| {
+            let alpha = (a as f64 / 64.0) * 50f64.to_radians(); // tension directions 0–50°
+            let t = template(&checked, kind, alpha, fresh);
+            assert!(
+                reached(law, kind, BondState::from_slice(&t.0)),
+                "{} {}: state not reached",
+                law.key(),
+                kind.name()
+            );
+            t
+        })
+        .collect();
+    let mut rng = Lcg(7);
+    let mut batch = Batch {
+        states: Vec::with_capacity(n),
+        du_n: Vec::with_capacity(n),
+        du_s: Vec::with_capacity(n),
+        alternate: true,
+    };
     for _ in 0..n {
         let (st, dn, ds, alternate) = templates[(rng.next() * 64.0) as usize];
-        states.push(st);
-        du_n.push(dn);
-        du_s.push(ds);
-        alternate_all &= alternate;
+        batch.states.push(st);
+        batch.du_n.push(dn);
+        batch.du_s.push(ds);
+        batch.alternate &= alternate;
     }
-    Some(Batch {
-        states,
-        du_n,
-        du_s,
-        alternate: alternate_all,
-    })
+    Some(batch)
+}
+
+/// A third of the bonds from the softening-turning batch, the rest from the elastic one.
+fn mixed(law: LawKind, n: usize) -> Option<Batch> {
+    let (elastic, softening) = (
+        prepare(law, Kind::Elastic, n)?,
+        prepare(law, Kind::SofteningTurning, n)?,
+    );
+    let mut rng = Lcg(11);
+    let mut mixed = elastic;
+    for i in 0..n {
+        if rng.next() < 1.0 / 3.0 {
+            mixed.states[i] = softening.states[i];
+            mixed.du_n[i] = softening.du_n[i];
+            mixed.du_s[i] = softening.du_s[i];
+        }
+    }
+    // The elastic bonds load on without alternating: 1e-4 u_e per repetition from half the
+    // elastic limit stays elastic over every repetition of a timing.
+    mixed.alternate = false;
+    Some(mixed)
+}
+
+/// A prepared bond, its increments (m) and whether they alternate.
+type Template = ([f64; STATE_LEN], f64, f64, bool);
+
+/// The bond `fresh` of law `law` brought along the direction `alpha` (rad) into the state
+/// `kind`, and the increments of one repetition there.
+fn template(law: &Law, kind: Kind, alpha: f64, fresh: [f64; STATE_LEN]) -> Template {
+    let u_e = 35e3 / 33e9;
+    let (c, s) = (alpha.cos(), alpha.sin());
+    let mut st = fresh;
+    let go = |st: &mut [f64; STATE_LEN], dn: f64, ds: f64, steps: usize| {
+        for _ in 0..steps {
+            let d = [ds / steps as f64, 0.0, 0.0];
+            api::update_validated(law, st, dn / steps as f64, d).expect("prepare");
+        }
+    };
+    let (dn, ds, alternate) = match kind {
+        // Half the elastic limit, then ± a small opening.
+        Kind::Elastic => {
+            go(&mut st, -0.5 * u_e * c, 0.5 * u_e * s, 1);
+            (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
+        }
+        // Into the softening branch (κ ≈ u_e + a fraction of the decay length), then keep opening.
+        Kind::Softening => {
+            go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
+            (-1e-5 * u_e * c, 1e-5 * u_e * s, false)
+        }
+        Kind::Mixed => unreachable!("made from the elastic and softening-turning batches"),
+        Kind::SofteningTurning => {
+            go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
+            let turned = alpha + 10f64.to_radians();
+            (-1e-5 * u_e * turned.cos(), 1e-5 * u_e * turned.sin(), false)
+        }
+        Kind::Unloaded => {
+            go(&mut st, -3.0 * u_e * c, 3.0 * u_e * s, 300);
+            go(&mut st, 0.2 * u_e * c, -0.2 * u_e * s, 20);
+            (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
+        }
+        // Far past failure, then ± a small opening (no contact).
+        Kind::Broken => {
+            go(&mut st, -400.0 * u_e * c, 400.0 * u_e * s, 4000);
+            (-1e-4 * u_e * c, 1e-4 * u_e * s, true)
+        }
+        // Compressed to half the tensile strength, sheared onto the Mohr–Coulomb branch (the
+        // contact bond to half its shear cap), then keep shearing.
+        Kind::CompressionShear => {
+            go(&mut st, 0.5 * u_e, 0.0, 1);
+            if law.kind == LawKind::ContactBond {
+                go(&mut st, 0.0, 0.5 * u_e * (1.0 + 0.25), 1);
+                (0.0, 1e-4 * u_e, true)
+            } else {
+                go(&mut st, 0.0, 4.0 * u_e * 2.0, 400);
+                (0.0, 1e-5 * u_e, false)
+            }
+        }
+    };
+    (st, dn, ds, alternate)
+}
+
+/// Whether a prepared bond is in the state `kind` asks for.
+fn reached(law: LawKind, kind: Kind, b: &BondState) -> bool {
+    match kind {
+        Kind::Elastic => b.damage == 0.0 && !b.is_broken(),
+        Kind::Softening | Kind::SofteningTurning | Kind::Unloaded | Kind::CompressionShear
+            if law != LawKind::ContactBond =>
+        {
+            b.damage > 0.0 && !b.is_broken()
+        }
+        Kind::CompressionShear => b.damage == 0.0 && !b.is_broken(),
+        Kind::Broken => b.is_broken(),
+        Kind::Softening | Kind::SofteningTurning | Kind::Mixed | Kind::Unloaded => false,
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -450,97 +466,108 @@ fn part2(calls: usize) {
     // Starts for the paper's iteration from the force: the kappa the stored force implies is
     // exact while the bond keeps softening in one direction; after the direction turned, or on
     // unloading, it is off (here: 1 % above and 10 % below).
-    let exact_hints: Vec<f64> = truth.clone();
-    let off_hints: Vec<f64> = truth.iter().map(|k| 1.01 * k).collect();
-    let low_hints: Vec<f64> = truth.iter().map(|k| 0.9 * k).collect();
-    let no_hints = vec![0.0; calls];
-    let mut settings: Vec<(String, Newton, &[f64])> = vec![];
-    for tol in [1e-6, 1e-9, 1e-12, 1e-15] {
+    let hints = [
+        truth.clone(),
+        truth.iter().map(|k| 1.01 * k).collect(),
+        truth.iter().map(|k| 0.9 * k).collect(),
+        vec![0.0; calls],
+    ];
+    println!(
+        "{:<44} {:>8} {:>12} {:>12} {:>10} {:>9}",
+        "method", "ns", "max rel err", "mean rel err", "mean iter", "fallback"
+    );
+    for (name, newton, which) in inversion_settings() {
+        let row = time_inversion(&curve, &newton, &damages, &refs, &hints[which]);
+        println!("{name:<44} {row}");
+    }
+    stored_kappa_floor(&curve, &truth);
+}
+
+/// The inversions of the table: (label, options, which start of `part2`'s hints: 0 on the
+/// surface, 1 one per cent above, 2 ten per cent below, 3 none).
+fn inversion_settings() -> Vec<(String, Newton, usize)> {
+    let mut settings = vec![];
+    for tol in [1e-3, 1e-6, 1e-9, 1e-12] {
         for method in [InversionMethod::Paper, InversionMethod::PaperFromEstimate] {
-            settings.push((
-                format!("{} tol {tol:.0e} m", method.key()),
-                Newton {
-                    tolerance: tol,
-                    max_iterations: 50,
-                    method,
-                },
-                &no_hints,
-            ));
+            let newton = Newton {
+                tolerance: tol,
+                max_iterations: 50,
+                method,
+            };
+            settings.push((format!("{} tol {tol:.0e} u_e", method.key()), newton, 3));
         }
     }
     for method in [InversionMethod::LogNewton, InversionMethod::LambertW] {
-        settings.push((
-            method.key().to_string(),
-            Newton {
-                method,
-                ..Newton::default()
-            },
-            &no_hints,
-        ));
+        let newton = Newton {
+            method,
+            ..Newton::default()
+        };
+        settings.push((method.key().to_string(), newton, 3));
     }
     let warm = Newton {
         method: InversionMethod::PaperFromForce,
         ..Newton::default()
     };
-    settings.push((
-        "paper_newton_from_force, on the surface".into(),
-        warm,
-        &exact_hints,
-    ));
-    settings.push((
-        "paper_newton_from_force, start 1 % above".into(),
-        warm,
-        &off_hints,
-    ));
-    settings.push((
-        "paper_newton_from_force, start 10 % below".into(),
-        warm,
-        &low_hints,
-    ));
-    println!(
-        "{:<44} {:>8} {:>12} {:>12} {:>10} {:>9}",
-        "method", "ns", "max rel err", "mean rel err", "mean iter", "fallback"
-    );
-    for (name, newton, hints) in settings {
-        let mut best = f64::INFINITY;
-        let mut out = vec![0.0; calls];
-        for _ in 0..3 {
-            let t = Instant::now();
-            for ((o, d), h) in out.iter_mut().zip(&damages).zip(hints) {
-                *o = curve
-                    .kappa_from_damage_from(black_box(*d), &newton, *h)
-                    .kappa;
-            }
-            best = best.min(t.elapsed().as_secs_f64());
-            black_box(&out);
-        }
-        let (mut max_err, mut sum_err, mut iters, mut fallbacks) = (0.0f64, 0.0, 0u64, 0u64);
-        for ((d, r), h) in damages.iter().zip(&refs).zip(hints) {
-            let inv = curve.kappa_from_damage_from(*d, &newton, *h);
-            let e = (inv.kappa - r).abs() / r;
-            max_err = max_err.max(e);
-            sum_err += e;
-            iters += inv.iterations as u64;
-            fallbacks += inv.fallback as u64;
-        }
-        println!(
-            "{:<44} {:>8.1} {:>12.2e} {:>12.2e} {:>10.2} {:>9}",
-            name,
-            best * 1e9 / calls as f64,
-            max_err,
-            sum_err / calls as f64,
-            iters as f64 / calls as f64,
-            fallbacks
-        );
+    for (label, which) in [
+        ("on the surface", 0),
+        ("start 1 % above", 1),
+        ("start 10 % below", 2),
+    ] {
+        settings.push((format!("paper_newton_from_force, {label}"), warm, which));
     }
-    // The lower bound of a state that stored kappa (no inversion): the forward evaluations the
-    // update needs once kappa is known. It is exact only while the loading direction is fixed:
-    // D_f is the direction-independent state of Eq. (15), kappa is not (u_e and u_f depend on alpha).
+    settings
+}
+
+/// One row of the table: ns per inversion (best of three), max and mean relative error against
+/// `refs`, mean iterations, fallbacks.
+fn time_inversion(
+    curve: &ExponentialCurve,
+    newton: &Newton,
+    damages: &[f64],
+    refs: &[f64],
+    hints: &[f64],
+) -> String {
+    let calls = damages.len();
+    let mut best = f64::INFINITY;
+    let mut out = vec![0.0; calls];
+    for _ in 0..3 {
+        let t = Instant::now();
+        for ((o, d), h) in out.iter_mut().zip(damages).zip(hints) {
+            *o = curve
+                .kappa_from_damage_from(black_box(*d), newton, *h)
+                .kappa;
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+        black_box(&out);
+    }
+    let (mut max_err, mut sum_err, mut iters, mut fallbacks) = (0.0f64, 0.0, 0u64, 0u64);
+    for ((d, r), h) in damages.iter().zip(refs).zip(hints) {
+        let inv = curve.kappa_from_damage_from(*d, newton, *h);
+        let e = (inv.kappa - r).abs() / r;
+        max_err = max_err.max(e);
+        sum_err += e;
+        iters += inv.iterations as u64;
+        fallbacks += inv.fallback as u64;
+    }
+    format!(
+        "{:>8.1} {:>12.2e} {:>12.2e} {:>10.2} {:>9}",
+        best * 1e9 / calls as f64,
+        max_err,
+        sum_err / calls as f64,
+        iters as f64 / calls as f64,
+        fallbacks
+    )
+}
+
+/// The lower bound of a state that stored kappa (no inversion): the forward evaluations the
+/// update needs once kappa is known. It is exact only while the loading direction is fixed:
+/// D_f is the direction-independent state of Eq. (15), kappa is not (u_e and u_f depend on alpha).
+fn stored_kappa_floor(curve: &ExponentialCurve, truth: &[f64]) {
     let mut best = f64::INFINITY;
     let mut acc = 0.0;
     for _ in 0..3 {
         let t = Instant::now();
-        for k in &truth {
+        for k in truth {
             let k = black_box(*k);
             acc += curve.softened_strength(k) + curve.plastic_displacement(k);
         }
@@ -550,7 +577,7 @@ fn part2(calls: usize) {
     println!(
         "{:<44} {:>8.1} {:>12} (lower bound: forward terms only; kappa is direction-dependent)",
         "stored kappa (no inversion)",
-        best * 1e9 / calls as f64,
+        best * 1e9 / truth.len() as f64,
         "exact"
     );
 }

@@ -68,6 +68,52 @@ fn capacity(params: &LawParams, st: &BondState, r: &Response) -> f64 {
     }
 }
 
+/// The invariants of one step of a path: finite forces, damage that never decreases, a broken
+/// bond that stays broken and only pushes, the force on or inside the current yield surface, and
+/// no negative energy term.
+fn invariants(
+    params: &LawParams,
+    state: &[f64; STATE_LEN],
+    r: &Response,
+    prev: &Response,
+    was_broken: bool,
+) -> Result<(), TestCaseError> {
+    let finite = r.force_normal.is_finite() && r.force_shear.iter().all(|f| f.is_finite());
+    prop_assert!(finite, "forces finite");
+    prop_assert!(r.damage >= prev.damage, "damage never decreases");
+    if was_broken {
+        prop_assert_eq!(r.broken, 1, "a broken bond stays broken");
+    }
+    let st = *BondState::from_slice(state);
+    let shear = r.force_shear[0].abs();
+    if r.broken == 1 {
+        prop_assert!(r.force_normal >= 0.0, "a broken bond only pushes");
+        prop_assert!(shear <= params.friction * r.force_normal * (1.0 + 1e-12) + 1e-9);
+    } else {
+        let cap = capacity(params, &st, r);
+        let f = if r.force_normal <= 0.0 {
+            r.force_normal.hypot(shear)
+        } else {
+            shear
+        };
+        prop_assert!(
+            f <= cap * (1.0 + 1e-9) + 1e-6,
+            "force {} outside the surface {}",
+            f,
+            cap
+        );
+    }
+    for e in [
+        r.elastic_energy,
+        r.dissipated_normal,
+        r.dissipated_shear,
+        r.friction_work,
+    ] {
+        prop_assert!(e >= -1e-12, "energy term {} negative", e);
+    }
+    Ok(())
+}
+
 fn check_path(
     kind: LawKind,
     inversion: InversionMethod,
@@ -115,40 +161,9 @@ fn check_path(
             // With the shear on one axis the 3D entry is the 2D entry, bit for bit.
             let rx = api::update_3d(&params, &mut sx, du_n, [du_s, 0.0, 0.0]).unwrap();
             prop_assert_eq!(rx, r);
-            let finite = r.force_normal.is_finite() && r.force_shear.iter().all(|f| f.is_finite());
-            prop_assert!(finite, "forces finite");
-            prop_assert!(r.damage >= prev.damage, "damage never decreases");
-            if was_broken {
-                prop_assert_eq!(r.broken, 1, "a broken bond stays broken");
-            }
+            invariants(&params, &s2, &r, &prev, was_broken)?;
             was_broken = r.broken == 1;
             let st = *BondState::from_slice(&s2);
-            let shear = r.force_shear[0].abs();
-            if r.broken == 1 {
-                prop_assert!(r.force_normal >= 0.0, "a broken bond only pushes");
-                prop_assert!(shear <= params.friction * r.force_normal * (1.0 + 1e-12) + 1e-9);
-            } else {
-                let cap = capacity(&params, &st, &r);
-                let f = if r.force_normal <= 0.0 {
-                    r.force_normal.hypot(shear)
-                } else {
-                    shear
-                };
-                prop_assert!(
-                    f <= cap * (1.0 + 1e-9) + 1e-6,
-                    "force {} outside the surface {}",
-                    f,
-                    cap
-                );
-            }
-            for e in [
-                r.elastic_energy,
-                r.dissipated_normal,
-                r.dissipated_shear,
-                r.friction_work,
-            ] {
-                prop_assert!(e >= -1e-12, "energy term {} negative", e);
-            }
             // Work on the bond (trapezoidal) and its error bound ½|ΔF·Δu| per step.
             work += 0.5 * (prev.force_normal + r.force_normal) * du_n
                 + 0.5 * (prev.force_shear[0] + r.force_shear[0]) * du_s;
