@@ -3,31 +3,30 @@
 //! independent beam runs spread over the cores (rayon), then a summary, CSVs, charts and a
 //! Markdown report that puts the paper's numbers beside ours.
 //!
-//! This file holds what the studies share (options, the beams' scenes, running and reusing the
-//! runs, report helpers) and [`all`]; one file per case, re-exported here: `size_dependency.rs`
-//! ([`size_dependency()`]), `size_effect.rs` ([`size_effect()`]), `calibration.rs`
-//! ([`calibration()`]).
+//! This file holds what the studies share (options, the beams' scenes, report helpers) and
+//! [`all`]; `jobs.rs` runs and reuses the beams; one module per case, re-exported here:
+//! `size_dependency` ([`size_dependency()`]), `size_effect` ([`size_effect()`]),
+//! `calibration.rs` ([`calibration()`]).
 
 use crate::output;
 use crate::plot::{Panel, Series};
 use dembond::laws::LawKind;
-use dembond_engine::bending::{self, BendingResult, BendingScene};
+use dembond_engine::bending::{BendingResult, BendingScene};
 use dembond_engine::fracture;
-use dembond_engine::model::Particles;
-use dembond_engine::packing::PackingReport;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::Instant;
 
 mod calibration;
+mod jobs;
 mod size_dependency;
 mod size_effect;
 
 pub use calibration::*;
+pub(crate) use jobs::*;
 pub use size_dependency::*;
 pub use size_effect::*;
 
@@ -234,249 +233,6 @@ fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro, stop: f64)
     s.loading.slow_after_break = STUDY_SLOW_AFTER_BREAK;
     s.loading.stop_force_fraction = stop;
     s
-}
-
-/// One run of a study.
-pub(crate) struct Job {
-    name: String,
-    scene: BendingScene,
-    /// Index of a shared packing and the factor to scale it by, if the packing is shared.
-    packing: Option<(usize, f64)>,
-    /// Write the crack picture at the peak.
-    picture: bool,
-}
-
-impl Job {
-    /// A run of `scene` with its own packing and no crack picture.
-    pub(crate) fn new(name: String, scene: BendingScene) -> Self {
-        Job {
-            name,
-            scene,
-            packing: None,
-            picture: false,
-        }
-    }
-
-    /// Write the crack picture at the peak too.
-    pub(crate) fn with_picture(mut self) -> Self {
-        self.picture = true;
-        self
-    }
-
-    /// The run on the shared packing `index` of [`run_jobs`]' list (at its own scale).
-    pub(crate) fn on_packing(mut self, index: usize) -> Self {
-        self.packing = Some((index, 1.0));
-        self
-    }
-
-    /// Relative cost, for scheduling the largest runs first: particles × steps ∝ (D/R̄)³, the
-    /// particles of a graded beam's coarse part fewer by (R̄/R̄_coarse)².
-    fn cost(&self) -> f64 {
-        let s = &self.scene;
-        let r = 0.5 * (s.packing.radius_min_m + s.packing.radius_max_m);
-        let particles = match &s.graded {
-            Some(g) => {
-                let band = g.band_width_over_depth / s.specimen.length_over_depth;
-                let coarse = 0.5 * (g.coarse_radius_min_m + g.coarse_radius_max_m);
-                band + (1.0 - band) * (r / coarse).powi(2)
-            }
-            None => 1.0,
-        };
-        particles * (s.specimen.depth_m / r).powi(3)
-    }
-}
-
-/// Run the jobs over the cores, largest first; each run's files go to `out/runs/NAME/`.
-pub(crate) fn run_jobs(
-    jobs: Vec<Job>,
-    packings: &[(Particles, PackingReport)],
-    opts: &StudyOptions,
-) -> Result<Vec<BendingResult>, String> {
-    let (runs, rejected) = run_jobs_rejecting(jobs, packings, opts)?;
-    if let Some(why) = rejected.first() {
-        return Err(why.clone());
-    }
-    Ok(runs
-        .into_iter()
-        .map(|r| r.expect("every job ran"))
-        .collect())
-}
-
-/// [`run_jobs`], where a specimen rejected at build time (a defective packing) or whose run
-/// lost its load to a mechanism ([`bending::mechanism`]) is left out (`None`) and named in the
-/// second list ("NAME: why") instead of stopping the study.
-pub(crate) fn run_jobs_rejecting(
-    jobs: Vec<Job>,
-    packings: &[(Particles, PackingReport)],
-    opts: &StudyOptions,
-) -> Result<(Vec<Option<BendingResult>>, Vec<String>), String> {
-    let mut jobs = jobs;
-    if let Some(kind) = &opts.supports {
-        for j in &mut jobs {
-            if kind == "hinge" {
-                j.scene.specimen.hinge();
-            } else {
-                j.scene.specimen.supports = Some(kind.clone());
-            }
-        }
-    }
-    let bar = if opts.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(jobs.len() as u64)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs  {msg}")
-            .expect("template")
-            .progress_chars("=> "),
-    );
-    let mut order: Vec<usize> = (0..jobs.len()).collect();
-    order.sort_by(|&a, &b| jobs[b].cost().total_cmp(&jobs[a].cost()));
-    let results: Mutex<Vec<Option<BendingResult>>> = Mutex::new(vec![None; jobs.len()]);
-    let rejected: Mutex<Vec<String>> = Mutex::new(vec![]);
-    // Largest first, each worker taking the next job when it is free (rayon's splitting of a
-    // slice would start the second worker half-way down the list).
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let failure: Mutex<Option<String>> = Mutex::new(None);
-    let workers = rayon::current_num_threads().min(jobs.len()).max(1);
-    // A run that lost its load to a mechanism rejects its specimen, as a defective packing does.
-    let keep = |k: usize, r: BendingResult| match &r.mechanism {
-        Some(m) => {
-            let why = format!("{}: {}: {m}", jobs[k].name, bending::REJECTED);
-            if !opts.quiet {
-                eprintln!("dembond: {why}");
-            }
-            rejected.lock().expect("lock").push(why);
-        }
-        None => results.lock().expect("lock")[k] = Some(r),
-    };
-    let run_one = |k: usize| -> Result<(), String> {
-        let job = &jobs[k];
-        let dir = opts.out.join("runs").join(&job.name);
-        let scene_text = toml::to_string(&job.scene).map_err(|e| e.to_string())?;
-        if opts.reuse_runs {
-            if let Some(mut r) = finished_run(&dir, &scene_text) {
-                bar.inc(1);
-                if bar.is_hidden() && !opts.quiet {
-                    eprintln!("dembond: {}: reused (same scene)", job.name);
-                }
-                // Judged again: a run stored before the check was written has none.
-                let stop = job.scene.loading.stop_force_fraction;
-                r.mechanism = bending::mechanism(&r.rows, r.peak_load_n, stop);
-                keep(k, r);
-                return Ok(());
-            }
-        }
-        let start = Instant::now();
-        let mut quiet = |_: &str| {};
-        let beam = match job.packing {
-            Some((i, factor)) => {
-                let (p, report) = &packings[i];
-                let pk = &job.scene.packing;
-                let scaled = bending::scale_packing(
-                    p,
-                    factor,
-                    pk.density_kg_per_m3,
-                    job.scene.bond.thickness_m,
-                );
-                bending::assemble(&job.scene, scaled, report.clone(), &mut quiet)
-            }
-            None => bending::build(&job.scene, &mut quiet),
-        };
-        let beam = match beam {
-            Err(e) if e.starts_with(bending::REJECTED) => {
-                let why = format!("{}: {e}", job.name);
-                if !opts.quiet {
-                    eprintln!("dembond: {why}");
-                }
-                rejected.lock().expect("lock").push(why);
-                bar.inc(1);
-                return Ok(());
-            }
-            other => other.map_err(|e| format!("{}: {e}", job.name))?,
-        };
-        let mut beam = beam;
-        // Runs share the cores; each stays serial.
-        beam.model.parallel_min_bonds = usize::MAX;
-        let finished = bending::load(&job.scene, beam, start, &mut quiet)
-            .map_err(|e| format!("{}: {e}", job.name))?;
-        if job.picture {
-            crate::bending_output::write_run(&dir, &finished)?;
-        } else {
-            write_run_data(&dir, &finished.result)?;
-        }
-        // Last, so that a run folder with this scene file is a finished run.
-        output::write_atomic(&dir.join("scene.toml"), scene_text.as_bytes())
-            .map_err(|e| format!("{}: {e}", dir.display()))?;
-        let r = &finished.result;
-        let line = format!(
-            "{}: peak {:.1} N, {} particles, {} steps, {:.0} s",
-            job.name, r.peak_load_n, r.n_particles, r.steps, r.wall_s
-        );
-        bar.inc(1);
-        if bar.is_hidden() && !opts.quiet {
-            // No terminal (a log file): one line per finished run.
-            eprintln!("dembond: {line}");
-        }
-        bar.set_message(line);
-        keep(k, finished.result);
-        Ok(())
-    };
-    (0..workers).into_par_iter().for_each(|_| loop {
-        let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-        if i >= order.len() || failure.lock().expect("lock").is_some() {
-            break;
-        }
-        if let Err(e) = run_one(order[i]) {
-            *failure.lock().expect("lock") = Some(e);
-        }
-    });
-    bar.finish_and_clear();
-    if let Some(e) = failure.into_inner().expect("lock") {
-        return Err(e);
-    }
-    let mut rejected = rejected.into_inner().expect("lock");
-    rejected.sort();
-    Ok((results.into_inner().expect("lock"), rejected))
-}
-
-/// The result of a finished run in `dir` (for `--reuse-runs`): its summary and curve, if the
-/// folder's `scene.toml` is `scene_text` (the same beam, packing seed and loading) and both read.
-/// The summary's figures come back bit for bit (serde_json's `float_roundtrip`); the curve as
-/// `curve.csv` holds it, to ten significant digits (it only draws Fig. 12).
-fn finished_run(dir: &Path, scene_text: &str) -> Option<BendingResult> {
-    if std::fs::read_to_string(dir.join("scene.toml")).ok()? != scene_text {
-        return None;
-    }
-    let mut r: BendingResult =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
-    let curve = std::fs::read_to_string(dir.join("curve.csv")).ok()?;
-    r.rows = output::parse_csv(&curve)?;
-    Some(r)
-}
-
-/// A run's summary and curve, without the pictures.
-fn write_run_data(dir: &Path, r: &BendingResult) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let io = |e: std::io::Error| e.to_string();
-    output::write_atomic(&dir.join("curve.csv"), bending::csv(&r.rows).as_bytes()).map_err(io)?;
-    let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
-    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)
-}
-
-/// Generate shared packings over the cores.
-fn shared_packings(
-    scenes: &[BendingScene],
-    opts: &StudyOptions,
-) -> Vec<(Particles, PackingReport)> {
-    if !opts.quiet {
-        eprintln!("dembond: generating {} shared packings", scenes.len());
-    }
-    scenes
-        .par_iter()
-        .with_max_len(1)
-        .map(|s| bending::generate_packing(s, &mut |_: &str| {}))
-        .collect()
 }
 
 pub use crate::output::Provenance;

@@ -4,11 +4,10 @@
 //! (`graded.seam_bond_gap`), a graded packing generated on its own, and uniform coarse beams.
 
 use super::{Point, Study};
-use crate::paper::{self, StudyOptions};
+use crate::paper::{self, SharedPacking, StudyOptions};
 use dembond::laws::LawKind;
 use dembond_engine::bending::{self, BendingResult, BendingScene, Graded};
-use dembond_engine::model::Particles;
-use dembond_engine::packing::{self, PackingReport};
+use dembond_engine::packing;
 use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
@@ -22,7 +21,17 @@ type Band = (f64, Option<f64>);
 
 /// One specimen's shared packings (the uniform fine one, then one graded packing per band cut
 /// from it) and the time each took to generate (s).
-type Built = (Vec<(Particles, PackingReport)>, Vec<f64>);
+type Built = (Vec<SharedPacking>, Vec<f64>);
+
+/// A job with the specimen (seed) and the setting it runs.
+type Keyed = (u64, usize, paper::Job);
+
+/// The study's jobs, the packings they share and each job's packing generation time (s).
+struct Jobs {
+    packings: Vec<SharedPacking>,
+    gen_s: Vec<f64>,
+    jobs: Vec<Keyed>,
+}
 
 /// The study's beams: depth, fine and coarse mean radii (m), the bands, the specimens and the
 /// band of the graded packing generated on its own.
@@ -140,19 +149,11 @@ impl Plan {
     /// The jobs of every specimen, keyed by (seed, setting), on the shared packings `built`
     /// (flattened into the list returned, with their generation times per job; NaN for the
     /// beams that generate their own packing inside the run).
-    #[allow(clippy::type_complexity)]
     fn jobs(
         &self,
         settings: &[(String, f64)],
         built: Vec<Result<Built, String>>,
-    ) -> Result<
-        (
-            Vec<(Particles, PackingReport)>,
-            Vec<f64>,
-            Vec<(u64, usize, paper::Job)>,
-        ),
-        String,
-    > {
+    ) -> Result<Jobs, String> {
         let mut packings = vec![];
         let mut gen_s = vec![];
         let mut jobs = vec![];
@@ -191,7 +192,11 @@ impl Plan {
             jobs.push((seed, k + 1, paper::Job::new(name(k + 1), coarse)));
             gen_s.extend([f64::NAN, f64::NAN]);
         }
-        Ok((packings, gen_s, jobs))
+        Ok(Jobs {
+            packings,
+            gen_s,
+            jobs,
+        })
     }
 
     /// The study's note for its report.
@@ -353,7 +358,11 @@ impl Runs {
 pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
     let plan = Plan::new(quick);
     let settings = plan.settings();
-    let (packings, gen_s, jobs) = plan.jobs(&settings, plan.packings())?;
+    let Jobs {
+        packings,
+        gen_s,
+        jobs,
+    } = plan.jobs(&settings, plan.packings())?;
     let opts = StudyOptions {
         out: out.to_path_buf(),
         quiet: true,

@@ -47,7 +47,7 @@ pub use timestep::*;
 
 /// The small tension specimen of the studies (and of the tests): 60 × 30 mm, R = 1–1.6 mm,
 /// about 250 disks, the paper's law and materials. Its runs take seconds.
-pub const SMALL_TENSION: &str = include_str!("../../../scenes/small_tension.toml");
+pub const SMALL_TENSION: &str = include_str!("../../../../scenes/small_tension.toml");
 
 /// One setting of a study.
 #[derive(Clone, Debug)]
@@ -200,11 +200,11 @@ fn report_md(study: &Study, front: &[usize], extra_names: &[String]) -> String {
         "| setting | {} | {} | Pareto |",
         study.error_label, study.cost_label
     );
-    for n in &extra_names {
+    for n in extra_names {
         let _ = write!(md, " {n} |");
     }
     md.push_str("\n|---|---|---|---|");
-    for _ in &extra_names {
+    for _ in extra_names {
         md.push_str("---|");
     }
     md.push('\n');
@@ -221,7 +221,7 @@ fn report_md(study: &Study, front: &[usize], extra_names: &[String]) -> String {
             figure(p.cost),
             if front.contains(&k) { "yes" } else { "" }
         );
-        for n in &extra_names {
+        for n in extra_names {
             let v = p.extra.iter().find(|(m, _)| m == n).map(|(_, v)| *v);
             let _ = write!(md, " {} |", v.map(figure).unwrap_or_default());
         }
