@@ -10,11 +10,7 @@
 //! F_α–u_α curves (the paper's definition, by the trapezoidal rule, less the elastic energy still
 //! stored), and from the law's own closed-form bookkeeping.
 
-use dembond::api::{self, Geometry, LawParams, Response};
-use dembond::laws::curve::SofteningCurve;
-use dembond::laws::direction::Direction;
-use dembond::laws::exponential_softening::ExponentialCurve;
-use dembond::laws::linear_softening::LinearCurve;
+use dembond::api::{self, DirectionLimits, Geometry, LawParams, Response};
 use dembond::laws::LawKind;
 use serde::Serialize;
 
@@ -105,20 +101,14 @@ pub struct Run {
     pub summary: Summary,
 }
 
-/// Expected projected displacement u_α at the end of the curve (m), to size the increments.
-fn expected_end(kind: LawKind, dir: Direction, k: f64, s_n: f64, s_s: f64, work: f64) -> f64 {
-    let s = dir.strength(s_n, s_s);
+/// Expected projected displacement u_α at the end of the curve (m), to size the increments: where
+/// the contact bond breaks (u_e), where the linear branch ends (u_f), where the exponential
+/// strength has fallen to 1e-4 of its peak (u_e + (u_f − u_e)·ln 1e4, Eq. (10)).
+fn expected_end(kind: LawKind, limits: &DirectionLimits) -> f64 {
+    let (u_e, u_f) = (limits.elastic_limit, limits.softening_limit);
     match kind {
-        LawKind::ContactBond => {
-            // The rectangle of Fig. 2(a): breaks when F cos α > S_n or F sin α > S_s.
-            let f = (s_n / dir.cos.max(1e-300)).min(s_s / dir.sin.max(1e-300));
-            f / k
-        }
-        LawKind::LinearSoftening => LinearCurve::new(s, k, work).u_f,
-        LawKind::ExponentialSoftening => {
-            let c = ExponentialCurve::new(s, k, work);
-            c.elastic_limit() + c.delta * (1e4f64).ln()
-        }
+        LawKind::ContactBond | LawKind::LinearSoftening => u_f,
+        LawKind::ExponentialSoftening => u_e + (u_f - u_e) * (1e4f64).ln(),
     }
 }
 
@@ -134,24 +124,17 @@ pub fn run(case: &Case) -> api::Result<Run> {
             ),
         });
     }
-    let area = api::bond_area(&case.geometry)?;
-    let strength = api::bond_strength(&case.params, &case.geometry)?;
     let mut state = api::create(&case.params, &case.geometry)?;
-    let dir = Direction::from_degrees(case.alpha_deg);
-    let k_alpha = dir.stiffness(law.kn, law.ks);
-    let end = expected_end(
-        law.kind,
-        dir,
-        k_alpha,
-        strength.normal,
-        strength.shear,
-        strength.fracture_work,
-    );
+    let bond = api::bond_properties(&case.params, &state)?;
+    let limits = api::direction_limits(&case.params, &state, case.alpha_deg.to_radians())?;
+    let (area, k_alpha) = (bond.area, limits.stiffness);
+    let (cos, sin) = (limits.alpha.cos(), limits.alpha.sin());
+    let end = expected_end(law.kind, &limits);
     let steps = case.steps.max(1);
     // Increment of λ (N): u_α = λ/K_α.
     let d_lambda = end * 1.02 * k_alpha / steps as f64;
-    let du_n = -d_lambda * dir.cos / law.kn;
-    let du_s = d_lambda * dir.sin / law.ks;
+    let du_n = -d_lambda * cos / law.kn;
+    let du_s = d_lambda * sin / law.ks;
 
     let mut path = vec![Point {
         step: 0,
@@ -178,7 +161,7 @@ pub fn run(case: &Case) -> api::Result<Run> {
         let (u_n, u_s) = (prev.u_n + du_n, prev.u_s + du_s);
         let (f_n, f_s) = (r.force_normal, r.force_shear[0]);
         let f_alpha = f_n.hypot(f_s);
-        let u_alpha = -u_n * dir.cos + u_s * dir.sin; // Eq. (5): projection on the force direction
+        let u_alpha = -u_n * cos + u_s * sin; // Eq. (5): projection on the force direction
         work_n += 0.5 * (prev.f_n + f_n) * du_n;
         work_s += 0.5 * (prev.f_s + f_s) * du_s;
         work_alpha += 0.5 * (prev.f_alpha + f_alpha) * (u_alpha - prev.u_alpha);
@@ -208,12 +191,11 @@ pub fn run(case: &Case) -> api::Result<Run> {
     let g_n = (work_n - stored_n) / area;
     let g_s = (work_s - stored_s) / area;
     let g_alpha = (work_alpha - stored_n - stored_s) / area;
+    // The contact bond's: the elastic energy released where it breaks in this direction.
     let g_prescribed = if law.kind.softens() {
         case.params.fracture_energy
     } else {
-        let s_break =
-            (strength.normal / dir.cos.max(1e-300)).min(strength.shear / dir.sin.max(1e-300));
-        0.5 * s_break * s_break / k_alpha / area
+        limits.fracture_energy / area
     };
     let summary = Summary {
         law: law.kind.key().to_string(),
