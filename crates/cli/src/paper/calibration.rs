@@ -91,6 +91,15 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
         provenance: Provenance::since(start),
         runs,
     };
+    write_text(&opts.out.join("curves.csv"), &curves_csv(&s))?;
+    svg(&opts.out.join("calibration_curves.svg"), &panels(&s, size))?;
+    write_json(&opts.out.join("summary.json"), &s)?;
+    write_text(&opts.out.join("report.md"), &calibration_report(&s))?;
+    Ok(s)
+}
+
+/// Every test's curve (`curves.csv`).
+fn curves_csv(s: &Calibration) -> String {
     let mut csv =
         String::from("law,test,step,displacement_m,stress_pa,lateral_strain,broken,softened\n");
     for o in &s.runs {
@@ -108,9 +117,13 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
             ));
         }
     }
-    write_text(&opts.out.join("curves.csv"), &csv)?;
+    csv
+}
+
+/// The stress curves of both tests, one panel each; `size` (m) is the specimens' width.
+fn panels(s: &Calibration, size: f64) -> Vec<Panel> {
     let height = 2.0 * size;
-    let panels = vec![
+    vec![
         Panel {
             title: "Uniaxial compression".into(),
             x_label: "axial strain (‰)".into(),
@@ -149,11 +162,7 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
                 })
                 .collect(),
         },
-    ];
-    svg(&opts.out.join("calibration_curves.svg"), &panels)?;
-    write_json(&opts.out.join("summary.json"), &s)?;
-    write_text(&opts.out.join("report.md"), &calibration_report(&s))?;
-    Ok(s)
+    ]
 }
 
 fn calibration_report(s: &Calibration) -> String {
