@@ -154,6 +154,17 @@ fn grip(model: &mut Model, scene: &Scene) {
     }
 }
 
+/// What one loading step gives ([`Run::step`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Step {
+    /// Tensile force (N).
+    pub force: f64,
+    /// Past the peak, the force has fallen below the stop fraction: the run is complete.
+    pub done: bool,
+    /// The grips have separated as far as the scene allows.
+    pub too_far: bool,
+}
+
 /// The state of a tension run between steps: the model, the curve so far, and what the
 /// loading needs to measure it.
 pub struct Run {
@@ -256,6 +267,27 @@ impl Run {
                 .collect::<Vec<_>>()
         };
         self.grips = [driven(false), driven(true)];
+    }
+
+    /// One loading step: a cycle, the force, the peak so far and the stop criteria of `scene`:
+    /// the force has fallen below `loading.stop_force_fraction` of its peak, once the grips have
+    /// separated more than 1.5 times as far as at the peak, or the separation has reached
+    /// `loading.max_displacement_m`.
+    pub fn step(&mut self, scene: &Scene) -> Result<Step, String> {
+        self.model
+            .cycle()
+            .map_err(|e| format!("step {}: {e}", self.model.step))?;
+        let f = self.force();
+        if f > self.peak_force {
+            self.peak_force = f;
+            self.peak_displacement = self.displacement();
+        }
+        let post_peak = self.displacement() > 1.5 * self.peak_displacement && self.peak_force > 0.0;
+        Ok(Step {
+            force: f,
+            done: post_peak && f < scene.loading.stop_force_fraction * self.peak_force,
+            too_far: self.displacement() >= scene.loading.max_displacement_m,
+        })
     }
 
     /// Grip separation (m).
