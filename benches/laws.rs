@@ -18,10 +18,10 @@
 //! the batched C entry (`dembond_bond_update_batch_2d`), the single-bond C entry
 //! (`dembond_bond_update_2d`, which validates the parameters at every call) and the single-bond
 //! Rust entry with a pre-validated law (`api::update_validated`). A batched update reads and
-//! writes the 128-byte state and reads 16 bytes of increments: 272 bytes of traffic per bond,
+//! writes the 144-byte state and reads 16 bytes of increments: 304 bytes of traffic per bond,
 //! from which the implied bandwidth follows. One thread; the best of three timings.
 //!
-//! After part 1, the memory floor: the same traffic as a batched elastic update (the 128-byte
+//! After part 1, the memory floor: the same traffic as a batched elastic update (the 144-byte
 //! block and 16 bytes of increments read, the block's first cache line written back, the blocks
 //! prefetched 16 ahead as the batch does) with no law, the least an update can cost where the
 //! states do not fit in the caches.
@@ -343,12 +343,16 @@ fn time(variant: Variant, batch: &Batch, entry: Entry, reps: usize) -> f64 {
     best * 1e9 / (reps * batch.states.len()) as f64
 }
 
+/// Bytes a batched update moves per bond: the state block read and written, two increments read.
+const TRAFFIC: usize = 2 * STATE_LEN * 8 + 16;
+
 fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
     // DEMBOND_BENCH_FILTER="exponential_softening elastic" keeps the rows whose label contains it.
     let filter = std::env::var("DEMBOND_BENCH_FILTER").ok();
     println!("## ns per bond update (one thread, best of 3)");
     println!(
-        "state block {} B, increments 16 B: a batched update moves 272 B (state read and written)",
+        "state block {} B, increments 16 B: a batched update moves {TRAFFIC} B (state read and \
+         written)",
         STATE_LEN * 8
     );
     println!(
@@ -426,7 +430,7 @@ fn part1(sizes: &[usize], reps_for: impl Fn(usize) -> usize) {
                         n,
                         e.name(),
                         ns,
-                        272.0 / ns
+                        TRAFFIC as f64 / ns
                     );
                 }
             }

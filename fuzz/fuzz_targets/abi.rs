@@ -1,12 +1,16 @@
-//! Fuzz the C entry points the way a host calls them: raw bytes become law parameters, geometry,
-//! a state block (as a host might have corrupted it) and increments. Every call must return a
-//! status; none may crash, hang or read out of bounds.
+//! Fuzz every C entry point the way a host calls them: raw bytes become law parameters, geometry,
+//! a state block (as a host might have corrupted it), increments, angles, normals, batch counts,
+//! keys and buffer lengths, and sometimes null pointers. Every call must return a status (or its
+//! documented value); none may crash, hang or read out of bounds; and an entry that does not
+//! return OK must leave the state block as it was, bit for bit.
 #![no_main]
 
-use dembond::api::{Geometry, LawParams, Response, Status};
+use dembond::api::{BondProperties, DirectionLimits, Geometry, LawParams, Response, Status};
 use dembond::ffi::*;
 use libfuzzer_sys::fuzz_target;
+use std::ffi::{c_char, CStr};
 use std::mem::size_of;
+use std::ptr::{null, null_mut};
 
 /// Copy raw bytes into a plain-data value (all bit patterns of these structs are valid: u32 and
 /// f64 fields only).
@@ -18,12 +22,150 @@ fn take<T: Copy>(data: &mut &[u8], init: T) -> T {
     v
 }
 
+type Block = [f64; DEMBOND_STATE_LEN];
+
+fn bits(b: &Block) -> [u64; DEMBOND_STATE_LEN] {
+    b.map(f64::to_bits)
+}
+
+fn valid(s: Status) -> Status {
+    assert!(Status::all().contains(&s), "unknown status {s:?}");
+    s
+}
+
+/// Run `f` on a copy of `state`; where it does not return OK the copy must be unchanged. Keeps
+/// the copy as the new state when it does.
+fn guarded(state: &mut Block, f: impl FnOnce(*mut f64) -> Status) -> Status {
+    let mut copy = *state;
+    let s = valid(f(copy.as_mut_ptr()));
+    if s == Status::Ok {
+        *state = copy;
+    } else {
+        assert_eq!(bits(&copy), bits(state), "{s:?} wrote the state");
+    }
+    s
+}
+
+fn finite(r: &Response) -> bool {
+    r.force_normal.is_finite() && r.force_shear.iter().all(|f| f.is_finite())
+}
+
+/// The key lookups with an arbitrary NUL-terminated text and arbitrary ids.
+fn keys(data: &mut &[u8]) {
+    let len = (take(data, 0u8) as usize).min(data.len());
+    let mut text: Vec<u8> = data[..len].iter().copied().filter(|b| *b != 0).collect();
+    *data = &data[len..];
+    text.push(0);
+    let key = text.as_ptr().cast::<c_char>();
+    let (mut law, mut method, mut slot) = (0u32, 0u32, 0usize);
+    valid(dembond_law_kind_from_key(key, &mut law));
+    valid(dembond_inversion_method_from_key(key, &mut method));
+    valid(dembond_state_slot_from_key(key, &mut slot));
+    valid(dembond_law_kind_from_key(null(), &mut law));
+    valid(dembond_state_slot_from_key(key, null_mut()));
+    for p in [
+        dembond_law_kind_key(take(data, 0u32)),
+        dembond_inversion_method_key(take(data, 0u32)),
+        dembond_state_slot_key(take(data, 0usize)),
+    ] {
+        if !p.is_null() {
+            assert!(!unsafe { CStr::from_ptr(p) }.to_bytes().is_empty());
+        }
+    }
+    let _ = dembond_status_message(take(data, 0i32));
+    let mut buf = [0 as c_char; 64];
+    let n = (take(data, 0u8) as usize) % 65;
+    let _ = dembond_last_error_message(buf.as_mut_ptr(), n);
+    let _ = dembond_last_error_message(null_mut(), n);
+    assert_eq!(dembond_abi_version(), DEMBOND_ABI_VERSION);
+    assert_eq!(dembond_state_len(), DEMBOND_STATE_LEN);
+    assert!(!dembond_version().is_null());
+}
+
+/// Single updates, 2D and 3D, with and without a response.
+fn updates(data: &mut &[u8], params: &LawParams, state: &mut Block) {
+    let mut steps = 0;
+    while data.len() >= 32 && steps < 64 {
+        let inc: [f64; 4] = take(data, [0.0; 4]);
+        let mut r = Response::default();
+        let out: *mut Response = if inc[3].to_bits() & 2 == 0 { &mut r } else { null_mut() };
+        let s = if inc[3].to_bits() & 1 == 0 {
+            guarded(state, |st| dembond_bond_update_2d(params, st, inc[0], inc[1], out))
+        } else {
+            guarded(state, |st| {
+                dembond_bond_update_3d(params, st, inc[0], inc[1..].as_ptr(), out)
+            })
+        };
+        if s == Status::Ok && !out.is_null() {
+            assert!(finite(&r));
+            assert_eq!(r.status, 0);
+        }
+        steps += 1;
+    }
+}
+
+/// The batches: counts the arrays have, and counts that no array can have.
+fn batches(data: &mut &[u8], params: &LawParams, state: &Block) {
+    let mut states = [*state; 3];
+    let before = states;
+    let dn: [f64; 3] = take(data, [1e-9, f64::NAN, -1e-9]);
+    let ds: [f64; 9] = take(data, [0.0; 9]);
+    let pick = take(data, 0u8);
+    let count = match pick % 6 {
+        k @ 0..=3 => k as usize,
+        4 => usize::MAX,
+        _ => isize::MAX as usize / 8,
+    };
+    let mut out = [Response::default(); 3];
+    let mut failed = usize::MAX;
+    let o = if pick & 8 == 0 { out.as_mut_ptr() } else { null_mut() };
+    let s = valid(if pick & 16 == 0 {
+        let sp = states.as_mut_ptr().cast();
+        dembond_bond_update_batch_2d(params, count, sp, dn.as_ptr(), ds.as_ptr(), o, &mut failed)
+    } else {
+        let sp = states.as_mut_ptr().cast();
+        dembond_bond_update_batch_3d(params, count, sp, dn.as_ptr(), ds.as_ptr(), o, &mut failed)
+    });
+    if count > 3 {
+        assert_ne!(s, Status::Ok);
+        assert_eq!(bits(&states[0]), bits(&before[0]));
+        return;
+    }
+    if !o.is_null() {
+        for i in 0..count {
+            if out[i].status != 0 {
+                assert_eq!(bits(&states[i]), bits(&before[i]), "failed bond {i} written");
+            } else {
+                assert!(finite(&out[i]));
+            }
+        }
+    }
+}
+
+/// The readers and the shear projection.
+fn readers(data: &mut &[u8], params: &LawParams, state: &mut Block) {
+    let mut r = Response::default();
+    if valid(dembond_bond_query(params, state.as_ptr(), &mut r)) == Status::Ok {
+        assert!(finite(&r));
+    }
+    let mut props = BondProperties::default();
+    valid(dembond_bond_properties(params, state.as_ptr(), &mut props));
+    let mut limits = DirectionLimits::default();
+    let alpha = take(data, 0.3f64);
+    valid(dembond_bond_direction(params, state.as_ptr(), alpha, &mut limits));
+    valid(dembond_bond_direction(params, state.as_ptr(), alpha, null_mut()));
+    let normal: [f64; 3] = take(data, [0.0, 0.0, 1.0]);
+    guarded(state, |st| dembond_bond_project_shear(params, st, normal.as_ptr()));
+    guarded(state, |st| dembond_bond_project_shear(null(), st, normal.as_ptr()));
+}
+
 fuzz_target!(|bytes: &[u8]| {
     let mut data = bytes;
     let mode = take(&mut data, 0u8);
     // Start from plausible values half of the time, so the fuzzer also reaches the law code.
-    let base = LawParams::new(
-        dembond::laws::LawKind::ExponentialSoftening,
+    let law = [1, 2, 3][(mode >> 4) as usize % 3];
+    let mut base = LawParams::new(
+        dembond::laws::LawKind::from_id(law).unwrap(),
         33e9,
         16.5e9,
         35e3,
@@ -31,65 +173,24 @@ fuzz_target!(|bytes: &[u8]| {
         0.5,
         25.0,
     );
-    let params = if mode & 1 == 0 {
-        take(&mut data, base)
-    } else {
-        base
-    };
+    base.inversion = (mode >> 6) as u32 % 5;
+    let params = if mode & 1 == 0 { take(&mut data, base) } else { base };
     let geo0 = Geometry::disk_2d(5e-3, 5e-3, 1.0);
-    let geometry = if mode & 2 == 0 {
-        take(&mut data, geo0)
-    } else {
-        geo0
-    };
-    let mut state = [0.0f64; DEMBOND_STATE_LEN];
-    let created = dembond_bond_create(&params, &geometry, state.as_mut_ptr());
+    let geometry = if mode & 2 == 0 { take(&mut data, geo0) } else { geo0 };
+    let mut state: Block = [0.0; DEMBOND_STATE_LEN];
+    let created = guarded(&mut state, |st| dembond_bond_create(&params, &geometry, st));
+    if created == Status::Ok {
+        let mut r = Response::default();
+        assert_eq!(dembond_bond_query(&params, state.as_ptr(), &mut r), Status::Ok);
+    }
     if mode & 4 != 0 || created != Status::Ok {
         state = take(&mut data, state); // a state a host corrupted
     }
-    let _ = dembond_bond_validate(&params, &geometry);
+    valid(dembond_bond_validate(&params, &geometry));
     let (mut lo, mut hi) = (0.0, 0.0);
-    let _ = dembond_admissible_radius(&params, &geometry, &mut lo, &mut hi);
-    let mut r = Response::default();
-    let mut steps = 0;
-    while data.len() >= 16 && steps < 64 {
-        let inc: [f64; 4] = take(&mut data, [0.0; 4]);
-        let s = if inc[3].to_bits() & 1 == 0 {
-            dembond_bond_update_2d(&params, state.as_mut_ptr(), inc[0], inc[1], &mut r)
-        } else {
-            dembond_bond_update_3d(
-                &params,
-                state.as_mut_ptr(),
-                inc[0],
-                inc[1..].as_ptr(),
-                &mut r,
-            )
-        };
-        assert!(Status::all().contains(&s));
-        if s == Status::Ok {
-            assert!(r.force_normal.is_finite() && r.force_shear.iter().all(|f| f.is_finite()));
-        }
-        steps += 1;
-    }
-    let mut states = [state; 3];
-    let dn = [1e-9, f64::NAN, -1e-9];
-    let ds = [0.0; 9];
-    let mut failed = 0usize;
-    let mut out = [Response::default(); 3];
-    let s = dembond_bond_update_batch_3d(
-        &params,
-        3,
-        states.as_mut_ptr().cast(),
-        dn.as_ptr(),
-        ds.as_ptr(),
-        out.as_mut_ptr(),
-        &mut failed,
-    );
-    assert!(Status::all().contains(&s));
-    let _ = dembond_bond_query(&params, state.as_ptr(), &mut r);
-    let normal: [f64; 3] = take(&mut data, [0.0, 0.0, 1.0]);
-    let _ = dembond_bond_project_shear(state.as_mut_ptr(), normal.as_ptr());
-    let mut buf = [0 as std::ffi::c_char; 64];
-    let _ = dembond_last_error_message(buf.as_mut_ptr(), buf.len());
-    let _ = dembond_status_message(take(&mut data, 0i32));
+    valid(dembond_admissible_radius(&params, &geometry, &mut lo, &mut hi));
+    keys(&mut data);
+    updates(&mut data, &params, &mut state);
+    batches(&mut data, &params, &state);
+    readers(&mut data, &params, &mut state);
 });
