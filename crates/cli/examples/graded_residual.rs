@@ -19,7 +19,8 @@
 
 mod common;
 
-use dembond_engine::bending::{self, Beam2d};
+use dembond_engine::bending::{self, Beam2d, BendingScene};
+use dembond_engine::model::Particles;
 use dembond_engine::packing;
 use rayon::prelude::*;
 
@@ -94,114 +95,140 @@ fn main() {
         .collect::<Vec<_>>()
         .par_iter()
         .with_max_len(1)
-        .map(|&seed| {
-            let common::Pair {
-                uniform,
-                graded,
-                fine: (fine, report),
-                graded_packing: (p, graded_report),
-            } = common::pair(0.5, r, seed, coarse);
-            let pk = &graded.packing;
-            let quiet = &mut |_: &str| {};
-            if std::env::var("GAPS").is_ok() {
-                // Gaps between near neighbours, by pair class (fine = the band's radii), in units
-                // of the smaller radius: how close the interface's near-contacts come.
-                let split = 0.5 * (pk.radius_max_m + graded.graded.as_ref().expect("graded").coarse_radius_min_m);
-                let mut grid = packing::Grid::new(
-                    [graded.length(), graded.specimen.depth_m],
-                    2.0 * graded.radius_max(),
-                );
-                let edges = [-1.0, 0.0, 1e-3, 1e-2, 3e-2, 0.1, 0.3];
-                let mut hist = [[0usize; 6]; 3];
-                for (a, b) in packing::contacts(&p, &mut grid, 0.3 * pk.radius_max_m) {
-                    let class = (p.r[a] > split) as usize + (p.r[b] > split) as usize;
-                    let d = (p.x[b][0] - p.x[a][0]).hypot(p.x[b][1] - p.x[a][1]);
-                    let gap = (d - p.r[a] - p.r[b]) / p.r[a].min(p.r[b]);
-                    if let Some(k) = (0..6).find(|&k| gap >= edges[k] && gap < edges[k + 1]) {
-                        hist[class][k] += 1;
-                    }
-                }
-                let mut out = format!("seed {seed} gaps/r_min bins {edges:?}:");
-                for (name, h) in ["fine-fine", "fine-coarse", "coarse-coarse"].iter().zip(hist) {
-                    out += &format!(" {name} {h:?}");
-                }
-                return out;
-            }
-            let u = bending::assemble(&uniform, fine, report, quiet).expect("uniform");
-            let g = bending::assemble(&graded, p, graded_report, quiet);
-            let Ok(g) = g else {
-                return format!("seed {seed}: graded rejected");
-            };
-            let d = graded.specimen.depth_m;
-            let (mid, a, t) = (0.5 * graded.length(), graded.notch(), graded.bond.thickness_m);
-            let mut out = format!("seed {seed}:");
-            // The ligament in four layers above the notch tip, 0.1 D wide; then the band's
-            // outer parts (0.15–0.25 D from mid-span), left and right.
-            let mut windows = vec![];
-            for q in 0..4 {
-                let (y0, y1) = (a + q as f64 * 0.15 * d, a + (q + 1) as f64 * 0.15 * d);
-                windows.push((format!("lig{q}"), [mid - 0.05 * d, mid + 0.05 * d, y0, y1]));
-            }
-            windows.push(("bandL".into(), [mid - 0.25 * d, mid - 0.15 * d, 0.0, d]));
-            windows.push(("bandR".into(), [mid + 0.15 * d, mid + 0.25 * d, 0.0, d]));
-            windows.push(("coarseL".into(), [mid - 1.0 * d, mid - 0.4 * d, 0.0, d]));
-            for (name, w) in windows {
-                let (su, nu) = sigma_xx(&u, t, w);
-                let (sg, ng) = sigma_xx(&g, t, w);
-                let (kn, ks) = (graded.bond.kn_n_per_m, graded.bond.ks_n_per_m);
-                out += &format!(
-                    " {name} {:+.3}/{:+.3} MPa ({nu}/{ng}) C {:.1}/{:.1} GPa",
-                    su * 1e-6,
-                    sg * 1e-6,
-                    voigt_xxxx(&u, t, kn, ks, w) * 1e-9,
-                    voigt_xxxx(&g, t, kn, ks, w) * 1e-9
-                );
-            }
-            out += "\n  lines (x-mid)/D: bonds u/g, ΣK_n n_x²/h u/g (GN/m²):";
-            for f in [0.1, 0.2, 0.23, 0.24, 0.25, 0.26, 0.27, 0.3, 0.5, 1.0, -0.25, -0.24, -0.26] {
-                let (nu, ku) = line_stiffness(&u, graded.bond.kn_n_per_m, mid + f * d, 0.0, d);
-                let (ng, kg) = line_stiffness(&g, graded.bond.kn_n_per_m, mid + f * d, 0.0, d);
-                out += &format!(" [{f}: {nu}/{ng} {:.0}/{:.0}]", ku * 1e-9, kg * 1e-9);
-            }
-            if std::env::var("LOAD").is_ok() {
-                for (name, scene, beam) in [("uniform", &uniform, u), ("graded", &graded, g)] {
-                    let f = bending::load(scene, beam, std::time::Instant::now(), quiet)
-                        .expect("load");
-                    let m = bending::model_at_peak(&f);
-                    // Fracture energy at peak by |x − mid| in bins of 0.1 D, and by height.
-                    let mut by_x = [0.0f64; 23];
-                    let mut by_y = [0.0f64; 10];
-                    for k in 0..m.bonds.len() {
-                        let st = m.bonds.state(k);
-                        let e = st.dissipated_normal + st.dissipated_shear;
-                        let (i, j) = (m.bonds.i[k] as usize, m.bonds.j[k] as usize);
-                        let x = 0.5 * (m.particles.x[i][0] + m.particles.x[j][0]);
-                        let y = 0.5 * (m.particles.x[i][1] + m.particles.x[j][1]);
-                        by_x[(((x - mid).abs() / (0.1 * d)) as usize).min(22)] += e;
-                        if (x - mid).abs() < 0.1 * d {
-                            by_y[((y / (0.1 * d)) as usize).min(9)] += e;
-                        }
-                    }
-                    let total: f64 = by_x.iter().sum();
-                    out += &format!(
-                        "\n  {name}: K_IC {:.3}, peak {:.1} N, G at peak {:.3e} J; by |x-mid|/0.1D:",
-                        f.result.kic_mpa_sqrt_m, f.result.peak_load_n, total
-                    );
-                    for v in by_x {
-                        out += &format!(" {:.0}", 100.0 * v / total);
-                    }
-                    out += " %; ligament by y/0.1D:";
-                    for v in by_y {
-                        out += &format!(" {:.0}", 100.0 * v / total);
-                    }
-                }
-            }
-            eprintln!("{out}");
-            out
-        })
+        .map(|&seed| specimen(seed, r, coarse))
         .collect();
     println!("σ_xx uniform/graded (tension positive, normal forces only, bonds in window)");
     for row in rows {
         println!("{row}");
     }
+}
+
+/// The lines of specimen `seed`: its interface gaps (`GAPS`), or its residual stresses and
+/// stiffnesses, and with `LOAD` where its fracture energy lies at the peak.
+fn specimen(seed: u64, r: f64, coarse: Option<f64>) -> String {
+    let common::Pair {
+        uniform,
+        graded,
+        fine: (fine, report),
+        graded_packing: (p, graded_report),
+    } = common::pair(0.5, r, seed, coarse);
+    if std::env::var("GAPS").is_ok() {
+        return gaps(seed, &graded, &p);
+    }
+    let quiet = &mut |_: &str| {};
+    let u = bending::assemble(&uniform, fine, report, quiet).expect("uniform");
+    let g = bending::assemble(&graded, p, graded_report, quiet);
+    let Ok(g) = g else {
+        return format!("seed {seed}: graded rejected");
+    };
+    let mut out = residuals(seed, &graded, &u, &g);
+    if std::env::var("LOAD").is_ok() {
+        let (mid, d) = (0.5 * graded.length(), graded.specimen.depth_m);
+        for (name, scene, beam) in [("uniform", &uniform, u), ("graded", &graded, g)] {
+            let f = bending::load(scene, beam, std::time::Instant::now(), quiet).expect("load");
+            let m = bending::model_at_peak(&f);
+            // Fracture energy at peak by |x − mid| in bins of 0.1 D, and by height.
+            let mut by_x = [0.0f64; 23];
+            let mut by_y = [0.0f64; 10];
+            for k in 0..m.bonds.len() {
+                let st = m.bonds.state(k);
+                let e = st.dissipated_normal + st.dissipated_shear;
+                let (i, j) = (m.bonds.i[k] as usize, m.bonds.j[k] as usize);
+                let x = 0.5 * (m.particles.x[i][0] + m.particles.x[j][0]);
+                let y = 0.5 * (m.particles.x[i][1] + m.particles.x[j][1]);
+                by_x[(((x - mid).abs() / (0.1 * d)) as usize).min(22)] += e;
+                if (x - mid).abs() < 0.1 * d {
+                    by_y[((y / (0.1 * d)) as usize).min(9)] += e;
+                }
+            }
+            let total: f64 = by_x.iter().sum();
+            out += &format!(
+                "\n  {name}: K_IC {:.3}, peak {:.1} N, G at peak {:.3e} J; by |x-mid|/0.1D:",
+                f.result.kic_mpa_sqrt_m, f.result.peak_load_n, total
+            );
+            for v in by_x {
+                out += &format!(" {:.0}", 100.0 * v / total);
+            }
+            out += " %; ligament by y/0.1D:";
+            for v in by_y {
+                out += &format!(" {:.0}", 100.0 * v / total);
+            }
+        }
+    }
+    eprintln!("{out}");
+    out
+}
+
+/// Gaps between near neighbours of the graded packing `p`, by pair class (fine = the band's
+/// radii), in units of the smaller radius: how close the interface's near-contacts come.
+fn gaps(seed: u64, graded: &BendingScene, p: &Particles) -> String {
+    let pk = &graded.packing;
+    let split =
+        0.5 * (pk.radius_max_m + graded.graded.as_ref().expect("graded").coarse_radius_min_m);
+    let mut grid = packing::Grid::new(
+        [graded.length(), graded.specimen.depth_m],
+        2.0 * graded.radius_max(),
+    );
+    let edges = [-1.0, 0.0, 1e-3, 1e-2, 3e-2, 0.1, 0.3];
+    let mut hist = [[0usize; 6]; 3];
+    for (a, b) in packing::contacts(p, &mut grid, 0.3 * pk.radius_max_m) {
+        let class = (p.r[a] > split) as usize + (p.r[b] > split) as usize;
+        let d = (p.x[b][0] - p.x[a][0]).hypot(p.x[b][1] - p.x[a][1]);
+        let gap = (d - p.r[a] - p.r[b]) / p.r[a].min(p.r[b]);
+        if let Some(k) = (0..6).find(|&k| gap >= edges[k] && gap < edges[k + 1]) {
+            hist[class][k] += 1;
+        }
+    }
+    let mut out = format!("seed {seed} gaps/r_min bins {edges:?}:");
+    for (name, h) in ["fine-fine", "fine-coarse", "coarse-coarse"]
+        .iter()
+        .zip(hist)
+    {
+        out += &format!(" {name} {h:?}");
+    }
+    out
+}
+
+/// The residual σ_xx and Voigt stiffness in windows of the ligament, the band and the coarse
+/// part, and the bonds and normal stiffness across vertical lines, uniform (`u`) against
+/// graded (`g`).
+fn residuals(seed: u64, graded: &BendingScene, u: &Beam2d, g: &Beam2d) -> String {
+    let d = graded.specimen.depth_m;
+    let (mid, a, t) = (
+        0.5 * graded.length(),
+        graded.notch(),
+        graded.bond.thickness_m,
+    );
+    let mut out = format!("seed {seed}:");
+    // The ligament in four layers above the notch tip, 0.1 D wide; then the band's
+    // outer parts (0.15–0.25 D from mid-span), left and right.
+    let mut windows = vec![];
+    for q in 0..4 {
+        let (y0, y1) = (a + q as f64 * 0.15 * d, a + (q + 1) as f64 * 0.15 * d);
+        windows.push((format!("lig{q}"), [mid - 0.05 * d, mid + 0.05 * d, y0, y1]));
+    }
+    windows.push(("bandL".into(), [mid - 0.25 * d, mid - 0.15 * d, 0.0, d]));
+    windows.push(("bandR".into(), [mid + 0.15 * d, mid + 0.25 * d, 0.0, d]));
+    windows.push(("coarseL".into(), [mid - 1.0 * d, mid - 0.4 * d, 0.0, d]));
+    for (name, w) in windows {
+        let (su, nu) = sigma_xx(u, t, w);
+        let (sg, ng) = sigma_xx(g, t, w);
+        let (kn, ks) = (graded.bond.kn_n_per_m, graded.bond.ks_n_per_m);
+        out += &format!(
+            " {name} {:+.3}/{:+.3} MPa ({nu}/{ng}) C {:.1}/{:.1} GPa",
+            su * 1e-6,
+            sg * 1e-6,
+            voigt_xxxx(u, t, kn, ks, w) * 1e-9,
+            voigt_xxxx(g, t, kn, ks, w) * 1e-9
+        );
+    }
+    out += "\n  lines (x-mid)/D: bonds u/g, ΣK_n n_x²/h u/g (GN/m²):";
+    for f in [
+        0.1, 0.2, 0.23, 0.24, 0.25, 0.26, 0.27, 0.3, 0.5, 1.0, -0.25, -0.24, -0.26,
+    ] {
+        let (nu, ku) = line_stiffness(u, graded.bond.kn_n_per_m, mid + f * d, 0.0, d);
+        let (ng, kg) = line_stiffness(g, graded.bond.kn_n_per_m, mid + f * d, 0.0, d);
+        out += &format!(" [{f}: {nu}/{ng} {:.0}/{:.0}]", ku * 1e-9, kg * 1e-9);
+    }
+    out
 }

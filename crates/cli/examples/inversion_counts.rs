@@ -16,8 +16,19 @@
 //! step, so the force of the last step is close to the root but not on it.
 use dembond::api::{self, Response};
 use dembond::laws::InversionMethod;
-use dembond::state::BondState;
+use dembond::state::{BondState, STATE_LEN};
 use dembond_engine::bending::{self, BendingScene};
+use dembond_engine::model::Model;
+
+/// The methods whose inversions are counted.
+const METHODS: [InversionMethod; 3] = [
+    InversionMethod::Paper,
+    InversionMethod::PaperFromForce,
+    InversionMethod::LambertW,
+];
+
+/// Iteration bins: 0..=14 iterations, then 15 or more.
+const BINS: usize = 16;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -35,15 +46,7 @@ fn main() {
     let every: u64 = every.parse().expect("EVERY is a number");
     let beam = bending::build(&scene, &mut |s| eprintln!("{s}")).expect("the beam builds");
     let mut m = beam.model;
-    let methods = [
-        InversionMethod::Paper,
-        InversionMethod::PaperFromForce,
-        InversionMethod::LambertW,
-    ];
-    const BINS: usize = 16; // 0..=14 iterations, then 15 or more
-    let mut counts = vec![[0u64; BINS]; methods.len()];
-    let mut fallbacks = vec![0u64; methods.len()];
-    let (mut replayed, mut softening) = (0u64, 0u64);
+    let mut tally = Tally::default();
     for _ in 0..steps {
         let v = bending::platen_velocity(&scene, m.dt, m.step + 1);
         for &q in &beam.platen {
@@ -56,8 +59,37 @@ fn main() {
             None
         };
         m.cycle().expect("a stable cycle");
-        let Some(before) = before else { continue };
-        // The damaged bonds that are not broken, before the step.
+        if let Some(before) = before {
+            tally.replay(&m, &before);
+        }
+    }
+    tally.print(steps, every);
+}
+
+/// The iterations of the replayed softening updates, per method and bin, and their fallbacks.
+struct Tally {
+    counts: Vec<[u64; BINS]>,
+    fallbacks: Vec<u64>,
+    /// Damaged-bond updates replayed, and those of them that softened (D_f grew).
+    replayed: u64,
+    softening: u64,
+}
+
+impl Default for Tally {
+    fn default() -> Self {
+        Tally {
+            counts: vec![[0u64; BINS]; METHODS.len()],
+            fallbacks: vec![0u64; METHODS.len()],
+            replayed: 0,
+            softening: 0,
+        }
+    }
+}
+
+impl Tally {
+    /// Replay the last cycle of `m` on its damaged, unbroken bonds (their states `before` it)
+    /// with each method, and count the iterations of the updates that softened.
+    fn replay(&mut self, m: &Model, before: &[[f64; STATE_LEN]]) {
         let picked: Vec<usize> = (0..before.len())
             .filter(|&k| {
                 let st = BondState::from_slice(&before[k]);
@@ -65,7 +97,7 @@ fn main() {
             })
             .collect();
         if picked.is_empty() {
-            continue;
+            return;
         }
         let (du_n, du_s) = m.bonds.last_increments();
         let dn: Vec<f64> = picked.iter().map(|&k| du_n[k]).collect();
@@ -77,9 +109,9 @@ fn main() {
                     > BondState::from_slice(&before[k]).damage
             })
             .collect();
-        replayed += picked.len() as u64;
-        softening += grew.iter().filter(|g| **g).count() as u64;
-        for (mi, method) in methods.iter().enumerate() {
+        self.replayed += picked.len() as u64;
+        self.softening += grew.iter().filter(|g| **g).count() as u64;
+        for (mi, method) in METHODS.iter().enumerate() {
             let mut params = m.bonds.params;
             params.inversion = *method as u32;
             let mut states: Vec<_> = picked.iter().map(|&k| before[k]).collect();
@@ -93,41 +125,46 @@ fn main() {
             }
             for (r, g) in out.iter().zip(&grew) {
                 if *g {
-                    counts[mi][(r.newton_iterations as usize).min(BINS - 1)] += 1;
-                    fallbacks[mi] += r.newton_fallback as u64;
+                    self.counts[mi][(r.newton_iterations as usize).min(BINS - 1)] += 1;
+                    self.fallbacks[mi] += r.newton_fallback as u64;
                 }
             }
         }
     }
-    println!(
-        "{steps} steps, every {every}th replayed: {replayed} damaged-bond updates, {softening} of \
-         them softening (D_f grew)"
-    );
-    println!("iterations of the softening updates, share (%) for each method:");
-    print!("{:<26}", "method");
-    for b in 0..BINS {
-        print!(
-            " {:>5}",
-            if b + 1 == BINS {
-                format!("{b}+")
-            } else {
-                b.to_string()
-            }
+
+    /// The table: each method's share of the softening updates per iteration count.
+    fn print(&self, steps: u64, every: u64) {
+        println!(
+            "{steps} steps, every {every}th replayed: {} damaged-bond updates, {} of them \
+             softening (D_f grew)",
+            self.replayed, self.softening
         );
-    }
-    println!(" {:>6} {:>9}", "mean", "fallback");
-    for (mi, method) in methods.iter().enumerate() {
-        let total: u64 = counts[mi].iter().sum();
-        let mean = counts[mi]
-            .iter()
-            .enumerate()
-            .map(|(b, c)| b as f64 * *c as f64)
-            .sum::<f64>()
-            / total.max(1) as f64;
-        print!("{:<26}", method.key());
-        for c in counts[mi] {
-            print!(" {:>5.1}", 100.0 * c as f64 / total.max(1) as f64);
+        println!("iterations of the softening updates, share (%) for each method:");
+        print!("{:<26}", "method");
+        for b in 0..BINS {
+            print!(
+                " {:>5}",
+                if b + 1 == BINS {
+                    format!("{b}+")
+                } else {
+                    b.to_string()
+                }
+            );
         }
-        println!(" {mean:>6.2} {:>9}", fallbacks[mi]);
+        println!(" {:>6} {:>9}", "mean", "fallback");
+        for (mi, method) in METHODS.iter().enumerate() {
+            let total: u64 = self.counts[mi].iter().sum();
+            let mean = self.counts[mi]
+                .iter()
+                .enumerate()
+                .map(|(b, c)| b as f64 * *c as f64)
+                .sum::<f64>()
+                / total.max(1) as f64;
+            print!("{:<26}", method.key());
+            for c in self.counts[mi] {
+                print!(" {:>5.1}", 100.0 * c as f64 / total.max(1) as f64);
+            }
+            println!(" {mean:>6.2} {:>9}", self.fallbacks[mi]);
+        }
     }
 }

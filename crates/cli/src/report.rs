@@ -209,41 +209,7 @@ fn inline(text: &str, prefix: &str, levels: usize) -> String {
 /// Write `dir/report.md` from what is in `dir` (see the module's doc), after `preamble`
 /// (Markdown, may be empty). Returns its path.
 pub fn write(dir: &Path, preamble: &str) -> Result<PathBuf, String> {
-    let io = |e: std::io::Error| format!("{}: {e}", dir.display());
-    let mut subdirs: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(io)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_dir())
-        .collect();
-    subdirs.sort();
-    let name = |p: &Path| {
-        p.file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default()
-    };
-    let mut cases: Vec<(Case, String, Value)> = vec![];
-    let mut inlined: Vec<(String, String)> = vec![];
-    for sub in &subdirs {
-        let summary = std::fs::read_to_string(sub.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<Value>(&t).ok());
-        match summary {
-            Some(s) => cases.push((Case::of(&s), name(sub), s)),
-            None => {
-                if let Ok(md) = std::fs::read_to_string(sub.join("report.md")) {
-                    inlined.push((name(sub), md));
-                }
-            }
-        }
-    }
-    cases.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
-    let first = |n: &str| match n {
-        "studies" => 0,
-        "speed" => 1,
-        _ => 2,
-    };
-    inlined.sort_by(|a, b| (first(&a.0), &a.0).cmp(&(first(&b.0), &b.0)));
-
+    let (cases, inlined) = gather(dir)?;
     let mut md = String::from("# dembond: results\n\n");
     if !preamble.is_empty() {
         let _ = writeln!(md, "{}\n", preamble.trim_end());
@@ -264,31 +230,7 @@ pub fn write(dir: &Path, preamble: &str) -> Result<PathBuf, String> {
                 .join(", ")
         }
     );
-    let _ = writeln!(md, "## The paper's cases\n");
-    if cases.is_empty() {
-        let _ = writeln!(md, "None found (no sub-folder with a `summary.json`).\n");
-    }
-    let mut last = None;
-    for (case, folder, s) in &cases {
-        if last != Some(*case) {
-            if last.is_some() {
-                md.push('\n');
-            }
-            let _ = writeln!(md, "### {}\n", case.title());
-            last = Some(*case);
-        }
-        let p = s.get("provenance").unwrap_or(&Value::Null);
-        let wall = num(p, &["wall_s"]).map_or(String::new(), |w| format!(", {:.1} min", w / 60.0));
-        let _ = writeln!(
-            md,
-            "- **[{folder}]({folder}/report.md)** (`{}`; {}, {}{wall}): {}",
-            p["command"].as_str().unwrap_or("command not recorded"),
-            p["date"].as_str().unwrap_or("date not recorded"),
-            p["machine"].as_str().unwrap_or("machine not recorded"),
-            headline(*case, s),
-        );
-    }
-    md.push('\n');
+    index(&cases, &mut md);
     // Each case's own report in full (the paper's tables beside ours), in the same order.
     if !cases.is_empty() {
         let _ = writeln!(md, "## Each case's report\n");
@@ -312,6 +254,83 @@ pub fn write(dir: &Path, preamble: &str) -> Result<PathBuf, String> {
     let path = dir.join("report.md");
     output::write_atomic(&path, md.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(path)
+}
+
+/// A case found under DIR: which, its folder and its summary.
+type Found = (Case, String, Value);
+
+/// Another report to inline whole: its folder and its text.
+type Inlined = (String, String);
+
+/// The sub-folders of `dir`: the cases (a `summary.json`), in the paper's order, and the other
+/// reports to inline whole, `studies/` and `speed/` first.
+fn gather(dir: &Path) -> Result<(Vec<Found>, Vec<Inlined>), String> {
+    let io = |e: std::io::Error| format!("{}: {e}", dir.display());
+    let mut subdirs: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(io)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    subdirs.sort();
+    let name = |p: &Path| {
+        p.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    let mut cases: Vec<Found> = vec![];
+    let mut inlined: Vec<Inlined> = vec![];
+    for sub in &subdirs {
+        let summary = std::fs::read_to_string(sub.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+        match summary {
+            Some(s) => cases.push((Case::of(&s), name(sub), s)),
+            None => {
+                if let Ok(md) = std::fs::read_to_string(sub.join("report.md")) {
+                    inlined.push((name(sub), md));
+                }
+            }
+        }
+    }
+    cases.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
+    let first = |n: &str| match n {
+        "studies" => 0,
+        "speed" => 1,
+        _ => 2,
+    };
+    inlined.sort_by(|a, b| (first(&a.0), &a.0).cmp(&(first(&b.0), &b.0)));
+
+    Ok((cases, inlined))
+}
+
+/// The index of the cases: one entry each, grouped by case, with the command, the date, the
+/// machine, the wall time and the headline figures.
+fn index(cases: &[Found], md: &mut String) {
+    let _ = writeln!(md, "## The paper's cases\n");
+    if cases.is_empty() {
+        let _ = writeln!(md, "None found (no sub-folder with a `summary.json`).\n");
+    }
+    let mut last = None;
+    for (case, folder, s) in cases {
+        if last != Some(*case) {
+            if last.is_some() {
+                md.push('\n');
+            }
+            let _ = writeln!(md, "### {}\n", case.title());
+            last = Some(*case);
+        }
+        let p = s.get("provenance").unwrap_or(&Value::Null);
+        let wall = num(p, &["wall_s"]).map_or(String::new(), |w| format!(", {:.1} min", w / 60.0));
+        let _ = writeln!(
+            md,
+            "- **[{folder}]({folder}/report.md)** (`{}`; {}, {}{wall}): {}",
+            p["command"].as_str().unwrap_or("command not recorded"),
+            p["date"].as_str().unwrap_or("date not recorded"),
+            p["machine"].as_str().unwrap_or("machine not recorded"),
+            headline(*case, s),
+        );
+    }
+    md.push('\n');
 }
 
 #[cfg(test)]

@@ -161,12 +161,25 @@ fn a_scaled_packing_is_the_same_specimen_at_another_size() {
 /// The quick variants of the three studies, in one test so that they share the two cores.
 #[test]
 fn quick_studies_show_the_papers_qualitative_claims() {
-    let opts = |name: &str| StudyOptions {
+    quick_size_dependency();
+    let err = quick_size_effect();
+    quick_calibration();
+    quick_report(err["exponential_softening"]);
+}
+
+/// The quick variant's options, into `test_out/NAME`.
+fn quick_opts(name: &str) -> StudyOptions {
+    StudyOptions {
         out: out(name),
         quick: true,
         quiet: true,
         ..Default::default()
-    };
+    }
+}
+
+/// The size dependency's claims, and `--reuse-runs`.
+fn quick_size_dependency() {
+    let opts = quick_opts;
     // Section 3.3, D = 50 mm, R̄ = 1, 0.8 and 0.65 mm, one specimen each.
     let sd = paper::size_dependency(&opts("quick_size_dependency")).unwrap();
     let kc = &sd.kic_mpa_sqrt_m["contact_bond"];
@@ -206,7 +219,11 @@ fn quick_studies_show_the_papers_qualitative_claims() {
         assert_eq!((a.steps, a.rows.len()), (b.steps, b.rows.len()));
         assert!(a.wall_s == b.wall_s, "{} was run again", a.law);
     }
+}
 
+/// The size effect's claims, with `--laws` and `--reuse-runs`; returns the average errors.
+fn quick_size_effect() -> std::collections::BTreeMap<String, f64> {
+    let opts = quick_opts;
     // Sections 4.2-4.4 on three heights, one specimen, R̄ = D/50. First the exponential law
     // alone (`--laws`): no ordering claimed, and its report and CSV have its column only.
     let one = paper::size_effect(&StudyOptions {
@@ -262,7 +279,12 @@ fn quick_studies_show_the_papers_qualitative_claims() {
         assert!(json["average_error_n"][law].as_f64().is_some());
         assert!(json["kic_mpa_sqrt_m"][law].as_array().is_some());
     }
+    err.clone()
+}
 
+/// The calibration's claims.
+fn quick_calibration() {
+    let opts = quick_opts;
     // Section 4.1: the Table 3 parameters give a modulus near the limestone's 15.3 GPa and a
     // tensile strength of the right order on this packing.
     let cal = paper::calibration(&opts("quick_calibration")).unwrap();
@@ -276,7 +298,10 @@ fn quick_studies_show_the_papers_qualitative_claims() {
         );
         assert!(m.ucs_mpa > m.ft_mpa, "{law}");
     }
+}
 
+/// The one report over the studies' folders, with the exponential law's average error `err`.
+fn quick_report(err: f64) {
     // The one report over the folder links each case, with its headline figures.
     let report = dembond_cli::report::write(&base(), "").unwrap();
     let report = std::fs::read_to_string(report).unwrap();
@@ -290,10 +315,7 @@ fn quick_studies_show_the_papers_qualitative_claims() {
             "{case}"
         );
     }
-    let headline = format!(
-        "exponential softening {:.1} (paper 7.9)",
-        err["exponential_softening"]
-    );
+    let headline = format!("exponential softening {:.1} (paper 7.9)", err);
     assert!(report.contains(&headline), "{headline}");
 }
 

@@ -53,10 +53,17 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
         }
     }
     assert!(dir.join("report.md").exists());
+    newton(&dir);
+    timestep(&dir);
+    rate(&dir);
+    radius(&dir);
+    graded(&dir);
+}
 
-    // Newton: the closed form and the log form are exact to round-off; the paper's iteration at
-    // its own tolerance (1e-12 m) is good to the digits its form keeps; a loose tolerance is not.
-    let newton = rows(&dir, "newton", "mean iterations");
+/// Newton: the closed form and the log form are exact to round-off; the paper's iteration at
+/// its own tolerance (1e-12 m) is good to the digits its form keeps; a loose tolerance is not.
+fn newton(dir: &Path) {
+    let newton = rows(dir, "newton", "mean iterations");
     let err = |label: &str| {
         newton
             .iter()
@@ -80,9 +87,11 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
         Some(1.0),
         "one iteration from the force on the surface"
     );
+}
 
-    // Time step: stable runs close the energy balance; twice the critical step is stopped.
-    for (label, error, failed, _) in rows(&dir, "timestep", "K/U before the peak") {
+/// Time step: stable runs close the energy balance; twice the critical step is stopped.
+fn timestep(dir: &Path) {
+    for (label, error, failed, _) in rows(dir, "timestep", "K/U before the peak") {
         if label == "f = 2" {
             assert!(failed.contains("unstable"), "{label}: {failed}");
         } else {
@@ -90,10 +99,12 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
             assert!(error < 1e-5, "{label}: residual {error}");
         }
     }
+}
 
-    // Rate: the peak error grows with the velocity, and the fastest tension run is warned.
+/// Rate: the peak error grows with the velocity, and the fastest tension run is warned.
+fn rate(dir: &Path) {
     for key in ["rate_tension", "rate_bending"] {
-        let r = rows(&dir, key, "K/U before the peak");
+        let r = rows(dir, key, "K/U before the peak");
         for w in r.windows(2) {
             assert!(w[1].1 > w[0].1, "{key}: {} then {}", w[0].0, w[1].0);
         }
@@ -103,30 +114,34 @@ fn quick_studies_chart_error_against_cost_and_show_where_methods_fail() {
             "{key}: K/U grows with the rate"
         );
     }
-    let tension = rows(&dir, "rate_tension", "warned");
+    let tension = rows(dir, "rate_tension", "warned");
     assert_eq!(
         tension.last().unwrap().3,
         Some(1.0),
         "the fastest run is warned"
     );
     assert_eq!(tension.first().unwrap().3, Some(0.0), "the slowest is not");
+}
 
-    // Radius: every beam ran; the finest is the reference.
-    let radius = rows(&dir, "radius", "K/U before the peak");
+/// Radius: every beam ran; the finest is the reference.
+fn radius(dir: &Path) {
+    let radius = rows(dir, "radius", "K/U before the peak");
     assert!(radius.iter().all(|r| r.2.is_empty() && r.1.is_finite()));
     assert_eq!(radius.last().unwrap().1, 0.0);
+}
 
-    // Graded: the beams that share the uniform fine beam's fine band agree with each other
-    // whatever the band's width (the process zone lies inside the narrowest), have far fewer
-    // particles, and stay near the uniform fine peak (measured: 1.7 % at w = 0.4, 0.5 % at 3.9).
-    let graded = rows(&dir, "graded", "particles");
+/// Graded: the beams that share the uniform fine beam's fine band agree with each other
+/// whatever the band's width (the process zone lies inside the narrowest), have far fewer
+/// particles, and stay near the uniform fine peak (measured: 1.7 % at w = 0.4, 0.5 % at 3.9).
+fn graded(dir: &Path) {
+    let graded = rows(dir, "graded", "particles");
     let find = |label: &str| {
         graded
             .iter()
             .find(|r| r.0 == label)
             .unwrap_or_else(|| panic!("{label}"))
     };
-    let peaks = rows(&dir, "graded", "peak load (N)");
+    let peaks = rows(dir, "graded", "peak load (N)");
     let peak = |label: &str| peaks.iter().find(|r| r.0 == label).unwrap().3.unwrap();
     let (narrow, wide) = (peak("graded_w0.4"), peak("graded_w3.9"));
     assert!(
