@@ -10,7 +10,7 @@
 //! # defaults: W = 0.5, 1e-3 m, 11 seeds, coarse mean radius D/50 = 2e-3 m, no seam bonds
 //! ```
 //!
-//! Measured (2026-12-15, R̄ = 1 mm; graded / uniform K_IC, mean ± standard error over the seeds):
+//! Measured (R̄ = 1 mm; graded / uniform K_IC, mean ± standard error over the seeds):
 //!
 //! | band W | coarse mean radius | seeds | graded / uniform |
 //! | ---: | ---: | --- | --- |

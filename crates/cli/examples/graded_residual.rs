@@ -11,7 +11,7 @@
 //! [LOAD=1] cargo run --release --example graded_residual -- [R_MEAN_M [SEEDS [COARSE_MEAN_M]]]
 //! ```
 //!
-//! Found (2026-12-15, R̄ = 1 mm, band 0.5 D, seeds 1–4): residual σ_xx in the ligament 0.02–0.05
+//! Found (R̄ = 1 mm, band 0.5 D, seeds 1–4): residual σ_xx in the ligament 0.02–0.05
 //! MPa in both beams (σ_t = 6 MPa: not the cause of the graded beams' lower K_IC); the affine
 //! modulus of the coarse part equals the fine one (17.7 GPa); the interface is a seam of fewer
 //! bonds (22 cross x = mid + 0.25 D against 58–76 in the uniform beam; 41–55 with a fine "coarse"

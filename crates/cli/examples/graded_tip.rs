@@ -12,7 +12,7 @@
 //! [DEMBOND_SEAM_GAP=G] DEMBOND_BAND=W cargo run --release --example graded_tip -- [R_MEAN_M [SEEDS [DEFLECTION_M]]]
 //! ```
 //!
-//! Found (2026-12-15, R̄ = 1 mm, band 0.5 D, seeds 1–6; graded / uniform, means over the seeds):
+//! Found (R̄ = 1 mm, band 0.5 D, seeds 1–6; graded / uniform, means over the seeds):
 //! the yield-extrapolated load is 0.929 (the peaks' K_IC ratio on these seeds is 0.911, seed by
 //! seed in the same order: the bias is there in the elastic field already), the platen
 //! stiffness 0.851, while the far field's bending rigidity is the uniform beam's (seed 1: 9.2e5

@@ -9,7 +9,7 @@
 //! cargo run --release --example inversion_counts -- SCENE.toml STEPS [EVERY]
 //! ```
 //!
-//! Found (2026-12-15, `scenes/three_point_bending.toml` with R̄ = 2 mm, i.e. `radius_min_m` =
+//! Found (`scenes/three_point_bending.toml` with R̄ = 2 mm, i.e. `radius_min_m` =
 //! 1.538462e-3 and `radius_max_m` = 2.461538e-3, 60,000 steps, every 10th): 8,880 softening
 //! updates; the paper's start at u_e took 2 to 12 iterations (mean 7.89), the start from the
 //! force 1 (25.1 %) or 2 (74.9 %), mean 1.75: in a packing the loading direction turns at every

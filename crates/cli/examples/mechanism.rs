@@ -7,7 +7,7 @@
 //! cargo run --release --example mechanism -- SCENE.toml STEPS
 //! ```
 //!
-//! Found (2026-12-15): the size dependency's R̄ = 0.5 mm graded beam of seed 24 (band 1.0 D,
+//! Found: the size dependency's R̄ = 0.5 mm graded beam of seed 24 (band 1.0 D,
 //! hinged), at 75,000 steps: its left support disk, held by two bonds, had rolled 0.97 mm sideways
 //! (196 rad/s) with its neighbours (two or three bonds each), the beam's left end dropping at
 //! 0.12 m/s; no bond had softened or broken. `bending::mechanism` now rejects such a run.

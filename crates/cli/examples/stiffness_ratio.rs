@@ -6,7 +6,7 @@
 //! cargo run --release --example stiffness_ratio -- 0.714 0.962 0.962:0.95 1.1
 //! ```
 //!
-//! Measured 2026-12-19 (AMD EPYC, ~30 s per run): K_s/K_n 0.714 (Table 3) E 15.10 GPa, ν 0.202;
+//! Measured: K_s/K_n 0.714 (Table 3) E 15.10 GPa, ν 0.202;
 //! 0.962: 16.15 GPa, 0.148 (K_n × 0.95: 15.35 GPa, 0.148); 1.1: 16.61 GPa, 0.125. The trend behind
 //! `--calibrate-stiffness` (ν set by the ratio, E proportional to K_n).
 use dembond::laws::LawKind;

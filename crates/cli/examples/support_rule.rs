@@ -10,7 +10,7 @@
 //! cargo run --release --example support_rule -- OUT/runs 3 [--patch] [--all]
 //! ```
 //!
-//! Used (2026-12-15) to move the size dependency (band 1.0 D, 30 specimens) to the studies' rule
+//! Used to move the size dependency (band 1.0 D, 30 specimens) to the studies' rule
 //! of three bonds (`bending::HINGE_MIN_BONDS`) without running its unchanged beams again.
 use dembond_engine::bending::{self, BendingScene};
 use rayon::prelude::*;

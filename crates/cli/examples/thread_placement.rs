@@ -6,11 +6,11 @@
 //! cargo run --release --example thread_placement
 //! ```
 //!
-//! Before 2026-12-16 the batch entry's loop had the general path inlined and kept the law's values
-//! on the stack; in a rayon worker it ran at ~110 ns per particle-step against ~64 on the main
-//! thread, and from 65 to 131 ns over the stack offsets. The elastic step now runs in a loop with
-//! no call in it: the worker and the main thread agree, and most of the spread left over the
-//! offsets is the shared machine's noise (slow windows of a second or two).
+//! A batch loop that inlines the general path and keeps the law's values on the stack runs
+//! slower in a rayon worker than on the main thread (by about 1.7×) and varies by a factor of two
+//! over the stack offsets. The elastic step runs in a loop with no call in it: the worker and the
+//! main thread agree, and most of the spread left over the offsets is the shared machine's noise
+//! (slow windows of a second or two).
 use dembond_engine::lattice::HexLayer;
 use dembond_engine::model::Model;
 use dembond_engine::scene::Scene;

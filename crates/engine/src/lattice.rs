@@ -35,9 +35,9 @@ impl Default for HexLayer {
     /// side-by-side bond (K_n = 32 GN/m, S_n = 4.2 kN) the nominal strain reaches about twice
     /// the crack-onset strain S_n/(K_n·2R) at step 2,000, as in the YADE scene (whose grip
     /// velocity is set so) and the LAMMPS one (±0.05 m/s), so that every code's timed run
-    /// loads the bonds up to and past their peak: a third of them soften by the end. (Until
-    /// 2026-12-16 it was 0.01 m/s, which left every bond elastic: the driver's speed figures up
-    /// to then are of elastic updates only, against YADE and LAMMPS runs that soften.)
+    /// loads the bonds up to and past their peak: a third of them soften by the end (at
+    /// 0.01 m/s every bond stays elastic, which would time elastic updates only against YADE and
+    /// LAMMPS runs that soften).
     fn default() -> Self {
         HexLayer {
             nx: 100,

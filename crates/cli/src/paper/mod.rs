@@ -45,8 +45,8 @@ pub const RADIUS_RATIO: f64 = 1.6;
 pub const STUDY_VELOCITY_M_PER_S: f64 = 0.02;
 
 /// The studies' platen slows by this factor once a softening beam's first ligament bond breaks
-/// (`loading.slow_after_break`), to 0.005 m/s. Measured on the linear law's 101.6 mm beam, seed 1
-/// (2026-12-18): the quasi-static envelope's peak after such breaks is 442.5, 407.3 and 396.6 N at
+/// (`loading.slow_after_break`), to 0.005 m/s. Measured on the linear law's 101.6 mm beam, seed 1:
+/// the quasi-static envelope's peak after such breaks is 442.5, 407.3 and 396.6 N at
 /// 0.02, 0.01 and 0.005 m/s throughout; the load at the first break 370.8, 366.2, 364.6 N.
 pub const STUDY_SLOW_AFTER_BREAK: f64 = 4.0;
 

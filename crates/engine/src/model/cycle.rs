@@ -16,9 +16,8 @@ const CHUNK: usize = 2048;
 const PARTICLE_CHUNK: usize = 2048;
 
 /// Default of [`Model::parallel_min_bonds`]: below this many bonds the serial pass is as fast as two
-/// threads (the tension specimen, 8,098 bonds: the same with one thread or two), above it two
-/// threads pay (the side-by-side layer, 29,601 bonds: 15.5 M particle-steps/s on one thread,
-/// 19.5 M on two, 2026-12-14).
+/// threads (the tension specimen, 8,098 bonds, runs as fast on one thread as on two), above it two
+/// threads pay (the side-by-side layer, 29,601 bonds, runs about a quarter faster on two).
 pub(super) const PARALLEL_MIN_BONDS: usize = 8 * CHUNK;
 
 /// Local non-viscous damping (PFC) of one degree of freedom: −α|F| sign(v), zero where v = 0.

@@ -274,7 +274,7 @@ mod tests {
     use super::*;
 
     /// The stiffness rounds converge on a packing whose ν and E follow the trend measured on ours
-    /// (2026-12-18, exponential law, 50 × 100 mm: K_s/K_n 0.714, 1.0, 1.3, 1.6 gave ν 0.202,
+    /// (exponential law, 50 × 100 mm: K_s/K_n 0.714, 1.0, 1.3, 1.6 gave ν 0.202,
     /// 0.142, 0.098, 0.067 and E 15.10, 16.29, 17.15, 17.78 GPa at K_n = 19 GN/m), here a smooth
     /// fit of it.
     #[test]
