@@ -23,8 +23,8 @@ from common import DEMBOND, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_l
 
 TOL = 1e-9
 R = 5e-3
-LAWS = {"contact-bond": "contact_bond", "linear-softening": "linear_softening",
-        "exponential-softening": "exponential_softening"}
+# the library's law keys (dembond_law_kind_key), which `dembond contact --law` and bond_coeff both read
+LAWS = ("contact_bond", "linear_softening", "exponential_softening")
 # dembond contact's defaults (section 3.1 of the paper)
 COEFF = "kn 33e9 ks 16.5e9 tensile 35e3 shear 35e3 friction 0.5 gf 25 strength force thickness 1.0"
 
@@ -73,7 +73,7 @@ def script(law, du_n, du_s, steps, restart_out=None):
     s = PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}
 read_data pull.data
 bond_style dembond
-bond_coeff 1 {LAWS[law]} {COEFF}
+bond_coeff 1 {law} {COEFF}
 set atom 1 vx {fmt(-v)}
 set atom 2 vx {fmt(v)}
 set atom * omega 0 0 {fmt(w)}
@@ -133,13 +133,13 @@ def main():
             rows = thermo(log)
             compare(t, name, ref, rows)
             last = rows[-1]
-            if law == "contact-bond":
+            if law == "contact_bond":
                 t.check(last["c_brk"] == 1.0 and rows[-2]["c_brk"] == 0.0,
                         f"{name}: breaks at the explorer's last step ({steps})")
             else:
                 t.check(abs(last["c_dmg"] - float(ref[-1]["damage"])) <= 1e-9,
                         f"{name}: final damage {last['c_dmg']:.9f} = explorer's {ref[-1]['damage']}")
-            if law == "exponential-softening" and angle == 30:
+            if law == "exponential_softening" and angle == 30:
                 half = steps // 2
                 run_lammps(script(law, du_n, du_s, half, restart_out="half.restart"), work, "pull_half")
                 log2, _ = run_lammps(resume_script("half.restart", steps - half), work, "pull_resumed")

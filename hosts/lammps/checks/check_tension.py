@@ -80,7 +80,8 @@ def main():
             f"force curve ({len([k for k in curve if k in rows])} rows): max |F - F_driver| = "
             f"{worst:.3e} N = {worst / peak_driver:.2e} of the peak (tol {CURVE:g})")
     rel = abs(peak - peak_driver) / peak_driver
-    t.check(rel <= PCT, f"peak load {peak:.6f} N vs driver {peak_driver:.6f} N: {rel:.2e} (tol 2 %)")
+    t.check(rel <= PCT, f"peak load {peak:.6f} N vs driver {peak_driver:.6f} N: {rel:.2e} (tol 2 %; "
+            f"the driver's peak stress times the area from its CSV's 10 digits, {area!r} m^2)")
     g, gd = last["c_db[5]"], summary["g_micro_j"]
     rel = abs(g - gd) / gd
     t.check(rel <= PCT, f"G_micro at step {steps}: {g:.9f} J vs driver {gd:.9f} J: {rel:.2e} (tol 2 %)")

@@ -12,16 +12,28 @@ B. The same layer with its bonds in the data file, `break yes`, loaded from the 
    that then crosses it during the run (re-neighbouring every step): bit-identical final state
    and the same broken bonds. (fix balance is not used: its rebalancing moves positions by ~1e-18 m,
    which ends bit-identity by itself.)
+C. The library's names in bond_coeff: a two-particle pull of an exponential bond (the paper's
+   section 3.1 bond, opening and sliding, with an unloading/reloading excursion while softened)
+   with `inversion paper_newton` and with `inversion paper_newton_from_force` (another start of
+   the same Newton-Raphson on Eq. (15), so the same forces to the tolerance's far smaller error);
+   write_data writes the method back by its key. Refused, each with its message: an unknown
+   inversion key (the library's list of keys in the error), an unknown law, the ABI 2 keyword
+   newton_tolerance (replaced by newton_relative_tolerance, a relative tolerance), and the
+   library's limits on newton_relative_tolerance and newton_max_iterations; between runs, a
+   bond_coeff that changes a law parameter of existing bonds (the state's fingerprint), while one
+   that changes the inversion options only is taken.
 """
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 
+import ctypes
 import math
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
-from common import PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo  # noqa: E402
+from common import (LIBDIR, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps,  # noqa: E402
+                    thermo, two_particle_data)
 import hex_layer  # noqa: E402
 
 R, RHO, KN, KS, SIG = 1e-3, 2400.0, 32e9, 16e9, 2.1e6
@@ -100,6 +112,129 @@ write_dump all custom final.dump id x y vx vy omegaz modify sort id format float
 """
 
 
+# C. The section 3.1 bond (as check_pull.py), opened and slid at constant rates (u_s = u_n/2),
+# unloaded by a tenth of the opening reached and reloaded while softened, then on to its break.
+PULL_R = 5e-3
+PULL_COEFF = ("exponential_softening kn 33e9 ks 16.5e9 tensile 35e3 shear 35e3 friction 0.5 gf 25 "
+              "strength force thickness 1.0")
+PULL_DU = 35e3 / 33e9 / 40    # u_e/40 per step
+PULL_RUNS = ((800, 1.0), (80, -1.0), (80, 1.0), (3000, 1.0))    # (steps, direction)
+
+
+def pull_script(inversion, data_out=None):
+    v = PULL_DU / 2.0        # du_n = -(v2 - v1) dt, dt = 1
+    w = PULL_DU / 2 / (2.0 * PULL_R)    # du_s = -(w1 r1 + w2 r2) dt = -du_n/2
+    s = PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}
+read_data pull.data
+bond_style dembond
+bond_coeff 1 {PULL_COEFF} inversion {inversion}
+timestep 1
+fix move all dembond/cd driven yes
+compute bl all bond/local force b1 b2 b3 b4
+compute fn all reduce sum c_bl[2] inputs local
+compute fs all reduce sum c_bl[3] inputs local
+compute dmg all reduce sum c_bl[4] inputs local
+compute brk all reduce sum c_bl[5] inputs local
+thermo_style custom step c_fn c_fs c_dmg c_brk
+thermo_modify format float %.17g
+thermo 1
+"""
+    for steps, sign in PULL_RUNS:
+        s += (f"set atom 1 vx {fmt(-sign * v)}\nset atom 2 vx {fmt(sign * v)}\n"
+              f"set atom * omega 0 0 {fmt(-sign * w)}\nrun {steps}\n")
+    if data_out:
+        s += f"write_data {data_out}\n"
+    return s
+
+
+def refused(work, name, coeff):
+    """Run a bond_coeff that must be refused: the ERROR line of the log, or None if it ran."""
+    script = PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}
+read_data pull.data
+bond_style dembond
+bond_coeff 1 {coeff}
+run 0
+"""
+    try:
+        run_lammps(script, work, name)
+    except RuntimeError:
+        log = (Path(work) / f"{name}.log").read_text()
+        return next((l for l in log.splitlines() if l.startswith("ERROR")), "(no ERROR line)")
+    return None
+
+
+def library_keys(function):
+    """Every key of a names table of the library (dembond_law_kind_key and the like)."""
+    lib = ctypes.CDLL(str(LIBDIR / "libdembond.so"))
+    f = getattr(lib, function)
+    f.restype, f.argtypes = ctypes.c_char_p, [ctypes.c_uint32]
+    return [k.decode() for k in (f(i) for i in range(64)) if k is not None]
+
+
+def check_names(t, work):
+    work.mkdir(parents=True, exist_ok=True)
+    (work / "pull.data").write_text(two_particle_data(PULL_R))
+    runs = {}
+    for inversion in ("paper_newton", "paper_newton_from_force"):
+        rows = thermo(run_lammps(pull_script(inversion, f"{inversion}.data"), work, f"pull_{inversion}")[0])
+        runs[inversion] = {int(r["Step"]): r for r in rows}    # a step printed twice is the same
+    ref, alt = runs["paper_newton"], runs["paper_newton_from_force"]
+    steps = sum(n for n, _ in PULL_RUNS)
+    peak = max(math.hypot(r["c_fn"], r["c_fs"]) for r in ref.values())
+    worst = max(abs(alt[k][c] - ref[k][c]) for k in ref for c in ("c_fn", "c_fs")) / peak
+    dmg = max(abs(alt[k]["c_dmg"] - ref[k]["c_dmg"]) for k in ref)
+    softened = sum(1 for r in ref.values() if 0 < r["c_dmg"] < 1 and not r["c_brk"])
+    broke = next((k for k in sorted(ref) if ref[k]["c_brk"]), None)
+    broke_alt = next((k for k in sorted(alt) if alt[k]["c_brk"]), None)
+    t.check(sorted(alt) == sorted(ref) == list(range(steps + 1)) and worst <= 1e-9 and dmg <= 1e-9
+            and softened > 1000 and broke is not None and broke == broke_alt,
+            f"inversion paper_newton_from_force accepted: {steps} steps ({softened} softened, an "
+            f"unloading excursion, broken at step {broke} in both), max |dF|/F_peak = {worst:.1e}, "
+            f"max |dD| = {dmg:.1e} against paper_newton (tol 1e-9)")
+    coeffs = [l for l in (work / "paper_newton_from_force.data").read_text().splitlines()
+              if l.startswith("1 exponential_softening")]
+    t.check(len(coeffs) == 1 and " inversion paper_newton_from_force" in coeffs[0],
+            "write_data writes the law and the method back by their keys: "
+            + (coeffs[0][:40] + " ... " + coeffs[0][coeffs[0].index(" inversion"):] if coeffs else "none"))
+
+    methods = library_keys("dembond_inversion_method_key")
+    err = refused(work, "unknown_inversion", f"{PULL_COEFF} inversion paper")
+    t.check(len(methods) == 5 and err is not None and all(m in err for m in methods),
+            f"unknown inversion key refused with the library's {len(methods)} keys: {err}")
+    laws = library_keys("dembond_law_kind_key")
+    err = refused(work, "unknown_law", PULL_COEFF.replace("exponential_softening", "cohesive_zone"))
+    t.check(len(laws) == 3 and err is not None and all(k in err for k in laws),
+            f"unknown law refused with the library's {len(laws)} keys: {err}")
+    err = refused(work, "newton_tolerance", f"{PULL_COEFF} newton_tolerance 1e-12")
+    t.check(err is not None and "newton_relative_tolerance" in err,
+            f"the ABI 2 keyword newton_tolerance refused: {err}")
+    for key, value in (("newton_relative_tolerance", "2e-3"), ("newton_max_iterations", "1001")):
+        err = refused(work, key, f"{PULL_COEFF} {key} {value}")
+        t.check(err is not None and "bond_coeff dembond" in err, f"{key} {value} refused: {err}")
+    ok = refused(work, "limits_ok", f"{PULL_COEFF} newton_relative_tolerance 1e-3 newton_max_iterations 1000")
+    t.check(ok is None, "newton_relative_tolerance 1e-3 and newton_max_iterations 1000 (the limits) accepted")
+
+    # Between runs: the inversion options may change, the law parameters may not (the state's
+    # fingerprint, DEMBOND_STATUS_PARAMETER_MISMATCH).
+    switched = refused(work, "switch_inversion", f"""{PULL_COEFF}
+set atom 1 vx {fmt(-PULL_DU / 2)}
+set atom 2 vx {fmt(PULL_DU / 2)}
+fix move all dembond/cd driven yes
+run 100
+bond_coeff 1 {PULL_COEFF} inversion lambert_w newton_relative_tolerance 1e-8
+run 100""")
+    t.check(switched is None, "between runs: inversion and newton_relative_tolerance changed, the bond goes on")
+    err = refused(work, "switch_kn", f"""{PULL_COEFF}
+set atom 1 vx {fmt(-PULL_DU / 2)}
+set atom 2 vx {fmt(PULL_DU / 2)}
+fix move all dembond/cd driven yes
+run 100
+bond_coeff 1 {PULL_COEFF.replace("kn 33e9", "kn 34e9")}
+run 100""")
+    t.check(err is not None and "created with other law parameters" in err,
+            f"between runs: kn changed for a bond that exists, refused at the next step: {err}")
+
+
 def main():
     require_host()
     t = Tally()
@@ -142,6 +277,7 @@ def main():
     t.check(l1["c_db[2]"] > 0 and l1["c_db[2]"] == l2["c_db[2]"] and l1["c_ct[1]"] == l2["c_ct[1]"],
             f"1 vs 2 ranks with break yes: {int(l1['c_db[2]'])} broken on both")
     t.check(d1 == d2, "1 vs 2 ranks with break yes: final positions, velocities, spins identical to the bit")
+    check_names(t, work / "names")
     t.finish()
 
 

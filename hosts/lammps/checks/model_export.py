@@ -1,9 +1,23 @@
 """Read a model exported by `dembond paper tension --export-packing FILE` (crates/engine/src/export.rs)
 and write it as a LAMMPS data file for bond_style dembond (atom_style bpm/sphere, 2D)."""
+import ctypes
 import struct
 from pathlib import Path
 
-LAW_KEYS = {1: "contact_bond", 2: "linear_softening", 3: "exponential_softening"}
+from common import LIBDIR
+
+_LIB = None
+
+
+def library():
+    """libdembond, for its names table and state length (the ones the plugin uses)."""
+    global _LIB
+    if _LIB is None:
+        _LIB = ctypes.CDLL(str(LIBDIR / "libdembond.so"))
+        _LIB.dembond_law_kind_key.restype = ctypes.c_char_p
+        _LIB.dembond_law_kind_key.argtypes = [ctypes.c_uint32]
+        _LIB.dembond_state_len.restype = ctypes.c_size_t
+    return _LIB
 
 
 def f64(h):
@@ -35,13 +49,20 @@ class Model:
             x, y, vx, vy, w, r, mass, inertia = map(f64, s[1:9])
             self.p.append(dict(x=x, y=y, vx=vx, vy=vy, w=w, r=r, m=mass, I=inertia, driven=int(s[9])))
         self.b = []
+        state_len = library().dembond_state_len()
         for _ in range(nb):
             s = next(it).split()
             assert s[0] == "b"
-            self.b.append((int(s[1]), int(s[2]), [f64(h) for h in s[3:19]]))
+            if len(s) - 3 != state_len:
+                raise ValueError(f"{path}: a bond with {len(s) - 3} state values, the library's "
+                                 f"state has {state_len} (exported by another ABI?)")
+            self.b.append((int(s[1]), int(s[2]), [f64(h) for h in s[3:]]))
 
     def law_key(self):
-        return LAW_KEYS[self.law]
+        key = library().dembond_law_kind_key(self.law)
+        if key is None:
+            raise ValueError(f"law id {self.law} is not one of the library's laws")
+        return key.decode()
 
     def bond_coeff(self, thickness=1.0):
         unit = "stress" if self.strength_unit == 1 else "force"

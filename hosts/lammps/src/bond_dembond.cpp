@@ -21,14 +21,23 @@ using namespace LAMMPS_NS;
 static const char *const HISTORY_ID = "DEMBOND_HISTORY";
 static constexpr int NEXTRA = 8;
 
-static const char *law_key(uint32_t law)
+// Marks the plugin's restart settings and records the ABI and state length they were written
+// with: the coefficients and state blocks of a restart file are only read back by that ABI.
+static constexpr int RESTART_TAG = 0x44454d42;    // "DEMB"
+
+// The library's message of the last failed call.
+static std::string last_error()
 {
-  switch (law) {
-    case DEMBOND_LAW_KIND_CONTACT_BOND: return "contact_bond";
-    case DEMBOND_LAW_KIND_LINEAR_SOFTENING: return "linear_softening";
-    case DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING: return "exponential_softening";
-    default: return "unknown";
-  }
+  char msg[512];
+  dembond_last_error_message(msg, sizeof msg);
+  return msg;
+}
+
+// The key of a law id, from the library's table (the one of the CLI and the scene files).
+static std::string law_key(uint32_t law)
+{
+  const char *key = dembond_law_kind_key(law);
+  return key ? key : fmt::format("unknown_law_{}", law);
 }
 
 BondDembond::BondDembond(LAMMPS *lmp) :
@@ -76,8 +85,10 @@ void BondDembond::settings(int narg, char **arg)
 }
 
 /* bond_coeff N law kn K ks K tensile S shear S [friction MU] [gf G] [strength force|stress]
-                [thickness T] [area A] [area_kind disk2d|sphere] [newton_tolerance X]
-                [newton_max_iterations N] [inversion paper|paper_from_estimate|log_newton|lambert_w] */
+                [thickness T] [area A] [area_kind disk2d|sphere] [newton_relative_tolerance X]
+                [newton_max_iterations N] [inversion METHOD]
+   The law and METHOD are the library's keys (dembond_law_kind_from_key,
+   dembond_inversion_method_from_key), so every law and method of the ABI is accepted. */
 void BondDembond::coeff(int narg, char **arg)
 {
   if (narg < 2) error->all(FLERR, "bond_coeff dembond: expected: N law kn .. ks .. tensile .. shear ..");
@@ -90,16 +101,8 @@ void BondDembond::coeff(int narg, char **arg)
   g.area_kind = DEMBOND_AREA_KIND_DISK2D;
   g.thickness = 1.0;
   p.strength_unit = DEMBOND_STRENGTH_UNIT_FORCE;
-  const std::string law = arg[1];
-  if (law == "contact_bond" || law == "contact-bond")
-    p.law = DEMBOND_LAW_KIND_CONTACT_BOND;
-  else if (law == "linear_softening" || law == "linear-softening")
-    p.law = DEMBOND_LAW_KIND_LINEAR_SOFTENING;
-  else if (law == "exponential_softening" || law == "exponential-softening")
-    p.law = DEMBOND_LAW_KIND_EXPONENTIAL_SOFTENING;
-  else
-    error->all(FLERR, "bond_coeff dembond: unknown law {} (contact_bond, linear_softening, "
-                      "exponential_softening)", law);
+  if (dembond_law_kind_from_key(arg[1], &p.law) != DEMBOND_STATUS_OK)
+    error->all(FLERR, "bond_coeff dembond: {}", last_error());
 
   bool have_kn = false, have_ks = false, have_st = false, have_ss = false, have_gf = false;
   for (int iarg = 2; iarg < narg; iarg += 2) {
@@ -123,23 +126,26 @@ void BondDembond::coeff(int narg, char **arg)
       if (strcmp(val, "disk2d") == 0) g.area_kind = DEMBOND_AREA_KIND_DISK2D;
       else if (strcmp(val, "sphere") == 0) g.area_kind = DEMBOND_AREA_KIND_SPHERE;
       else error->all(FLERR, "bond_coeff dembond: area_kind must be disk2d or sphere, got {}", val);
-    } else if (key == "newton_tolerance") p.newton_tolerance = num();
+    } else if (key == "newton_relative_tolerance") p.newton_relative_tolerance = num();
+    else if (key == "newton_tolerance")
+      error->all(FLERR, "bond_coeff dembond: newton_tolerance (an absolute length, m) was replaced "
+                        "in ABI 3 by newton_relative_tolerance, relative to the elastic limit u_e "
+                        "(dimensionless; 0 selects {:g}, at most {:g})",
+                 DEMBOND_NEWTON_DEFAULT_RELATIVE_TOLERANCE, DEMBOND_NEWTON_LOOSEST_RELATIVE_TOLERANCE);
     else if (key == "inversion") {
-      if (strcmp(val, "paper") == 0) p.inversion = DEMBOND_INVERSION_METHOD_PAPER;
-      else if (strcmp(val, "paper_from_estimate") == 0) p.inversion = DEMBOND_INVERSION_METHOD_PAPER_FROM_ESTIMATE;
-      else if (strcmp(val, "log_newton") == 0) p.inversion = DEMBOND_INVERSION_METHOD_LOG_NEWTON;
-      else if (strcmp(val, "lambert_w") == 0) p.inversion = DEMBOND_INVERSION_METHOD_LAMBERT_W;
-      else error->all(FLERR, "bond_coeff dembond: inversion must be paper, paper_from_estimate, "
-                             "log_newton or lambert_w, got {}", val);
-    } else if (key == "newton_max_iterations")
-      p.newton_max_iterations = (uint32_t) utils::inumeric(FLERR, val, false, lmp);
-    else
+      if (dembond_inversion_method_from_key(val, &p.inversion) != DEMBOND_STATUS_OK)
+        error->all(FLERR, "bond_coeff dembond: {}", last_error());
+    } else if (key == "newton_max_iterations") {
+      const int n = utils::inumeric(FLERR, val, false, lmp);
+      if (n < 0) error->all(FLERR, "bond_coeff dembond: newton_max_iterations must be >= 0, got {}", n);
+      p.newton_max_iterations = (uint32_t) n;
+    } else
       error->all(FLERR, "bond_coeff dembond: unknown keyword {}", key);
   }
   if (!(have_kn && have_ks && have_st && have_ss))
     error->all(FLERR, "bond_coeff dembond: kn, ks, tensile and shear are required");
   if (p.law != DEMBOND_LAW_KIND_CONTACT_BOND && !have_gf)
-    error->all(FLERR, "bond_coeff dembond: law {} needs gf (fracture energy, J/m^2)", law);
+    error->all(FLERR, "bond_coeff dembond: law {} needs gf (fracture energy, J/m^2)", law_key(p.law));
   if (p.law == DEMBOND_LAW_KIND_CONTACT_BOND && !have_gf) p.fracture_energy = 1.0;  // ignored
 
   // Check the parameters with a nominal geometry (the radius is checked per bond at creation).
@@ -147,11 +153,8 @@ void BondDembond::coeff(int narg, char **arg)
   probe.radius_1 = probe.radius_2 = 1.0;
   if (probe.area_kind == DEMBOND_AREA_KIND_GIVEN && !(probe.area > 0)) probe.area = 1.0;
   const int st = dembond_bond_validate(&p, &probe);
-  if (st != DEMBOND_STATUS_OK && st != DEMBOND_STATUS_SNAP_BACK) {
-    char msg[512];
-    dembond_last_error_message(msg, sizeof msg);
-    error->all(FLERR, "bond_coeff dembond: {}", msg);
-  }
+  if (st != DEMBOND_STATUS_OK && st != DEMBOND_STATUS_SNAP_BACK)
+    error->all(FLERR, "bond_coeff dembond: {}", last_error());
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -206,10 +209,13 @@ void BondDembond::init_style()
   ensure_history();
 }
 
-[[noreturn]] void BondDembond::fail(int status, const char *what)
+[[noreturn]] void BondDembond::fail(int status, const std::string &what)
 {
-  char msg[512];
-  dembond_last_error_message(msg, sizeof msg);
+  const std::string msg = last_error();
+  if (status == DEMBOND_STATUS_PARAMETER_MISMATCH)
+    error->one(FLERR, "bond dembond: {} failed: {} ({}); a bond_coeff given after the bond was "
+                      "made changed its law parameters: only inversion and newton_* may change "
+                      "between runs", what, msg, dembond_status_message(status));
   error->one(FLERR, "bond dembond: {} failed: {} ({})", what, msg, dembond_status_message(status));
   throw;    // not reached
 }
@@ -224,7 +230,8 @@ void BondDembond::create_state(int type, int i1, int i2, double *block)
   const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1];
   g.overlap = radius[i1] + radius[i2] - std::hypot(dx, dy);
   const int st = dembond_bond_create(&params[type], &g, block + FixDembondHistory::STATE_OFFSET);
-  if (st != DEMBOND_STATUS_OK) fail(st, "bond creation");
+  if (st != DEMBOND_STATUS_OK)
+    fail(st, fmt::format("creation of the bond of atoms {} and {}", atom->tag[i1], atom->tag[i2]));
 }
 
 void BondDembond::rebuild_refs()
@@ -269,8 +276,8 @@ void BondDembond::rebuild_refs()
       r.m2 = slot_of(r.i2, tag[r.i1]);
     }
     double *b = b1 ? b1 : b2;
-    if (b[S] == 0.0) create_state(r.type, r.i1, r.i2, b);
-    if (b1 && b2 && b2[S] == 0.0) std::memcpy(b2 + S, b1 + S, sizeof(double) * DEMBOND_STATE_LEN);
+    if (b[S + DEMBOND_SLOT_TAG] == 0.0) create_state(r.type, r.i1, r.i2, b);
+    if (b1 && b2 && b2[S + DEMBOND_SLOT_TAG] == 0.0) std::memcpy(b2 + S, b1 + S, sizeof(double) * DEMBOND_STATE_LEN);
     by_type[r.type].push_back(n);
   }
   // slot indices after all claims (a claim may reuse a slot but never moves another)
@@ -354,7 +361,11 @@ void BondDembond::compute(int eflag, int vflag)
       const int st = dembond_bond_update_batch_2d(&params[type], count, states, du_n.data(),
                                                    du_s.data(), nullptr, &failed);
       dirty = true;
-      if (st != DEMBOND_STATUS_OK) fail(st, "bond update");
+      if (st != DEMBOND_STATUS_OK) {
+        const Ref &r = refs[list[failed < count ? failed : 0]];
+        fail(st, fmt::format("update of the bond of atoms {} and {} (type {})", atom->tag[r.i1],
+                             atom->tag[r.i2], type));
+      }
     }
 
     // Forces into per-slot contributions.
@@ -468,15 +479,32 @@ void BondDembond::read_restart(FILE *fp)
   for (int i = 1; i <= n; i++) setflag[i] = 1;
 }
 
+/* [RESTART_TAG, ABI version, DEMBOND_STATE_LEN, break_flag]. A restart of the plugin before
+   ABI 3 starts with break_flag alone (0 or 1). */
 void BondDembond::write_restart_settings(FILE *fp)
 {
-  fwrite(&break_flag, sizeof(int), 1, fp);
+  const int head[4] = {RESTART_TAG, (int) DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN, break_flag};
+  fwrite(head, sizeof(int), 4, fp);
 }
 
 void BondDembond::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &break_flag, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&break_flag, 1, MPI_INT, 0, world);
+  int head[4] = {0, 0, 0, 0};
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &head[0], sizeof(int), 1, fp, nullptr, error);
+    if (head[0] == RESTART_TAG) utils::sfread(FLERR, &head[1], sizeof(int), 3, fp, nullptr, error);
+  }
+  MPI_Bcast(head, 4, MPI_INT, 0, world);
+  if (head[0] != RESTART_TAG)
+    error->all(FLERR, "bond dembond: this restart file was written by the plugin before ABI 3 "
+                      "(states of another length, an absolute Newton tolerance); this plugin "
+                      "reads ABI {} restarts only: start again from a data file",
+               DEMBOND_ABI_VERSION);
+  if (head[1] != (int) DEMBOND_ABI_VERSION || head[2] != DEMBOND_STATE_LEN)
+    error->all(FLERR, "bond dembond: this restart file was written for ABI {} ({} doubles per "
+                      "state); this plugin is ABI {} ({} doubles)", head[1], head[2],
+               DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN);
+  break_flag = head[3];
 }
 
 void BondDembond::write_data(FILE *fp)
@@ -490,6 +518,11 @@ void BondDembond::write_data(FILE *fp)
                p.strength_unit == DEMBOND_STRENGTH_UNIT_STRESS ? "stress" : "force", g.thickness);
     if (g.area_kind == DEMBOND_AREA_KIND_GIVEN) fmt::print(fp, " area {:.17g}", g.area);
     if (g.area_kind == DEMBOND_AREA_KIND_SPHERE) fmt::print(fp, " area_kind sphere");
+    const char *inversion = dembond_inversion_method_key(p.inversion);
+    if (inversion) fmt::print(fp, " inversion {}", inversion);
+    if (p.newton_relative_tolerance != 0.0)
+      fmt::print(fp, " newton_relative_tolerance {:.17g}", p.newton_relative_tolerance);
+    if (p.newton_max_iterations != 0) fmt::print(fp, " newton_max_iterations {}", p.newton_max_iterations);
     fmt::print(fp, "\n");
   }
 }
@@ -505,7 +538,7 @@ double BondDembond::single(int type, double rsq, int i, int j, double &fforce)
   sync();
   const double *b = history->find(i, atom->tag[j]);
   if (!b && j < atom->nlocal) b = history->find(j, atom->tag[i]);
-  if (!b || b[FixDembondHistory::STATE_OFFSET] == 0.0) return 0.0;
+  if (!b || b[FixDembondHistory::STATE_OFFSET + DEMBOND_SLOT_TAG] == 0.0) return 0.0;
   const double *s = b + FixDembondHistory::STATE_OFFSET;
   const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
   const double r = sqrt(rsq);

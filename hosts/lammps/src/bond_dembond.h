@@ -44,7 +44,7 @@ class BondDembond : public Bond {
   void allocate();
   double *state_of(int i, int j, int type, bool create);
   void create_state(int type, int i1, int i2, double *block);
-  [[noreturn]] void fail(int status, const char *what);
+  [[noreturn]] void fail(int status, const std::string &what);
   double max_length;
   std::vector<double> contrib;    // per (local atom, bond slot): fx, fy, shear force
 

@@ -50,9 +50,16 @@ void DembondImport::command(int narg, char **arg)
     double state[DEMBOND_STATE_LEN];
     for (int k = 0; k < DEMBOND_STATE_LEN; k++) {
       std::string hex;
-      if (!(in >> hex)) error->one(FLERR, "dembond/import: short bond line in {}", arg[0]);
+      if (!(in >> hex))
+        error->one(FLERR, "dembond/import: bond line {}-{} of {} holds {} state values, the ABI {} "
+                          "state has {}", a, c, arg[0], k, DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN);
       state[k] = from_hex(hex);
     }
+    std::string extra;
+    if (in >> extra)
+      error->one(FLERR, "dembond/import: bond line {}-{} of {} holds more than the {} state values "
+                        "of ABI {} (exported by another ABI?)", a, c, arg[0], DEMBOND_STATE_LEN,
+                 DEMBOND_ABI_VERSION);
     seen++;
     const tagint ta = (tagint) a + offset, tc = (tagint) c + offset;
     const tagint pair[2][2] = {{ta, tc}, {tc, ta}};
@@ -63,6 +70,18 @@ void DembondImport::command(int narg, char **arg)
       for (int m = 0; m < atom->num_bond[i]; m++)
         if (atom->bond_atom[i][m] == p[1]) type = atom->bond_type[i][m];
       if (type <= 0) error->one(FLERR, "dembond/import: atoms {} and {} have no bond", p[0], p[1]);
+      if (!bond->allocated || !bond->setflag[type])
+        error->one(FLERR, "dembond/import: bond type {} has no bond_coeff yet", type);
+      // the state must be one of this type's law and parameters (its fingerprint), checked here
+      // rather than at the first update
+      DembondResponse r;
+      const int st = dembond_bond_query(&bond->params[type], state, &r);
+      if (st != DEMBOND_STATUS_OK) {
+        char msg[512];
+        dembond_last_error_message(msg, sizeof msg);
+        error->one(FLERR, "dembond/import: the state of the bond of atoms {} and {} does not fit "
+                          "bond_coeff {}: {} ({})", p[0], p[1], type, msg, dembond_status_message(st));
+      }
       double *b = h->claim(i, p[1], type);
       std::memcpy(b + FixDembondHistory::STATE_OFFSET, state, sizeof state);
       set_local++;

@@ -47,7 +47,7 @@ void ComputeDembondBonds::compute_vector()
       for (int k = 0; k < h->slots(); k++) {
         const double *b = h->block(i, k);
         // each bond once: the copy held by its atom of smaller tag
-        if (b[0] == 0.0 || b[0] < (double) tag[i] || b[S] == 0.0) continue;
+        if (b[0] == 0.0 || b[0] < (double) tag[i] || b[S + DEMBOND_SLOT_TAG] == 0.0) continue;
         const int type = (int) b[1];
         const double *s = b + S;
         const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
