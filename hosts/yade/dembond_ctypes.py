@@ -1,9 +1,12 @@
-"""Minimal ctypes binding of libdembond (include/dembond.h), for the YADE cross-checks.
+"""Minimal ctypes binding of libdembond (include/dembond.h, ABI 3), for the YADE cross-checks.
 
 Only what the comparisons need: create a bond, update it in 2D or 3D, query it, and read the
-per-bond constants (S_n, A*g_f) that `dembond_bond_create` wrote into the caller-owned state block
-(layout: src/state.rs). The library is found in ${CARGO_TARGET_DIR:-<repo>/target}/release and
-built with `cargo build --release` if it is missing.
+per-bond constants (S_n, A*g_f) that `dembond_bond_create` wrote into the caller-owned state block.
+Nothing of the library's tables is repeated here: the state length comes from
+`dembond_state_len()`, the slots from `dembond_state_slot_key(i)` (`SLOTS`, key -> slot, and
+`SLOT_<KEY>`), the law ids from `dembond_law_kind_from_key` (`LAWS`, `LAW_<KEY>`), all read when
+the library is loaded, on first use of any of them. The library is found in
+${CARGO_TARGET_DIR:-<repo>/target}/release and built with `cargo build --release` if it is missing.
 """
 
 import ctypes as C
@@ -13,23 +16,23 @@ import subprocess
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.abspath(os.path.join(HERE, "..", ".."))
 
-LAW_CONTACT_BOND = 1
-LAW_LINEAR_SOFTENING = 2
-LAW_EXPONENTIAL_SOFTENING = 3
+# Enumerations the library has no key table for (DEMBOND_STRENGTH_UNIT_*, DEMBOND_AREA_KIND_*).
 UNIT_FORCE = 0
 UNIT_STRESS = 1
 AREA_DISK2D = 0
 AREA_SPHERE = 1
 
-# Slots of the state block (src/state.rs, BondState): the header names 1, 2, 6, 7, 11, 12, 13.
-SLOT_FORCE_NORMAL = 1
-SLOT_APPROACH = 5
-SLOT_DAMAGE = 6
-SLOT_BROKEN = 7
-SLOT_STRENGTH_NORMAL = 8
-SLOT_STRENGTH_SHEAR = 9
-SLOT_FRACTURE_WORK = 10
-SLOT_DISSIPATED_NORMAL = 11
+# The laws this binding names, by the library's keys; their ids are the library's
+# (dembond_law_kind_from_key), bound to LAW_<KEY> at load.
+LAW_KEYS = ("contact_bond", "linear_softening", "exponential_softening")
+
+# Bound from the library when it is loaded (lib(), on first use of any of them):
+#   STATE_LEN   dembond_state_len()
+#   SLOTS       state slot key -> index, from dembond_state_slot_key(i), i < STATE_LEN
+#   SLOT_<KEY>  each of those, e.g. SLOT_DAMAGE
+#   LAWS        law key -> DEMBOND_LAW_KIND_* value, from dembond_law_kind_from_key
+#   LAW_<KEY>   each of those, e.g. LAW_EXPONENTIAL_SOFTENING
+_LOADED_NAMES = ("STATE_LEN", "SLOTS", "LAWS")
 
 
 class LawParams(C.Structure):
@@ -42,9 +45,10 @@ class LawParams(C.Structure):
         ("shear_strength", C.c_double),
         ("friction", C.c_double),
         ("fracture_energy", C.c_double),
-        ("newton_tolerance", C.c_double),
+        # ABI 3: relative to the direction's u_e (dimensionless), 0 = the default 1e-6; it was an
+        # absolute length (m), `newton_tolerance`, before.
+        ("newton_relative_tolerance", C.c_double),
         ("newton_max_iterations", C.c_uint32),
-        # ABI 1: `reserved` (zero); ABI 2: `inversion` (0 = the paper's Newton-Raphson). Same layout.
         ("inversion", C.c_uint32),
     ]
 
@@ -75,7 +79,8 @@ class Response(C.Structure):
         ("broken", C.c_uint32),
         ("newton_iterations", C.c_uint32),
         ("newton_fallback", C.c_uint32),
-        ("reserved", C.c_uint32),
+        # ABI 3: this bond's status (a DembondStatus; `reserved` before).
+        ("status", C.c_int32),
     ]
 
 
@@ -90,8 +95,8 @@ def library_path(build=True):
     return path
 
 
-# ABI versions whose struct layouts are the ones declared here (2 renamed a reserved field).
-KNOWN_ABI = (1, 2)
+# ABI versions whose struct layouts and entry points are the ones declared here.
+KNOWN_ABI = (3,)
 
 
 def header_abi_version():
@@ -105,43 +110,93 @@ def header_abi_version():
 _LIB = None
 
 
+def _declare(L):
+    L.dembond_abi_version.restype = C.c_uint32
+    L.dembond_state_len.restype = C.c_size_t
+    L.dembond_status_message.restype = C.c_char_p
+    L.dembond_status_message.argtypes = [C.c_int32]
+    L.dembond_last_error_message.restype = C.c_size_t
+    L.dembond_last_error_message.argtypes = [C.c_char_p, C.c_size_t]
+    L.dembond_state_slot_key.restype = C.c_char_p
+    L.dembond_state_slot_key.argtypes = [C.c_size_t]
+    L.dembond_state_slot_from_key.restype = C.c_int32
+    L.dembond_state_slot_from_key.argtypes = [C.c_char_p, C.POINTER(C.c_size_t)]
+    L.dembond_law_kind_from_key.restype = C.c_int32
+    L.dembond_law_kind_from_key.argtypes = [C.c_char_p, C.POINTER(C.c_uint32)]
+    L.dembond_bond_create.restype = C.c_int32
+    L.dembond_bond_create.argtypes = [C.POINTER(LawParams), C.POINTER(Geometry), C.POINTER(C.c_double)]
+    L.dembond_bond_update_2d.restype = C.c_int32
+    L.dembond_bond_update_2d.argtypes = [
+        C.POINTER(LawParams), C.POINTER(C.c_double), C.c_double, C.c_double, C.POINTER(Response)]
+    L.dembond_bond_update_3d.restype = C.c_int32
+    L.dembond_bond_update_3d.argtypes = [
+        C.POINTER(LawParams), C.POINTER(C.c_double), C.c_double, C.POINTER(C.c_double),
+        C.POINTER(Response)]
+    L.dembond_bond_query.restype = C.c_int32
+    L.dembond_bond_query.argtypes = [C.POINTER(LawParams), C.POINTER(C.c_double), C.POINTER(Response)]
+
+
+def _last_error(L):
+    buf = C.create_string_buffer(1024)
+    L.dembond_last_error_message(buf, 1024)
+    return buf.value.decode()
+
+
+def _tables(L):
+    """The state length, slot keys and law ids, from the library's own tables."""
+    n = L.dembond_state_len()
+    slots = {}
+    for i in range(n):
+        key = L.dembond_state_slot_key(i)
+        if key is None:
+            raise RuntimeError("dembond: state slot %d of %d has no key" % (i, n))
+        back = C.c_size_t()
+        if L.dembond_state_slot_from_key(key, C.byref(back)) != 0 or back.value != i:
+            raise RuntimeError("dembond: slot key %r does not map back to slot %d" % (key, i))
+        slots[key.decode()] = i
+    laws = {}
+    for key in LAW_KEYS:
+        law = C.c_uint32()
+        if L.dembond_law_kind_from_key(key.encode(), C.byref(law)) != 0:
+            raise RuntimeError("dembond: law %r: %s" % (key, _last_error(L)))
+        laws[key] = law.value
+    return n, slots, laws
+
+
 def lib():
-    global _LIB
+    global _LIB, STATE_LEN, SLOTS, LAWS
     if _LIB is None:
         L = C.CDLL(library_path())
         L.dembond_abi_version.restype = C.c_uint32
-        L.dembond_state_len.restype = C.c_size_t
-        L.dembond_status_message.restype = C.c_char_p
-        L.dembond_status_message.argtypes = [C.c_int32]
-        L.dembond_last_error_message.restype = C.c_size_t
-        L.dembond_last_error_message.argtypes = [C.c_char_p, C.c_size_t]
-        L.dembond_bond_create.restype = C.c_int32
-        L.dembond_bond_create.argtypes = [C.POINTER(LawParams), C.POINTER(Geometry), C.POINTER(C.c_double)]
-        L.dembond_bond_update_2d.restype = C.c_int32
-        L.dembond_bond_update_2d.argtypes = [
-            C.POINTER(LawParams), C.POINTER(C.c_double), C.c_double, C.c_double, C.POINTER(Response)]
-        L.dembond_bond_update_3d.restype = C.c_int32
-        L.dembond_bond_update_3d.argtypes = [
-            C.POINTER(LawParams), C.POINTER(C.c_double), C.c_double, C.POINTER(C.c_double),
-            C.POINTER(Response)]
-        L.dembond_bond_query.restype = C.c_int32
-        L.dembond_bond_query.argtypes = [C.POINTER(LawParams), C.POINTER(C.c_double), C.POINTER(Response)]
         version = L.dembond_abi_version()
         header = header_abi_version()
-        if version not in KNOWN_ABI or version != header or L.dembond_state_len() != 16:
+        if version not in KNOWN_ABI or version != header:
             raise RuntimeError("dembond ABI mismatch: library %d, include/dembond.h %s, this binding "
-                               "knows %s; state length %d" % (version, header, KNOWN_ABI,
-                                                               L.dembond_state_len()))
+                               "knows %s" % (version, header, KNOWN_ABI))
+        _declare(L)
+        STATE_LEN, SLOTS, LAWS = _tables(L)
+        g = globals()
+        for key, i in SLOTS.items():
+            g["SLOT_" + key.upper()] = i
+        for key, law in LAWS.items():
+            g["LAW_" + key.upper()] = law
         _LIB = L
     return _LIB
 
 
+def __getattr__(name):
+    """STATE_LEN, SLOTS, LAWS, SLOT_<KEY> and LAW_<KEY> load the library on first use."""
+    if name in _LOADED_NAMES or name.startswith(("SLOT_", "LAW_")):
+        lib()
+        if name in globals():
+            return globals()[name]
+    raise AttributeError("module %r has no attribute %r" % (__name__, name))
+
+
 def _check(status, what):
     if status != 0:
-        buf = C.create_string_buffer(1024)
-        lib().dembond_last_error_message(buf, 1024)
         raise RuntimeError("%s: %s (%s)" % (what, lib().dembond_status_message(status).decode(),
-                                            buf.value.decode()))
+                                            _last_error(lib())))
 
 
 class Bond:
@@ -149,21 +204,22 @@ class Bond:
 
     def __init__(self, law, kn, ks, tensile, shear, friction, fracture_energy, r1, r2,
                  area_kind=AREA_DISK2D, thickness=1.0, unit=UNIT_FORCE, dim=2):
+        L = lib()
         self.params = LawParams(law=law, strength_unit=unit, kn=kn, ks=ks, tensile_strength=tensile,
                                 shear_strength=shear, friction=friction,
                                 fracture_energy=fracture_energy)
         self.geometry = Geometry(radius_1=r1, radius_2=r2, area_kind=area_kind, thickness=thickness)
-        self.state = (C.c_double * 16)()
+        self.state = (C.c_double * STATE_LEN)()
         self.dim = dim
         self.out = Response()
         self._shear = (C.c_double * 3)(0.0, 0.0, 0.0)
-        _check(lib().dembond_bond_create(C.byref(self.params), C.byref(self.geometry), self.state),
+        _check(L.dembond_bond_create(C.byref(self.params), C.byref(self.geometry), self.state),
                "dembond_bond_create")
 
     def clone(self):
         b = Bond.__new__(Bond)
         b.params, b.geometry, b.dim = self.params, self.geometry, self.dim
-        b.state = (C.c_double * 16)(*self.state)
+        b.state = (C.c_double * STATE_LEN)(*self.state)
         b.out = Response()
         b._shear = (C.c_double * 3)(0.0, 0.0, 0.0)
         return b
@@ -185,12 +241,16 @@ class Bond:
         _check(lib().dembond_bond_query(C.byref(self.params), self.state, C.byref(r)), "query")
         return r
 
+    def slot(self, key):
+        """The state block's value under the library's slot key (dembond_state_slot_key)."""
+        return self.state[SLOTS[key]]
+
     # Per-bond constants fixed at creation (read from the state block, not re-derived).
     def strength_normal(self):
-        return self.state[SLOT_STRENGTH_NORMAL]
+        return self.slot("strength_normal")
 
     def fracture_work(self):
-        return self.state[SLOT_FRACTURE_WORK]
+        return self.slot("fracture_work")
 
     def stiffness_normal(self):
         return self.query().stiffness_normal
