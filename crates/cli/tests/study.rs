@@ -7,8 +7,17 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-/// The rows of DIR/KEY/points.csv as (label, error, failed) with the named extra column.
-fn rows(dir: &Path, key: &str, extra: &str) -> Vec<(String, f64, String, Option<f64>)> {
+/// A row of a study's points.csv: the setting's label, its error, why it failed (empty when it
+/// ran) and the value of one extra column.
+struct Row {
+    label: String,
+    error: f64,
+    failed: String,
+    extra: Option<f64>,
+}
+
+/// The rows of DIR/KEY/points.csv with the named extra column.
+fn rows(dir: &Path, key: &str, extra: &str) -> Vec<Row> {
     let text = std::fs::read_to_string(dir.join(key).join("points.csv")).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -20,7 +29,12 @@ fn rows(dir: &Path, key: &str, extra: &str) -> Vec<(String, f64, String, Option<
             let f: Vec<&str> = rest.split(',').collect();
             let failed = f[4].trim_matches('"').to_string();
             let extra = col.and_then(|c| f.get(c - 1)).and_then(|v| v.parse().ok());
-            (label.to_string(), f[1].parse().unwrap(), failed, extra)
+            Row {
+                label: label.to_string(),
+                error: f[1].parse().unwrap(),
+                failed,
+                extra,
+            }
         })
         .collect()
 }
@@ -67,9 +81,9 @@ fn newton(dir: &Path) {
     let err = |label: &str| {
         newton
             .iter()
-            .find(|r| r.0 == label)
+            .find(|r| r.label == label)
             .unwrap_or_else(|| panic!("{label}"))
-            .1
+            .error
     };
     assert!(err("Lambert W (closed form)") < 1e-14);
     assert!(err("log-form Newton") < 1e-14);
@@ -80,10 +94,10 @@ fn newton(dir: &Path) {
     );
     let warm = newton
         .iter()
-        .find(|r| r.0 == "paper NR from the force, bond on its surface")
+        .find(|r| r.label == "paper NR from the force, bond on its surface")
         .unwrap();
     assert_eq!(
-        warm.3,
+        warm.extra,
         Some(1.0),
         "one iteration from the force on the surface"
     );
@@ -91,7 +105,13 @@ fn newton(dir: &Path) {
 
 /// Time step: stable runs close the energy balance; twice the critical step is stopped.
 fn timestep(dir: &Path) {
-    for (label, error, failed, _) in rows(dir, "timestep", "K/U before the peak") {
+    for Row {
+        label,
+        error,
+        failed,
+        ..
+    } in rows(dir, "timestep", "K/U before the peak")
+    {
         if label == "f = 2" {
             assert!(failed.contains("unstable"), "{label}: {failed}");
         } else {
@@ -106,9 +126,14 @@ fn rate(dir: &Path) {
     for key in ["rate_tension", "rate_bending"] {
         let r = rows(dir, key, "K/U before the peak");
         for w in r.windows(2) {
-            assert!(w[1].1 > w[0].1, "{key}: {} then {}", w[0].0, w[1].0);
+            assert!(
+                w[1].error > w[0].error,
+                "{key}: {} then {}",
+                w[0].label,
+                w[1].label
+            );
         }
-        let ku: Vec<f64> = r.iter().map(|x| x.3.unwrap()).collect();
+        let ku: Vec<f64> = r.iter().map(|x| x.extra.unwrap()).collect();
         assert!(
             ku.last().unwrap() > ku.first().unwrap(),
             "{key}: K/U grows with the rate"
@@ -116,18 +141,24 @@ fn rate(dir: &Path) {
     }
     let tension = rows(dir, "rate_tension", "warned");
     assert_eq!(
-        tension.last().unwrap().3,
+        tension.last().unwrap().extra,
         Some(1.0),
         "the fastest run is warned"
     );
-    assert_eq!(tension.first().unwrap().3, Some(0.0), "the slowest is not");
+    assert_eq!(
+        tension.first().unwrap().extra,
+        Some(0.0),
+        "the slowest is not"
+    );
 }
 
 /// Radius: every beam ran; the finest is the reference.
 fn radius(dir: &Path) {
     let radius = rows(dir, "radius", "K/U before the peak");
-    assert!(radius.iter().all(|r| r.2.is_empty() && r.1.is_finite()));
-    assert_eq!(radius.last().unwrap().1, 0.0);
+    assert!(radius
+        .iter()
+        .all(|r| r.failed.is_empty() && r.error.is_finite()));
+    assert_eq!(radius.last().unwrap().error, 0.0);
 }
 
 /// Graded: the beams that share the uniform fine beam's fine band agree with each other
@@ -138,11 +169,18 @@ fn graded(dir: &Path) {
     let find = |label: &str| {
         graded
             .iter()
-            .find(|r| r.0 == label)
+            .find(|r| r.label == label)
             .unwrap_or_else(|| panic!("{label}"))
     };
     let peaks = rows(dir, "graded", "peak load (N)");
-    let peak = |label: &str| peaks.iter().find(|r| r.0 == label).unwrap().3.unwrap();
+    let peak = |label: &str| {
+        peaks
+            .iter()
+            .find(|r| r.label == label)
+            .unwrap()
+            .extra
+            .unwrap()
+    };
     let (narrow, wide) = (peak("graded_w0.4"), peak("graded_w3.9"));
     assert!(
         (narrow - wide).abs() < 0.05 * wide,
@@ -154,6 +192,6 @@ fn graded(dir: &Path) {
         (bonded - wide).abs() < 0.05 * wide,
         "seams bonded: {bonded} N against {wide} N"
     );
-    assert!(find("graded_w0.4").1 < 0.15, "graded vs uniform fine");
-    assert!(find("graded_w0.4").3.unwrap() < 0.4 * find("uniform_fine").3.unwrap());
+    assert!(find("graded_w0.4").error < 0.15, "graded vs uniform fine");
+    assert!(find("graded_w0.4").extra.unwrap() < 0.4 * find("uniform_fine").extra.unwrap());
 }
