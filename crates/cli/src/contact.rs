@@ -29,8 +29,9 @@ pub struct Case {
     pub stop_fraction: f64,
 }
 
-/// One point of the path (library sign convention: compression positive).
-#[derive(Clone, Copy, Debug, Serialize)]
+/// One point of the path (library sign convention: compression positive); the default is the
+/// unloaded start.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Point {
     /// Step number (0 is the unloaded start).
     pub step: u32,
@@ -112,18 +113,24 @@ fn expected_end(kind: LawKind, limits: &DirectionLimits) -> f64 {
     }
 }
 
+/// The angle of a case, checked: within 0 and 90 degrees.
+fn checked_angle(case: &Case) -> api::Result<f64> {
+    if case.alpha_deg.is_finite() && (0.0..=90.0).contains(&case.alpha_deg) {
+        return Ok(case.alpha_deg);
+    }
+    Err(api::Error {
+        status: api::Status::InvalidParameter,
+        message: format!(
+            "angle must be within 0 and 90 degrees, got {}",
+            case.alpha_deg
+        ),
+    })
+}
+
 /// Run one experiment.
 pub fn run(case: &Case) -> api::Result<Run> {
     let law = case.params.validate()?;
-    if !(case.alpha_deg.is_finite() && (0.0..=90.0).contains(&case.alpha_deg)) {
-        return Err(api::Error {
-            status: api::Status::InvalidParameter,
-            message: format!(
-                "angle must be within 0 and 90 degrees, got {}",
-                case.alpha_deg
-            ),
-        });
-    }
+    checked_angle(case)?;
     let mut state = api::create(&case.params, &case.geometry)?;
     let bond = api::bond_properties(&case.params, &state)?;
     let limits = api::direction_limits(&case.params, &state, case.alpha_deg.to_radians())?;
@@ -136,19 +143,7 @@ pub fn run(case: &Case) -> api::Result<Run> {
     let du_n = -d_lambda * cos / law.kn;
     let du_s = d_lambda * sin / law.ks;
 
-    let mut path = vec![Point {
-        step: 0,
-        du_n: 0.0,
-        du_s: 0.0,
-        u_n: 0.0,
-        u_s: 0.0,
-        u_alpha: 0.0,
-        f_n: 0.0,
-        f_s: 0.0,
-        f_alpha: 0.0,
-        damage: 0.0,
-        newton_iterations: 0,
-    }];
+    let mut path = vec![Point::default()];
     let (mut work_n, mut work_s, mut work_alpha) = (0.0, 0.0, 0.0);
     let (mut peak, mut iter_max, mut fallbacks) = (0.0f64, 0u32, 0u32);
     let mut last = Response::default();
