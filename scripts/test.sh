@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 bash hosts/yade/install.sh
 cargo fmt --check
 cargo clippy --release --all-targets -- -D warnings
+python3 scripts/long_functions.py   # no function over 100 lines
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet   # the API docs build without broken links
 cargo test --release
 bash scripts/check_install.sh  # install into a temporary prefix; CMake and pkg-config consumers
