@@ -98,8 +98,10 @@ impl Branch {
 }
 
 /// The settings: the paper's iteration at several tolerances and caps, from the closed-form
-/// estimate, the log form, the closed form (Lambert W), and the start from the force.
-fn settings() -> Vec<Setting> {
+/// estimate, the log form, the closed form (Lambert W), and the start from the force. The
+/// study's knob is the absolute stop of the Newton step (m); [`Newton::tolerance`] is relative to
+/// the elastic limit of the direction, `u_e` (m) here, so each setting passes tol/u_e.
+fn settings(u_e: f64) -> Vec<Setting> {
     let mut settings: Vec<Setting> = vec![];
     for cap in [5u32, 20, 50] {
         for tol in [1e-6, 1e-8, 1e-10, 1e-12, 1e-14] {
@@ -107,7 +109,7 @@ fn settings() -> Vec<Setting> {
                 format!("paper NR, tol {tol:.0e} m, cap {cap}"),
                 tol,
                 Newton {
-                    tolerance: tol,
+                    tolerance: tol / u_e,
                     max_iterations: cap,
                     method: InversionMethod::Paper,
                 },
@@ -120,7 +122,7 @@ fn settings() -> Vec<Setting> {
             format!("paper NR from the closed-form estimate, tol {tol:.0e} m"),
             tol,
             Newton {
-                tolerance: tol,
+                tolerance: tol / u_e,
                 max_iterations: 50,
                 method: InversionMethod::PaperFromEstimate,
             },
@@ -168,7 +170,10 @@ fn settings() -> Vec<Setting> {
 pub fn newton(quick: bool) -> Study {
     let calls = if quick { 20_000 } else { 200_000 };
     let branch = Branch::new(calls);
-    let points = settings().into_iter().map(|s| branch.point(s)).collect();
+    let points = settings(branch.curve.u_e)
+        .into_iter()
+        .map(|s| branch.point(s))
+        .collect();
     Study {
         key: "newton",
         title: "Inversion of Eq. (15): error in kappa against cost".into(),
