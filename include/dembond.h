@@ -24,9 +24,11 @@
 #define DEMBOND_ABI_VERSION 3
 
 // Number of doubles in one bond state block.
-#define DEMBOND_STATE_LEN 18
+#define DEMBOND_STATE_LEN 16
 
-// Slot of the tag: a constant that marks a block filled by `dembond_bond_create`, and its law.
+// Slot of the tag: what made the block (a block filled by `dembond_bond_create`, its law and a
+// fingerprint of its law parameters; entries refuse another law's block with
+// `DEMBOND_STATUS_LAW_MISMATCH` and another parameters' with `DEMBOND_STATUS_PARAMETER_MISMATCH`).
 #define DEMBOND_SLOT_TAG 0
 
 // Slot of the normal force F_n (N, compression positive) in the state block.
@@ -51,8 +53,8 @@
 // Slot of the bond's shear strength S_s (N).
 #define DEMBOND_SLOT_STRENGTH_SHEAR 9
 
-// Slot of the bond's fracture work A·g_f (J; zero for the contact bond).
-#define DEMBOND_SLOT_FRACTURE_WORK 10
+// Slot of the bond area A (m²); the fracture work is A·g_f (`dembond_bond_properties`).
+#define DEMBOND_SLOT_AREA 10
 
 // Slot of the fracture energy dissipated by the normal spring (J).
 #define DEMBOND_SLOT_DISSIPATED_NORMAL 11
@@ -68,13 +70,6 @@
 
 // Slot of the plastic approach (m) at which a damaged bond's normal spring carries no force.
 #define DEMBOND_SLOT_APPROACH_PLASTIC 15
-
-// Slot of the bond area A (m²).
-#define DEMBOND_SLOT_AREA 16
-
-// Slot of the fingerprint of the law parameters the bond was created with (an integer held as
-// a double; entries refuse a mismatch with `DEMBOND_STATUS_PARAMETER_MISMATCH`).
-#define DEMBOND_SLOT_FINGERPRINT 17
 
 // An exponential bond breaks once its softened strength falls below this fraction of S_α (the
 // energy of the tail left unworked is then below this fraction of A·g_f).

@@ -8,19 +8,18 @@
 //! Sign convention (paper Eq. (7)): the normal force and the normal displacement count
 //! **compression positive**. Tension is a negative normal force.
 
-/// Number of doubles in one bond state (`DEMBOND_STATE_LEN` in the header).
-pub const STATE_LEN: usize = 18;
-
-/// Magic added to the law id in slot [`BondState::tag`], so that a block that was never filled by
-/// `create`, or was overwritten by the host, is rejected instead of being read as a bond.
-pub const STATE_MAGIC: f64 = 14_337_000.0;
+/// Number of doubles in one bond state (`DEMBOND_STATE_LEN` in the header): 128 bytes, two cache
+/// lines, which a batch over many bonds streams from memory.
+pub const STATE_LEN: usize = 16;
 
 /// The named layout of the state block. All fields are `f64`, so this struct has exactly the
 /// layout of `[f64; STATE_LEN]` and a `double*` block can be viewed as one.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct BondState {
-    /// [`STATE_MAGIC`] + law id (1, 2 or 3).
+    /// What made the block ([`tag`]): the law, a fingerprint of the law parameters it was created
+    /// with, and a magic that tells a block filled by `create` from one that was not. Every entry
+    /// compares it with the parameters it is called with, in one compare.
     pub tag: f64,
     /// Normal force F_n (N), compression positive.
     pub force_normal: f64,
@@ -37,8 +36,10 @@ pub struct BondState {
     pub strength_normal: f64,
     /// Shear strength S_s of this bond, as a force (N).
     pub strength_shear: f64,
-    /// Fracture work A·g_f of this bond (J): the energy a full breakage dissipates (Eq. (12)).
-    pub fracture_work: f64,
+    /// Bond area A (m²) fixed at creation (2R̄t in 2D, πR̄² for spheres, or the host's own): the
+    /// area that turned the strengths σ into forces; the fracture work A·g_f (J), the energy a
+    /// full breakage dissipates (Eq. (12)), is this times the law's g_f.
+    pub area: f64,
     /// Fracture energy dissipated by the normal spring so far (J) (g_n·A of Table 1).
     pub dissipated_normal: f64,
     /// Fracture energy dissipated by the shear spring so far (J) (g_s·A of Table 1).
@@ -54,18 +55,33 @@ pub struct BondState {
     /// creation; moved only when softening scales the forces (Eq. (17)), never by crack closure,
     /// so a bond unloaded past it and reloaded finds its force again where it left it.
     pub approach_plastic: f64,
-    /// Bond area A (m²) fixed at creation (2R̄t in 2D, πR̄² for spheres, or the host's own):
-    /// the area that turned the strengths σ into forces and g_f into the fracture work.
-    pub area: f64,
-    /// Fingerprint of the law parameters the bond was created with (an integer below 2^52 held
-    /// as a double): every entry compares it with the parameters it is called with and refuses a
-    /// mismatch, so that a state is never advanced by another bond type's stiffnesses or
-    /// strengths by mistake. The inversion options are not in it: they may change on a live
-    /// bond.
-    pub fingerprint: f64,
 }
 
 const _: () = assert!(std::mem::size_of::<BondState>() == STATE_LEN * 8);
+
+/// The tag of a block made by `create` for the law `law_id` (1, 2 or 3) with parameters whose
+/// fingerprint is `fingerprint` (its low 44 bits are kept): the integer
+/// 2^52 + fingerprint·2^8 + MAGIC·2^2 + law_id, exact as a double (every double in
+/// [2^52, 2^53) is an integer). A zeroed or overwritten block is almost never of this form.
+pub fn tag(law_id: u32, fingerprint: u64) -> f64 {
+    let bits =
+        (1u64 << 52) | (fingerprint & FINGERPRINT_MASK) << 8 | TAG_MAGIC << 2 | law_id as u64;
+    bits as f64
+}
+
+/// The law id and the fingerprint of a tag made by [`tag`]; None for any other value.
+pub fn read_tag(tag: f64) -> Option<(u32, u64)> {
+    let inside = (TWO_52..2.0 * TWO_52).contains(&tag);
+    let t = (tag as u64).wrapping_sub(1 << 52);
+    (inside && (t >> 2) & 0x3f == TAG_MAGIC).then_some(((t & 3) as u32, t >> 8))
+}
+
+/// 2^52 as a double.
+const TWO_52: f64 = (1u64 << 52) as f64;
+/// The six bits that mark a tag.
+const TAG_MAGIC: u64 = 0b10_1101;
+/// The fingerprint's bits in a tag.
+const FINGERPRINT_MASK: u64 = (1 << 44) - 1;
 const _: () = assert!(std::mem::align_of::<BondState>() == std::mem::align_of::<f64>());
 
 impl BondState {
@@ -135,14 +151,12 @@ pub mod slot {
         BROKEN, broken;
         STRENGTH_NORMAL, strength_normal;
         STRENGTH_SHEAR, strength_shear;
-        FRACTURE_WORK, fracture_work;
+        AREA, area;
         DISSIPATED_NORMAL, dissipated_normal;
         DISSIPATED_SHEAR, dissipated_shear;
         FRICTION_WORK, friction_work;
         APPROACH_REFERENCE, approach_reference;
         APPROACH_PLASTIC, approach_plastic;
-        AREA, area;
-        FINGERPRINT, fingerprint;
     }
 
     /// The key of slot `index`: the field's name, with `_1` and `_2` for the shear force's

@@ -31,7 +31,7 @@ fn version_and_sizes() {
     assert_eq!(dembond_abi_version(), ABI_VERSION);
     assert_eq!(dembond_abi_version(), DEMBOND_ABI_VERSION);
     assert_eq!(dembond_state_len(), DEMBOND_STATE_LEN);
-    assert_eq!(DEMBOND_STATE_LEN, 18);
+    assert_eq!(DEMBOND_STATE_LEN, 16);
     let v = unsafe { CStr::from_ptr(dembond_version()) }
         .to_str()
         .unwrap();

@@ -55,6 +55,21 @@ fn a_batch_count_that_no_array_can_have_is_refused() {
 #[test]
 fn every_entry_refuses_the_states_that_update_refuses() {
     let (p, good) = softened();
+    // The tags of the same law with a kn one ulp larger, and of the linear law.
+    let tag_of = |q: &LawParams| {
+        let mut s = [0.0; DEMBOND_STATE_LEN];
+        let g = common::section31(LawKind::ExponentialSoftening).1;
+        assert_eq!(dembond_bond_create(q, &g, s.as_mut_ptr()), Status::Ok);
+        s[DEMBOND_SLOT_TAG]
+    };
+    let other_parameters = tag_of(&LawParams {
+        kn: f64::from_bits(p.kn.to_bits() + 1),
+        ..p
+    });
+    let other_law = tag_of(&LawParams {
+        law: LawKind::LinearSoftening as u32,
+        ..p
+    });
     let corruptions = [
         (DEMBOND_SLOT_DAMAGE, 1.5, Status::InvalidState),
         (DEMBOND_SLOT_DAMAGE, -0.1, Status::InvalidState),
@@ -72,9 +87,14 @@ fn every_entry_refuses_the_states_that_update_refuses() {
             Status::InvalidState,
         ),
         (DEMBOND_SLOT_AREA, 0.0, Status::InvalidState),
-        (DEMBOND_SLOT_FRACTURE_WORK, -1.0, Status::InvalidState),
-        (DEMBOND_SLOT_FINGERPRINT, 12345.0, Status::ParameterMismatch),
+        (DEMBOND_SLOT_AREA, -1.0, Status::InvalidState),
         (DEMBOND_SLOT_TAG, 1.0, Status::InvalidState),
+        (
+            DEMBOND_SLOT_TAG,
+            other_parameters,
+            Status::ParameterMismatch,
+        ),
+        (DEMBOND_SLOT_TAG, other_law, Status::LawMismatch),
     ];
     let normal = [0.0, 0.6, 0.8];
     for (slot, value, status) in corruptions {

@@ -32,7 +32,7 @@ fn path() -> impl Strategy<Value = Vec<((f64, f64), usize)>> {
 /// the shear capacity S_sof + μF_n (compression side).
 fn capacity(params: &LawParams, st: &BondState, r: &Response) -> f64 {
     let law = params.validate().unwrap();
-    let work = st.fracture_work;
+    let work = law.fracture_work(st);
     let newton = Newton::default();
     let shear = r.force_shear.iter().map(|f| f * f).sum::<f64>().sqrt();
     let sof = |s: f64, k: f64| -> f64 {

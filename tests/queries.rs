@@ -38,7 +38,6 @@ fn properties_are_the_constants_of_creation() {
         assert_eq!((r.area, r.fracture_work), (0.01, work));
         assert_eq!((r.law, r.broken), (kind as u32, 0));
         assert_eq!(s[DEMBOND_SLOT_AREA], 0.01);
-        assert_eq!(s[DEMBOND_SLOT_FRACTURE_WORK], work);
     }
 }
 
@@ -159,7 +158,7 @@ fn every_name_has_one_key_that_reads_back() {
     for (name, index) in [
         ("damage", DEMBOND_SLOT_DAMAGE),
         ("area", DEMBOND_SLOT_AREA),
-        ("fingerprint", DEMBOND_SLOT_FINGERPRINT),
+        ("tag", DEMBOND_SLOT_TAG),
         ("force_shear", DEMBOND_SLOT_FORCE_SHEAR),
         ("force_shear_2", DEMBOND_SLOT_FORCE_SHEAR + 2),
     ] {

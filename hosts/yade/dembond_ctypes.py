@@ -84,6 +84,17 @@ class Response(C.Structure):
     ]
 
 
+class BondProperties(C.Structure):
+    _fields_ = [
+        ("strength_normal", C.c_double),
+        ("strength_shear", C.c_double),
+        ("area", C.c_double),
+        ("fracture_work", C.c_double),
+        ("law", C.c_uint32),
+        ("broken", C.c_uint32),
+    ]
+
+
 def release_dir():
     return os.path.join(os.environ.get("CARGO_TARGET_DIR") or os.path.join(REPO, "target"), "release")
 
@@ -134,6 +145,9 @@ def _declare(L):
         C.POINTER(Response)]
     L.dembond_bond_query.restype = C.c_int32
     L.dembond_bond_query.argtypes = [C.POINTER(LawParams), C.POINTER(C.c_double), C.POINTER(Response)]
+    L.dembond_bond_properties.restype = C.c_int32
+    L.dembond_bond_properties.argtypes = [
+        C.POINTER(LawParams), C.POINTER(C.c_double), C.POINTER(BondProperties)]
 
 
 def _last_error(L):
@@ -250,7 +264,11 @@ class Bond:
         return self.slot("strength_normal")
 
     def fracture_work(self):
-        return self.slot("fracture_work")
+        """A*g_f (J): the area is in the state, the work from dembond_bond_properties."""
+        p = BondProperties()
+        _check(lib().dembond_bond_properties(C.byref(self.params), self.state, C.byref(p)),
+               "dembond_bond_properties")
+        return p.fracture_work
 
     def stiffness_normal(self):
         return self.query().stiffness_normal

@@ -113,22 +113,21 @@ pub fn prefetch_ahead() -> usize {
     PREFETCH_AHEAD
 }
 
-/// Ask the cache for a state block, a hint only: the lines of its bytes 0, 64 and 128 (a block
-/// of 144 bytes that spans four lines ends in the line where the next block starts). Public for
-/// the laws bench's memory floor, which must stream the blocks as the batch does.
+/// Ask the cache for a state block, a hint only: the lines of its first byte and of its 65th
+/// (a block that spans three lines ends in the line where the next block starts). Public for the
+/// laws bench's memory floor, which must stream the blocks as the batch does.
 #[doc(hidden)]
 #[inline(always)]
 pub fn prefetch_block(block: &[f64; STATE_LEN]) {
-    const _: () = assert!(STATE_LEN * 8 > 128 && STATE_LEN * 8 <= 192);
+    const _: () = assert!(STATE_LEN * 8 == 128);
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
         let start = block.as_ptr().cast::<i8>();
-        // SAFETY: a prefetch reads nothing and never faults; the addresses lie in the block.
+        // SAFETY: a prefetch reads nothing and never faults; both addresses lie in the block.
         unsafe {
             _mm_prefetch::<_MM_HINT_T0>(start);
             _mm_prefetch::<_MM_HINT_T0>(start.add(64));
-            _mm_prefetch::<_MM_HINT_T0>(start.add(128));
         }
     }
     #[cfg(not(target_arch = "x86_64"))]

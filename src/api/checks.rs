@@ -3,8 +3,8 @@
 //! each value checked to name the fault, and the state is never written.
 
 use super::types::{Error, Result, Status};
-use crate::laws::{self, LawKind};
-use crate::state::{BondState, STATE_LEN, STATE_MAGIC};
+use crate::laws;
+use crate::state::{read_tag, BondState, STATE_LEN};
 
 /// Whether the increments are finite (m): no branch.
 #[inline(always)]
@@ -18,28 +18,14 @@ pub(super) fn increments_finite(du_n: f64, du_s: [f64; 3]) -> bool {
 pub(super) fn state_ok(law: &laws::Law, st: &BondState) -> bool {
     let [even, odd] = block_lanes(st);
     let sum = even + odd;
-    (st.tag == law.kind.state_tag())
+    (st.tag.to_bits() == law.state_tag.to_bits())
         & (st.damage >= 0.0)
         & (st.damage <= 1.0)
         & ((st.broken == 0.0) | (st.broken == 1.0))
         & (st.strength_normal > 0.0)
         & (st.strength_shear > 0.0)
-        & (st.area > 0.0)
-        & (st.fingerprint.to_bits() == law.fingerprint.to_bits())
-        & work_ok(law, st)
+        & positive_finite(st.area)
         & sum.is_finite()
-}
-
-/// The fracture work's check: positive and finite for a softening law, +0.0 for the contact bond
-/// (as `create` leaves it; a −0.0 fails here, and the diagnosis then accepts it), as integer
-/// compares on the bits.
-#[inline(always)]
-fn work_ok(law: &laws::Law, st: &BondState) -> bool {
-    if law.kind.softens() {
-        positive_finite(st.fracture_work)
-    } else {
-        st.fracture_work.to_bits() == 0
-    }
 }
 
 /// The sum of every value in the block, in two lanes (packed adds), for the checks: finite when
@@ -59,8 +45,9 @@ fn block_lanes(st: &BondState) -> [f64; 2] {
 
 /// Check a state block against the law; returns the typed view.
 ///
-/// The common case costs a few compares: the tag, the ranges of D_f and of the broken flag, the
-/// signs of the strengths and of the fracture work, combined without branches, and one sum that
+/// The common case costs a few compares: the tag (the law and the parameters' fingerprint), the
+/// ranges of D_f and of the broken flag, the signs of the strengths and of the area, combined
+/// without branches, and one sum that
 /// is finite when every force, displacement, strength and energy is (a NaN or an infinity
 /// propagates). Only when that fails is each value checked to name the fault.
 #[inline(always)]
@@ -83,26 +70,26 @@ pub(super) fn checked_state<'a>(
 #[inline(never)]
 pub(super) fn diagnose_state(law: &laws::Law, st: &BondState) -> Result<()> {
     let bad = |what: &str| Err(Error::new(Status::InvalidState, format!("state: {what}")));
-    if st.tag != law.kind.state_tag() {
-        if LawKind::all().iter().all(|k| k.state_tag() != st.tag) {
+    if st.tag.to_bits() != law.state_tag.to_bits() {
+        let Some((id, fingerprint)) = read_tag(st.tag) else {
             return bad("tag is not a dembond state tag (was the block filled by create?)");
+        };
+        if id != law.kind as u32 {
+            return Err(Error::new(
+                Status::LawMismatch,
+                format!(
+                    "state: made for law {id} but updated with law {}",
+                    law.kind as u32
+                ),
+            ));
         }
-        return Err(Error::new(
-            Status::LawMismatch,
-            format!(
-                "state: made for law {} but updated with law {}",
-                st.tag - STATE_MAGIC,
-                law.kind as u32
-            ),
-        ));
-    }
-    if st.fingerprint.to_bits() != law.fingerprint.to_bits() {
+        let expected = read_tag(law.state_tag).map_or(0, |(_, f)| f);
         return Err(Error::new(
             Status::ParameterMismatch,
             format!(
-                "state: created with other law parameters (fingerprint {}; these parameters give \
-                 {}): K_n, K_s, the strengths, the strength unit, μ or g_f differ",
-                st.fingerprint, law.fingerprint
+                "state: created with other law parameters (fingerprint {fingerprint:#x}; these \
+                 parameters give {expected:#x}): K_n, K_s, the strengths, the strength unit, μ \
+                 or g_f differ"
             ),
         ));
     }
@@ -118,13 +105,8 @@ pub(super) fn diagnose_state(law: &laws::Law, st: &BondState) -> Result<()> {
         && st.strength_shear > 0.0
         && st.area.is_finite()
         && st.area > 0.0;
-    let work_ok = if law.kind.softens() {
-        st.fracture_work.is_finite() && st.fracture_work > 0.0
-    } else {
-        st.fracture_work == 0.0
-    };
-    if !(strengths_ok && work_ok) {
-        return bad("strength, area or fracture work is not positive and finite");
+    if !strengths_ok {
+        return bad("a strength or the area is not positive and finite");
     }
     let finite = st.force_normal.is_finite()
         && st.force_shear.iter().all(|f| f.is_finite())
@@ -140,8 +122,8 @@ pub(super) fn diagnose_state(law: &laws::Law, st: &BondState) -> Result<()> {
     Ok(())
 }
 
-/// The batch loop's test of a bond before [`super::step::elastic_store`]: its state passes every check of
-/// [`state_ok`], it is intact and undamaged, and the increments are finite; as one expression
+/// The batch loop's test of a bond before [`super::step::elastic_store`]: its state passes every
+/// check of [`state_ok`], it is intact and undamaged, and the increments are finite; as one expression
 /// with one sum (of the block, [`block_lanes`], and the increments). D_f = 0 and the broken flag
 /// 0 make the range checks of [`state_ok`] needless. False does not name a fault: the caller
 /// takes the out-of-line path, which checks each value.
@@ -159,13 +141,11 @@ pub(super) fn intact_and_valid<const DIM: usize>(
     }
     // On the bits, as integer compares: the tag exactly, D_f and the flag +0.0 (a −0.0 takes
     // the out-of-line path, which is right for it too).
-    (st.tag.to_bits() == law.kind.state_tag().to_bits())
+    (st.tag.to_bits() == law.state_tag.to_bits())
         & ((st.damage.to_bits() | st.broken.to_bits()) == 0)
         & positive_finite(st.strength_normal)
         & positive_finite(st.strength_shear)
         & positive_finite(st.area)
-        & (st.fingerprint.to_bits() == law.fingerprint.to_bits())
-        & work_ok(law, st)
         & (lanes[0] + lanes[1]).is_finite()
 }
 

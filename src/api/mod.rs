@@ -101,7 +101,7 @@ pub fn bond_properties(params: &LawParams, state: &[f64; STATE_LEN]) -> Result<B
         strength_normal: st.strength_normal,
         strength_shear: st.strength_shear,
         area: st.area,
-        fracture_work: st.fracture_work,
+        fracture_work: law.fracture_work(&st),
         law: law.kind as u32,
         broken: st.is_broken() as u32,
     })

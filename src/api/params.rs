@@ -36,7 +36,12 @@ impl LawParams {
             newton,
             compliance_normal: 1.0 / self.kn,
             compliance_shear: 1.0 / self.ks,
-            fingerprint: self.fingerprint(kind),
+            fracture_energy: if kind.softens() {
+                self.fracture_energy
+            } else {
+                0.0
+            },
+            state_tag: crate::state::tag(kind as u32, self.fingerprint(kind)),
         })
     }
 
@@ -84,14 +89,13 @@ impl LawParams {
         })
     }
 
-    /// The fingerprint that a state created with these parameters carries
-    /// ([`crate::state::BondState::fingerprint`]): of the values that give a state its meaning
-    /// (the law, the strength unit, K_n, K_s, the strengths, μ and, for a softening law, g_f),
-    /// not of the inversion options. Each value's bits rotated by its own amount and XORed, so
-    /// that any one value that differs changes it, in a few instructions (every entry validates
-    /// its parameters); folded to 52 bits and held in [2^52, 2^53), an integer exact as a double
-    /// and never zero.
-    fn fingerprint(&self, kind: LawKind) -> f64 {
+    /// The fingerprint that the tag of a state created with these parameters carries
+    /// ([`crate::state::tag`]): of the values that give a state its meaning (the law, the strength
+    /// unit, K_n, K_s, the strengths, μ and, for a softening law, g_f), not of the inversion
+    /// options. Each value's bits rotated by its own amount and XORed, so that any one value that
+    /// differs changes it, in a few instructions (every entry validates its parameters), then
+    /// folded to the 44 bits a tag keeps.
+    fn fingerprint(&self, kind: LawKind) -> u64 {
         let g_f = if kind.softens() {
             self.fracture_energy
         } else {
@@ -110,8 +114,7 @@ impl LawParams {
             .iter()
             .zip(0u32..)
             .fold(0u64, |h, (w, k)| h ^ w.rotate_left(9 * k));
-        const LOW: u64 = (1 << 52) - 1;
-        (((mixed ^ (mixed >> 52)) & LOW) | (1 << 52)) as f64
+        mixed ^ (mixed >> 44)
     }
 }
 

@@ -23,8 +23,10 @@ use std::ffi::c_char;
 /// library's soname is `libdembond.so.DEMBOND_ABI_VERSION`.
 pub const DEMBOND_ABI_VERSION: u32 = 3;
 /// Number of doubles in one bond state block.
-pub const DEMBOND_STATE_LEN: usize = 18;
-/// Slot of the tag: a constant that marks a block filled by `dembond_bond_create`, and its law.
+pub const DEMBOND_STATE_LEN: usize = 16;
+/// Slot of the tag: what made the block (a block filled by `dembond_bond_create`, its law and a
+/// fingerprint of its law parameters; entries refuse another law's block with
+/// `DEMBOND_STATUS_LAW_MISMATCH` and another parameters' with `DEMBOND_STATUS_PARAMETER_MISMATCH`).
 pub const DEMBOND_SLOT_TAG: usize = 0;
 /// Slot of the normal force F_n (N, compression positive) in the state block.
 pub const DEMBOND_SLOT_FORCE_NORMAL: usize = 1;
@@ -41,8 +43,8 @@ pub const DEMBOND_SLOT_BROKEN: usize = 7;
 pub const DEMBOND_SLOT_STRENGTH_NORMAL: usize = 8;
 /// Slot of the bond's shear strength S_s (N).
 pub const DEMBOND_SLOT_STRENGTH_SHEAR: usize = 9;
-/// Slot of the bond's fracture work A·g_f (J; zero for the contact bond).
-pub const DEMBOND_SLOT_FRACTURE_WORK: usize = 10;
+/// Slot of the bond area A (m²); the fracture work is A·g_f (`dembond_bond_properties`).
+pub const DEMBOND_SLOT_AREA: usize = 10;
 /// Slot of the fracture energy dissipated by the normal spring (J).
 pub const DEMBOND_SLOT_DISSIPATED_NORMAL: usize = 11;
 /// Slot of the fracture energy dissipated by the shear spring (J).
@@ -53,11 +55,6 @@ pub const DEMBOND_SLOT_FRICTION_WORK: usize = 13;
 pub const DEMBOND_SLOT_APPROACH_REFERENCE: usize = 14;
 /// Slot of the plastic approach (m) at which a damaged bond's normal spring carries no force.
 pub const DEMBOND_SLOT_APPROACH_PLASTIC: usize = 15;
-/// Slot of the bond area A (m²).
-pub const DEMBOND_SLOT_AREA: usize = 16;
-/// Slot of the fingerprint of the law parameters the bond was created with (an integer held as
-/// a double; entries refuse a mismatch with `DEMBOND_STATUS_PARAMETER_MISMATCH`).
-pub const DEMBOND_SLOT_FINGERPRINT: usize = 17;
 /// An exponential bond breaks once its softened strength falls below this fraction of S_α (the
 /// energy of the tail left unworked is then below this fraction of A·g_f).
 pub const DEMBOND_BREAK_STRENGTH_RATIO: f64 = 1e-6;
@@ -82,15 +79,13 @@ const _: () = {
     assert!(DEMBOND_SLOT_BROKEN == slot::BROKEN);
     assert!(DEMBOND_SLOT_STRENGTH_NORMAL == slot::STRENGTH_NORMAL);
     assert!(DEMBOND_SLOT_STRENGTH_SHEAR == slot::STRENGTH_SHEAR);
-    assert!(DEMBOND_SLOT_FRACTURE_WORK == slot::FRACTURE_WORK);
     assert!(DEMBOND_SLOT_DISSIPATED_NORMAL == slot::DISSIPATED_NORMAL);
     assert!(DEMBOND_SLOT_DISSIPATED_SHEAR == slot::DISSIPATED_SHEAR);
     assert!(DEMBOND_SLOT_FRICTION_WORK == slot::FRICTION_WORK);
     assert!(DEMBOND_SLOT_APPROACH_REFERENCE == slot::APPROACH_REFERENCE);
     assert!(DEMBOND_SLOT_APPROACH_PLASTIC == slot::APPROACH_PLASTIC);
     assert!(DEMBOND_SLOT_AREA == slot::AREA);
-    assert!(DEMBOND_SLOT_FINGERPRINT == slot::FINGERPRINT);
-    assert!(slot::KEYS.len() == 16);
+    assert!(slot::KEYS.len() == 14);
     assert!(
         DEMBOND_BREAK_STRENGTH_RATIO == crate::laws::exponential_softening::BREAK_STRENGTH_RATIO
     );

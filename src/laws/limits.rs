@@ -29,7 +29,7 @@ pub struct Limits {
 /// The curve of bond `st` of law `law` in the direction `dir`.
 pub fn in_direction(law: &Law, st: &BondState, dir: Direction) -> Limits {
     let k = dir.stiffness(law.kn, law.ks);
-    let work = st.fracture_work;
+    let work = law.fracture_work(st);
     let (strength, softening_limit, fracture_energy) = match law.kind {
         LawKind::ContactBond => {
             let s = contact_bond::strength_in_direction(st, dir);

@@ -23,7 +23,7 @@ pub mod softening;
 
 pub use elastic::{inside_initial_strength, stays_elastic, try_elastic, ElasticTrial};
 
-use crate::state::{BondState, STATE_MAGIC};
+use crate::state::BondState;
 use std::ffi::CStr;
 
 /// A key of the names tables as `&str` (every key is ASCII).
@@ -111,11 +111,6 @@ impl LawKind {
     /// Every key, for messages: "contact_bond, linear_softening or exponential_softening".
     pub fn key_list() -> String {
         key_list(LawKind::all().map(LawKind::key))
-    }
-
-    /// The value that tags a state block of this law.
-    pub fn state_tag(self) -> f64 {
-        STATE_MAGIC + self as u32 as f64
     }
 }
 
@@ -256,9 +251,22 @@ pub struct Law {
     pub compliance_normal: f64,
     /// Shear compliance 1/K_s (m/N), filled by validation.
     pub compliance_shear: f64,
-    /// The fingerprint of the parameters this law was validated from, which a state created
-    /// with them carries ([`BondState::fingerprint`]); the laws do not read it.
-    pub fingerprint: f64,
+    /// Fracture energy g_f (J/m²); 0 for the contact bond. A bond's fracture work is this times
+    /// its area ([`Law::fracture_work`]).
+    pub fracture_energy: f64,
+    /// The tag of a state created with the parameters this law was validated from: the law and
+    /// their fingerprint ([`crate::state::tag`]). The laws write it at creation and read nothing
+    /// from it.
+    pub state_tag: f64,
+}
+
+impl Law {
+    /// The fracture work A·g_f (J) of bond `st`, the energy a full breakage dissipates (Eq. (12)):
+    /// the same product that creation formed, so the same value to the bit.
+    #[inline(always)]
+    pub fn fracture_work(&self, st: &BondState) -> f64 {
+        self.fracture_energy * st.area
+    }
 }
 
 /// The per-bond constants fixed at creation from the geometry (section 2.3).
@@ -301,16 +309,14 @@ pub fn snap_back_margin(law: &Law, strength: &BondStrength) -> f64 {
 /// the bond starts with the contact force K_n·max(overlap, 0) and no shear force.
 pub fn create(law: &Law, strength: &BondStrength, overlap: f64) -> BondState {
     BondState {
-        tag: law.kind.state_tag(),
+        tag: law.state_tag,
         force_normal: law.kn * overlap.max(0.0),
         approach: overlap,
         approach_reference: overlap.min(0.0),
         approach_plastic: overlap.min(0.0),
         strength_normal: strength.normal,
         strength_shear: strength.shear,
-        fracture_work: strength.fracture_work,
         area: strength.area,
-        fingerprint: law.fingerprint,
         ..BondState::default()
     }
 }

@@ -23,8 +23,8 @@ use crate::state::BondState;
 /// The tension-side update of a damaged bond by itself, from a state that it only reads: what
 /// [`crate::laws::update`] writes when it advances the bond by `du_n`, `du_s` (m), bit for bit, for
 /// a bond that is damaged (0 < D_f < 1), not broken, and loaded on the tension side. None for every
-/// other case, and for the step that breaks the bond ([`frictional_contact::break_bond`] writes
-/// more); the full update handles those. A host's batch takes this path without backing the state
+/// other case, and for the step that breaks the bond
+/// ([`crate::laws::frictional_contact::break_bond`] writes more); the full update handles those. A host's batch takes this path without backing the state
 /// up, because nothing is written here.
 #[inline(always)]
 pub fn try_tension<C: FromBond>(

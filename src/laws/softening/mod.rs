@@ -194,7 +194,7 @@ impl<C: FromBond> Trial<C> {
             resultant,
             (law.compliance_normal, law.compliance_shear),
             (st.strength_normal, st.strength_shear),
-            st.fracture_work,
+            law.fracture_work(st),
         );
         let curve = C::from_spring(&spring);
         // A start for the inversion: the κ that the stored force implies by Eq. (10), exact while
@@ -390,14 +390,14 @@ fn compression_shear<C: FromBond>(law: &Law, st: &mut BondState, f_n: f64, f_s: 
     let shear = norm3(f_s);
     let friction = law.friction * f_n;
     let excess = shear - friction; // F_s − μF_n, the ordinate of Fig. 5 in shear
-    let inv_s = 1.0 / st.strength_shear;
+    let (inv_s, work) = (1.0 / st.strength_shear, law.fracture_work(st));
     let curve = C::from_spring(&Spring {
         s: st.strength_shear,
         inv_s,
         k: law.ks,
         compliance: law.compliance_shear,
-        work: st.fracture_work,
-        softening_stiffness: 1.0 / (2.0 * st.fracture_work * inv_s * inv_s - law.compliance_shear),
+        work,
+        softening_stiffness: 1.0 / (2.0 * work * inv_s * inv_s - law.compliance_shear),
     });
     let guess = || {
         let stored = norm3(st.force_shear) - law.friction * st.force_normal.max(0.0);

@@ -192,6 +192,11 @@ pub fn crack_extent(
     let mut e = CrackExtent::default();
     let (mut top_broken, mut top_soft) = (a, a);
     let mut weighted = 0.0;
+    let law = model
+        .bonds
+        .params
+        .validate()
+        .expect("validated at creation");
     for (k, block) in states.iter().enumerate() {
         let st = dembond::state::BondState::from_slice(block);
         if st.damage <= 0.0 {
@@ -211,11 +216,8 @@ pub fn crack_extent(
                 top_soft = top_soft.max(c[1]);
             }
             let g = st.dissipated_normal + st.dissipated_shear;
-            let share = if st.fracture_work > 0.0 {
-                g / st.fracture_work
-            } else {
-                0.0
-            };
+            let work = law.fracture_work(st);
+            let share = if work > 0.0 { g / work } else { 0.0 };
             e.process_zone_dissipated_j += g;
             weighted += g * share;
             e.process_zone_work_fraction_max = e.process_zone_work_fraction_max.max(share);
