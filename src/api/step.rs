@@ -47,13 +47,7 @@ pub(super) fn elastic_store<const DIM: usize>(
     du_n: f64,
     du_s: [f64; 3],
 ) -> bool {
-    match laws::try_elastic::<DIM>(law, st, du_n, du_s) {
-        Some(trial) if trial.is_finite() => {
-            trial.store(st);
-            true
-        }
-        _ => false,
-    }
+    laws::try_elastic::<DIM>(law, st, du_n, du_s, laws::ElasticTrial::is_finite)
 }
 
 /// One update with a validated law, without building the response. The state is untouched on

@@ -48,32 +48,47 @@ impl ElasticTrial {
 }
 
 /// The elastic step of an intact, undamaged bond (the caller has checked that: [`stays_elastic`]
-/// is the whole test) advanced by `du_n` and `du_s` (m), where the trial forces stay inside the
-/// initial strength; None otherwise. `DIM` is the number of shear components the caller gives
-/// (1 in 2D, 3 in 3D): with `DIM` = 1 and a stored shear on the first axis (+0.0 on the others,
-/// as `create` leaves them) the other components are constants, +0.0 + K_s·(+0.0) being +0.0 for
-/// a validated K_s, which leaves their arithmetic out.
+/// is the whole test) advanced by `du_n` and `du_s` (m): where the trial forces stay inside the
+/// initial strength and `accept` takes the values (a caller that stores only finite values gives
+/// [`ElasticTrial::is_finite`]), they are stored and the result is true; else the state is
+/// untouched. `DIM` is the number of shear components the caller gives (1 in 2D, 3 in 3D): with
+/// `DIM` = 1 and a stored shear on the first axis (+0.0 on the others, as `create` leaves them)
+/// the other components are constants, +0.0 + K_s·(+0.0) being +0.0 for a validated K_s, which
+/// leaves their arithmetic and their stores out (each case below has its own layout, so that
+/// the test, `accept` and the stores see the zeros as constants).
 #[inline(always)]
 pub fn try_elastic<const DIM: usize>(
     law: &Law,
-    st: &BondState,
+    st: &mut BondState,
     du_n: f64,
     du_s: [f64; 3],
-) -> Option<ElasticTrial> {
+    accept: impl Fn(&ElasticTrial) -> bool,
+) -> bool {
     let force_normal = st.force_normal + law.kn * du_n;
     let approach = st.approach + du_n;
-    let planar = DIM == 1 && st.force_shear[1].to_bits() == 0 && st.force_shear[2].to_bits() == 0;
-    let force_shear = if planar {
-        [st.force_shear[0] + law.ks * du_s[0], 0.0, 0.0]
-    } else {
-        std::array::from_fn(|k| st.force_shear[k] + law.ks * du_s[k])
-    };
-    inside_initial_strength(law, st, force_normal, force_shear).then_some(ElasticTrial {
+    let trial = |force_shear, planar| ElasticTrial {
         approach,
         force_normal,
         force_shear,
         planar,
-    })
+    };
+    if DIM == 1 && st.force_shear[1].to_bits() == 0 && st.force_shear[2].to_bits() == 0 {
+        let t = trial([st.force_shear[0] + law.ks * du_s[0], 0.0, 0.0], true);
+        let ok = inside_initial_strength(law, st, force_normal, t.force_shear) && accept(&t);
+        if ok {
+            t.store(st);
+        }
+        return ok;
+    }
+    let t = trial(
+        std::array::from_fn(|k| st.force_shear[k] + law.ks * du_s[k]),
+        false,
+    );
+    let ok = inside_initial_strength(law, st, force_normal, t.force_shear) && accept(&t);
+    if ok {
+        t.store(st);
+    }
+    ok
 }
 
 /// For given trial forces `f_n`, `f_s` (N): whether the bond is intact and undamaged and they
