@@ -5,12 +5,14 @@
 # rounds. The machine is shared and its speed drifts over minutes: interleaving puts each pair
 # under about the same load, so each round's ratio is fairer than two figures taken apart. Prints
 # each round's figures and new/old ratios (below 1 is faster), then their medians. Prints figures;
-# no assertions. About a minute per round once both are built.
-#   bash scripts/speed_builds.sh OLD [ROUNDS]   # e.g. bash scripts/speed_builds.sh 517f09f 5
+# no assertions. About a minute per round once both are built. With --record, the medians are
+# appended to results/speed_history.csv (the one record of speed over time).
+#   bash scripts/speed_builds.sh OLD [ROUNDS] [--record]   # e.g. ... 517f09f 7 --record
 set -euo pipefail
 cd "$(dirname "$0")/.."
 old_rev="${1:?usage: speed_builds.sh OLD_REVISION [ROUNDS]}"
 rounds="${2:-5}"
+record="${3:-}"
 # Outside the workspace (a tree inside it would be taken for one of its members).
 old_dir="${TMPDIR:-/tmp}/dembond_speed_builds/$(git rev-parse --short "$old_rev")"
 if [ ! -d "$old_dir" ]; then
@@ -57,4 +59,16 @@ printf '%s\n' "${rows[@]}" | awk '
         return n % 2 ? a[(n+1)/2] : (a[n/2] + a[n/2+1]) / 2
     }
     { x5[NR]=$6; x6[NR]=$7; xl[NR]=$10 }
-    END { printf "median new/old: elastic 1e5 %.3f, elastic 1e6 %.3f, layer time %.3f (below 1 is faster)\n", median(x5, NR), median(x6, NR), median(xl, NR) }'
+    END { printf "median new/old: elastic 1e5 %.3f, elastic 1e6 %.3f, layer time %.3f (below 1 is faster)\n", median(x5, NR), median(x6, NR), median(xl, NR) }' | tee /dev/stderr |
+    if [ "$record" = --record ]; then
+        history=results/speed_history.csv
+        [ -f "$history" ] || echo "date_utc,old,new,rounds,elastic_1e5_ratio,elastic_1e6_ratio,layer_time_ratio,cpu" > "$history"
+        sed -E "s/.*elastic 1e5 ([0-9.]+), elastic 1e6 ([0-9.]+), layer time ([0-9.]+).*/\1,\2,\3/" |
+            awk -v d="$(date -u '+%Y-%m-%d %H:%M')" -v o="$(git rev-parse --short "$old_rev")" \
+                -v n="$(git rev-parse --short HEAD)" -v r="$rounds" \
+                -v c="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs | tr ',' ' ')" \
+                '{print d "," o "," n "," r "," $0 "," c}' >> "$history"
+        echo "appended to $history"
+    else
+        cat > /dev/null
+    fi
