@@ -6,6 +6,17 @@ use crate::api::{self, BondProperties, DirectionLimits, Geometry, LawParams, Res
 use crate::state::STATE_LEN;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+/// Write a result into the caller's `out` and return OK, or record its error.
+fn put<T>(out: &mut T, result: api::Result<T>) -> Status {
+    match result {
+        Ok(r) => {
+            *out = r;
+            Status::Ok
+        }
+        Err(e) => fail(e),
+    }
+}
+
 /// Check the parameters and geometry of a bond without creating it (snap-back included).
 #[no_mangle]
 pub extern "C" fn dembond_bond_validate(
@@ -27,13 +38,7 @@ pub extern "C" fn dembond_bond_create(
 ) -> Status {
     guard!({
         let (p, g, s) = (arg!(params), arg!(geometry), state_block!(state));
-        match api::create(p, g) {
-            Ok(block) => {
-                *s = block;
-                Status::Ok
-            }
-            Err(e) => fail(e),
-        }
+        put(s, api::create(p, g))
     })
 }
 
@@ -238,13 +243,7 @@ pub extern "C" fn dembond_bond_query(
     guard!({
         let (p, s) = (arg!(params), state_view!(state));
         let o = arg!(mut out);
-        match api::query(p, s) {
-            Ok(r) => {
-                *o = r;
-                Status::Ok
-            }
-            Err(e) => fail(e),
-        }
+        put(o, api::query(p, s))
     })
 }
 
@@ -278,13 +277,7 @@ pub extern "C" fn dembond_bond_properties(
     guard!({
         let (p, s) = (arg!(params), state_view!(state));
         let o = arg!(mut out);
-        match api::bond_properties(p, s) {
-            Ok(r) => {
-                *o = r;
-                Status::Ok
-            }
-            Err(e) => fail(e),
-        }
+        put(o, api::bond_properties(p, s))
     })
 }
 
@@ -301,12 +294,6 @@ pub extern "C" fn dembond_bond_direction(
     guard!({
         let (p, s) = (arg!(params), state_view!(state));
         let o = arg!(mut out);
-        match api::direction_limits(p, s, alpha) {
-            Ok(r) => {
-                *o = r;
-                Status::Ok
-            }
-            Err(e) => fail(e),
-        }
+        put(o, api::direction_limits(p, s, alpha))
     })
 }

@@ -45,23 +45,18 @@ pub extern "C" fn dembond_law_kind_key(law: u32) -> *const c_char {
 /// message, for any other text.
 #[no_mangle]
 pub extern "C" fn dembond_law_kind_from_key(key: *const c_char, law: *mut u32) -> Status {
-    guard!({
-        let out = arg!(mut law);
-        let k = match text(key, "key") {
-            Ok(k) => k,
-            Err(status) => return status,
-        };
-        match LawKind::from_key(k) {
-            Some(kind) => {
-                *out = kind as u32;
-                Status::Ok
-            }
-            None => fail(api::Error {
+    guard!(lookup(
+        key,
+        law,
+        "law",
+        |k| LawKind::from_key(k).map(|l| l as u32),
+        |k| {
+            api::Error {
                 status: Status::UnknownLaw,
                 message: format!("law {k:?} is not one of {}", LawKind::key_list()),
-            }),
+            }
         }
-    })
+    ))
 }
 
 /// The key of the inversion method `method` (`DEMBOND_INVERSION_METHOD_*`), e.g.
@@ -78,26 +73,14 @@ pub extern "C" fn dembond_inversion_method_from_key(
     key: *const c_char,
     method: *mut u32,
 ) -> Status {
-    guard!({
-        let out = arg!(mut method);
-        let k = match text(key, "key") {
-            Ok(k) => k,
-            Err(status) => return status,
-        };
-        match InversionMethod::from_key(k) {
-            Some(m) => {
-                *out = m as u32;
-                Status::Ok
-            }
-            None => fail(api::Error {
-                status: Status::InvalidParameter,
-                message: format!(
-                    "inversion {k:?} is not one of {}",
-                    InversionMethod::key_list()
-                ),
-            }),
-        }
-    })
+    let find = |k: &str| InversionMethod::from_key(k).map(|m| m as u32);
+    guard!(lookup(key, method, "method", find, |k| api::Error {
+        status: Status::InvalidParameter,
+        message: format!(
+            "inversion {k:?} is not one of {}",
+            InversionMethod::key_list()
+        ),
+    }))
 }
 
 /// The key of state slot `slot` (0 ≤ slot < `DEMBOND_STATE_LEN`), e.g. "damage" for
@@ -111,21 +94,33 @@ pub extern "C" fn dembond_state_slot_key(slot: usize) -> *const c_char {
 /// The slot of the key `key` into `*slot`; `DEMBOND_STATUS_INVALID_PARAMETER` for any other text.
 #[no_mangle]
 pub extern "C" fn dembond_state_slot_from_key(key: *const c_char, slot: *mut usize) -> Status {
-    guard!({
-        let out = arg!(mut slot);
-        let k = match text(key, "key") {
-            Ok(k) => k,
-            Err(status) => return status,
-        };
-        match slot::from_key(k) {
-            Some(i) => {
-                *out = i;
-                Status::Ok
-            }
-            None => fail(api::Error {
-                status: Status::InvalidParameter,
-                message: format!("{k:?} is not the key of a state slot"),
-            }),
+    guard!(lookup(key, slot, "slot", slot::from_key, |k| api::Error {
+        status: Status::InvalidParameter,
+        message: format!("{k:?} is not the key of a state slot"),
+    }))
+}
+
+/// The value of the key `key` by `find` into `*out` (named `name` in a message), or `miss`'s error.
+fn lookup<T>(
+    key: *const c_char,
+    out: *mut T,
+    name: &str,
+    find: impl FnOnce(&str) -> Option<T>,
+    miss: impl FnOnce(&str) -> api::Error,
+) -> Status {
+    // SAFETY: null or a valid pointer to a T (pointer contract of the module).
+    let Some(out) = (unsafe { out.as_mut() }) else {
+        return null(name);
+    };
+    let k = match text(key, "key") {
+        Ok(k) => k,
+        Err(status) => return status,
+    };
+    match find(k) {
+        Some(value) => {
+            *out = value;
+            Status::Ok
         }
-    })
+        None => fail(miss(k)),
+    }
 }
