@@ -5,7 +5,7 @@
  * Per-bond state is caller-owned: DEMBOND_STATE_LEN doubles per bond, filled by dembond_bond_create.
  * Every function returns a DembondStatus (the identity and key lookups return their value);
  * dembond_last_error_message gives the detailed message. A state made with other parameters is
- * refused (DEMBOND_STATUS_PARAMETER_MISMATCH): see DEMBOND_SLOT_FINGERPRINT.
+ * refused (DEMBOND_STATUS_PARAMETER_MISMATCH): see DEMBOND_SLOT_TAG.
  */
 
 #ifndef DEMBOND_H

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The project's test command (README, .ci/run): formatting, lints, the API docs, then every test in release mode,
-# then the hosts and cross-checks against other DEM codes. It installs what those need first (YADE
-# from Debian, the LAMMPS wheel and MPICH from PyPI into a venv under target/; about two minutes
-# the first time, nothing when present), so it passes on a fresh machine.
+# then the hosts and cross-checks against other DEM codes. It installs what those need first
+# (scripts/install_test_deps.sh: a C/C++ compiler, cmake, pkg-config and YADE from Debian; the
+# LAMMPS wheel and MPICH from PyPI into a venv under target/; a few minutes the first time,
+# nothing when present), so it passes on a fresh machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash hosts/yade/install.sh
+bash scripts/install_test_deps.sh
 cargo fmt --check
 cargo clippy --release --all-targets -- -D warnings
 python3 scripts/long_functions.py   # no function over 100 lines

@@ -102,7 +102,7 @@ const EXPONENTIAL: u32 = LawKind::ExponentialSoftening as u32;
 
 /// How many bonds ahead the batch loops ask for a state block: a batch larger than the L2 cache
 /// streams the blocks from memory, and the hardware prefetcher alone left the loops waiting on
-/// them (docs/results.md, "Speed").
+/// them (docs/performance.md).
 const PREFETCH_AHEAD: usize = 16;
 
 /// [`PREFETCH_AHEAD`], for the laws bench's memory floor (a function, not a public constant,
@@ -152,7 +152,7 @@ const LONG_RUN: usize = 16;
 /// failure kept is the one of least index. Leaving the loop for every bond that is not elastic,
 /// among elastic bonds as in a packing, costs the way in and out per softening bond, and
 /// keeps softening updates (each a dependent chain of square roots, divisions and exponentials)
-/// from overlapping (docs/results.md, "Speed").
+/// from overlapping (docs/performance.md).
 #[inline(always)]
 fn batch_loop<const DIM: usize, const KIND: u32>(
     law: &laws::Law,

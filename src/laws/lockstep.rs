@@ -13,7 +13,7 @@ use super::Newton;
 
 /// How many inversions run in lockstep: two vector registers of four with AVX2. Eight against
 /// four made the laws bench's softening rows faster and sixteen the driver slower
-/// (docs/results.md, "Speed").
+/// (docs/performance.md).
 pub const LANES: usize = 8;
 
 /// Bonds waiting for their inversions: the caller's tag (a bond's index), its damage D_f and its
