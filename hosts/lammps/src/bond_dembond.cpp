@@ -340,7 +340,7 @@ void BondDembond::compute(int eflag, int vflag)
     du_s.resize(count);
     normal.resize(2 * count);
 
-    // The driver's kinematics (crates/engine/src/model.rs): normal from i1 to i2, increments from the
+    // The driver's kinematics (crates/engine/src/model/): normal from i1 to i2, increments from the
     // half-step velocities that LAMMPS holds when forces are computed.
     for (size_t q = 0; q < count; q++) {
       const Ref &r = refs[list[q]];

@@ -49,7 +49,7 @@ void FixDembondCD::init()
   if (domain->dimension != 2) error->all(FLERR, "fix dembond/cd is for 2D disks (dimension 2)");
 }
 
-/* Exactly the arithmetic of Model::motion in crates/engine/src/model.rs, so that a LAMMPS run on a
+/* Exactly the arithmetic of Model::motion in crates/engine/src/model/, so that a LAMMPS run on a
    packing exported by the driver follows the same trajectory. */
 void FixDembondCD::initial_integrate(int /*vflag*/)
 {
