@@ -7,15 +7,26 @@
 #   3. LAMMPS 22Jul2025 bpm/spring and bpm/rotational, and
 #   4. LAMMPS with the dembond plugin (hosts/lammps/bench/throughput.py; same integrator).
 # Prints figures; no assertions. The machine is shared: compare figures of one run only, and read
-# the load average printed with them. About 3 minutes.
-#   bash scripts/speed.sh [--out DIR]   # DIR/speed.txt and DIR/report.md as well
+# the load average printed with them. About 3 minutes. With --record, the figures are appended to
+# results/speed_history.csv (the one record of speed over time; scripts/speed_record.py).
+#   bash scripts/speed.sh [--out DIR] [--record]   # DIR/speed.txt and DIR/report.md as well
 set -euo pipefail
+invocation="bash scripts/speed.sh${*:+ $*}"
 out=""
-if [ "${1:-}" = "--out" ]; then
-  out_arg="${2:?--out needs a folder}"
-  out="$(realpath -m "$out_arg")"   # relative to where it was called from
-fi
+out_arg=""
+record=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out_arg="${2:?--out needs a folder}"; out="$(realpath -m "$out_arg")"; shift 2 ;;  # relative to where it was called from
+    --record) record=1; shift ;;
+    *) echo "usage: bash scripts/speed.sh [--out DIR] [--record]" >&2; exit 2 ;;
+  esac
+done
 cd "$(dirname "$0")/.."
+started_utc="$(date -u '+%Y-%m-%d %H:%M')"
+record_run() { # FILE: the run's figures appended to results/speed_history.csv
+  python3 scripts/speed_record.py --command "$invocation" --date "$started_utc" < "$1"
+}
 
 measure() {
 echo "# side-by-side speed, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -39,13 +50,20 @@ echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 }
 
 if [ -z "$out" ]; then
-  measure
+  if [ -n "$record" ]; then
+    run_log="$(mktemp)"
+    trap 'rm -f "$run_log"' EXIT
+    measure | tee "$run_log"
+    record_run "$run_log"
+  else
+    measure
+  fi
   exit 0
 fi
 # --out DIR: also DIR/speed.txt (the output above) and DIR/report.md (a table of it, with the
 # machine, the command and the date), which `dembond report --out PARENT` inlines.
 mkdir -p "$out"
-started="$(date -u '+%Y-%m-%d %H:%M UTC')"
+started="$started_utc UTC"
 measure | tee "$out/speed.txt"
 {
   echo "# Speed: the side-by-side scene against YADE and LAMMPS"
@@ -77,3 +95,6 @@ measure | tee "$out/speed.txt"
     }' "$out/speed.txt"
 } > "$out/report.md"
 echo "wrote $out/report.md"
+if [ -n "$record" ]; then
+  record_run "$out/speed.txt"
+fi

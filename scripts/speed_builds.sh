@@ -6,13 +6,22 @@
 # under about the same load, so each round's ratio is fairer than two figures taken apart. Prints
 # each round's figures and new/old ratios (below 1 is faster), then their medians. Prints figures;
 # no assertions. About a minute per round once both are built. With --record, the medians are
-# appended to results/speed_history.csv (the one record of speed over time).
+# appended to results/speed_history.csv (the one record of speed over time; scripts/speed_record.py),
+# under the working tree's commit (a trailing + when it has uncommitted changes).
 #   bash scripts/speed_builds.sh OLD [ROUNDS] [--record]   # e.g. ... 517f09f 7 --record
 set -euo pipefail
+invocation="bash scripts/speed_builds.sh${*:+ $*}"
 cd "$(dirname "$0")/.."
-old_rev="${1:?usage: speed_builds.sh OLD_REVISION [ROUNDS]}"
-rounds="${2:-5}"
-record="${3:-}"
+old_rev=""
+rounds=5
+record=""
+for arg in "$@"; do
+    case "$arg" in
+        --record) record=1 ;;
+        *) if [ -z "$old_rev" ]; then old_rev="$arg"; else rounds="$arg"; fi ;;
+    esac
+done
+[ -n "$old_rev" ] || { echo "usage: bash scripts/speed_builds.sh OLD_REVISION [ROUNDS] [--record]" >&2; exit 2; }
 # Outside the workspace (a tree inside it would be taken for one of its members).
 old_dir="${TMPDIR:-/tmp}/dembond_speed_builds/$(git rev-parse --short "$old_rev")"
 if [ ! -d "$old_dir" ]; then
@@ -40,7 +49,8 @@ elastic() { # EXE: ns per batched elastic update at 1e5 and 1e6 bonds
 layer() { # EXE: particle-steps/s of the layer, one thread, the paper's start
     DEMBOND_BENCH_THREADS=1 DEMBOND_BENCH_LAYER_ONLY=1 "$1" | awk '/^1 thread/ {print $4; exit}'
 }
-echo "# $(git rev-parse --short "$old_rev") (old) against the working tree at $(git rev-parse --short HEAD) (new): $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores"
+started_utc="$(date -u '+%Y-%m-%d %H:%M')"   # once both are built
+echo "# $(git rev-parse --short "$old_rev") (old) against the working tree at $(git rev-parse --short HEAD) (new): $started_utc UTC, $(nproc) cores"
 printf '%-6s %10s %10s %10s %10s %8s %8s %12s %12s %8s\n' round "old 1e5" "new 1e5" "old 1e6" "new 1e6" "x 1e5" "x 1e6" "old M/s" "new M/s" "x layer"
 rows=()
 for r in $(seq "$rounds"); do
@@ -60,15 +70,9 @@ printf '%s\n' "${rows[@]}" | awk '
     }
     { x5[NR]=$6; x6[NR]=$7; xl[NR]=$10 }
     END { printf "median new/old: elastic 1e5 %.3f, elastic 1e6 %.3f, layer time %.3f (below 1 is faster)\n", median(x5, NR), median(x6, NR), median(xl, NR) }' | tee /dev/stderr |
-    if [ "$record" = --record ]; then
-        history=results/speed_history.csv
-        [ -f "$history" ] || echo "date_utc,old,new,rounds,elastic_1e5_ratio,elastic_1e6_ratio,layer_time_ratio,cpu" > "$history"
-        sed -E "s/.*elastic 1e5 ([0-9.]+), elastic 1e6 ([0-9.]+), layer time ([0-9.]+).*/\1,\2,\3/" |
-            awk -v d="$(date -u '+%Y-%m-%d %H:%M')" -v o="$(git rev-parse --short "$old_rev")" \
-                -v n="$(git rev-parse --short HEAD)" -v r="$rounds" \
-                -v c="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs | tr ',' ' ')" \
-                '{print d "," o "," n "," r "," $0 "," c}' >> "$history"
-        echo "appended to $history"
+    if [ -n "$record" ]; then
+        python3 scripts/speed_record.py --command "$invocation" --date "$started_utc" \
+            --note "old $(git rev-parse --short "$old_rev"); new the working tree; $rounds rounds"
     else
         cat > /dev/null
     fi

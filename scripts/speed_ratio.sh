@@ -6,14 +6,33 @@
 # about the same load, so the ratio of a round is fairer than one of two figures taken minutes
 # apart. Prints each round's figures and ratios, then the median and the range of the ratios
 # and the ratio of the best figures. Prints figures; no assertions. About 40 s per round.
-#   bash scripts/speed_ratio.sh [ROUNDS]   # default 5
+# --out DIR also writes the output to DIR/ratio.txt; --record appends the ratios to
+# results/speed_history.csv (the one record of speed over time; scripts/speed_record.py).
+#   bash scripts/speed_ratio.sh [ROUNDS] [--out DIR] [--record]   # default 5 rounds
+#   bash scripts/speed_ratio.sh 7 --out results/speed --record
 set -euo pipefail
+invocation="bash scripts/speed_ratio.sh${*:+ $*}"
+rounds=5
+out=""
+record=""
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --out) out="$(realpath -m "${2:?--out needs a folder}")"; shift 2 ;;  # relative to where it was called from
+        --record) record=1; shift ;;
+        [0-9]*) rounds="$1"; shift ;;
+        *) echo "usage: bash scripts/speed_ratio.sh [ROUNDS] [--out DIR] [--record]" >&2; exit 2 ;;
+    esac
+done
 cd "$(dirname "$0")/.."
-rounds="${1:-5}"
+started_utc="$(date -u '+%Y-%m-%d %H:%M')"
+if [ -n "$out" ]; then
+    mkdir -p "$out"
+    exec > >(tee "$out/ratio.txt")
+fi
 bash hosts/yade/install.sh >/dev/null
 bench="$(cargo bench --no-run --bench driver 2>&1 | sed -nE 's/.*\((target\/[^)]*driver-[^)]*)\).*/\1/p' | tail -1)"
 [ -x "$bench" ] || { echo "speed_ratio.sh: driver bench executable not found" >&2; exit 1; }
-echo "# driver against YADE CPM, one thread, interleaved: $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+echo "# driver against YADE CPM, one thread, interleaved: $started_utc UTC, $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 printf '%-6s %12s %12s %12s %9s %9s %s\n' round "paper M/s" "force M/s" "YADE M/s" "x paper" "x force" load
 rows=()
 for r in $(seq "$rounds"); do
@@ -27,7 +46,7 @@ for r in $(seq "$rounds"); do
     echo "$row"
     rows+=("$row")
 done
-printf '%s\n' "${rows[@]}" | awk '
+summary="$(printf '%s\n' "${rows[@]}" | awk '
     { p[NR]=$2; f[NR]=$3; y[NR]=$4; xp[NR]=$5; xf[NR]=$6
       if ($2>bp) bp=$2; if ($3>bf) bf=$3; if ($4>by) by=$4 }
     function median(a, n,   i, j, t) {
@@ -39,5 +58,9 @@ printf '%s\n' "${rows[@]}" | awk '
         mp = median(xp, n); lo_p = xp[1]; hi_p = xp[n]
         mf = median(xf, n); lo_f = xf[1]; hi_f = xf[n]
         printf "ratio, paper start: median %.2f (range %.2f-%.2f over %d rounds); best against best %.2f (%.3f / %.3f M)\n", mp, lo_p, hi_p, n, bp/by, bp, by
-        printf "ratio, from the force: median %.2f (range %.2f-%.2f); best against best %.2f (%.3f / %.3f M)\n", mf, lo_f, hi_f, bf/by, bf, by
-    }'
+        printf "ratio, from the force: median %.2f (range %.2f-%.2f over %d rounds); best against best %.2f (%.3f / %.3f M)\n", mf, lo_f, hi_f, n, bf/by, bf, by
+    }')"
+echo "$summary"
+if [ -n "$record" ]; then
+    echo "$summary" | python3 scripts/speed_record.py --command "$invocation" --date "$started_utc" >&2
+fi
