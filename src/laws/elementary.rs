@@ -4,11 +4,11 @@
 //! The exponential law's common softening update evaluates one e^x, for the check of its start
 //! of Eq. (15), and one e^x − 1, for the step along Eq. (10). A call to libm there costs more
 //! than its arithmetic: every floating-point value live across the call is spilled to the stack
-//! and reloaded (the x86-64 ABI saves no xmm register). With libm's e^x the batched update
-//! measured 42 ns, its e^x computed and not used 42, and left out 31; with [`exp`], 40
-//! (`benches/laws.rs`, 2026-12-16). The Newton iterations of Eq. (15) use [`exp_fused`] (and
-//! [`exp_fused_lanes`] for several bonds at once): with FMA instructions its dependent chain is
-//! as short as libm's, without the call, and several of them pack into vector registers.
+//! and reloaded (the x86-64 ABI saves no xmm register), so the check takes the inlined [`exp`]
+//! (what that saves is measured in `docs/performance.md`). The Newton iterations of Eq. (15)
+//! use [`exp_fused`] (and [`exp_fused_lanes`] for several bonds at once): with FMA instructions
+//! its dependent chain is as short as libm's, without the call, and several of them pack into
+//! vector registers.
 
 /// Beyond this |x| [`exp`] hands over to libm (overflow, subnormal results, NaN).
 const EXP_RANGE: f64 = 700.0;
