@@ -26,7 +26,7 @@ pub fn update_validated(
 /// call in it, so that the law's values stay in registers: the loop it replaced kept them on the
 /// stack around the inlined general path, and its speed hung on where the thread's stack lay
 /// (the side-by-side layer in a rayon worker up to 1.7× slower than on the main thread, the same
-/// data; `crates/cli/examples/thread_placement.rs`).
+/// data; docs/decisions.md, "thread_placement").
 #[inline(always)]
 pub(super) fn elastic_step<const DIM: usize>(
     law: &laws::Law,

@@ -44,12 +44,6 @@ impl Bonds {
         self.i.len()
     }
 
-    /// The normal and shear displacement increments (m) of the last cycle, one per bond: what
-    /// the bond pass handed the laws (for diagnostics that replay a step).
-    pub fn last_increments(&self) -> (&[f64], &[f64]) {
-        (&self.du_n, &self.du_s)
-    }
-
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.i.is_empty()
