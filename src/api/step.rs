@@ -66,8 +66,8 @@ pub(super) fn step_validated(
         ));
     }
     // On the view that checked_state returns, not through a helper that takes the block: the
-    // compiler then keeps the stored forces for the caller's response (the single Rust entry
-    // 15 ns, not 35).
+    // compiler then keeps the stored forces for the caller's response instead of reloading the
+    // block (docs/performance.md).
     let st = checked_state(law, block)?;
     if let Some(step) = fast_paths(law, st, du_n, du_s) {
         return Ok(step);
