@@ -2,30 +2,33 @@
 
 use crate::output;
 use crate::plot::Series;
-use dembond_engine::bending::{csv, model_at_peak, Finished};
+use dembond_engine::bending::{csv, model_at_peak, BendingScene, Finished};
 
 /// Write one run's files into `dir`: `summary.json`, `curve.csv`, `cmod_load.svg` and
-/// `cracks_at_peak.svg` (Fig. 16 style), each atomically.
-pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
+/// `cracks_at_peak.svg` (Fig. 16 style, with the notch, platen and supports of `scene`), each
+/// atomically.
+pub fn write_run(dir: &std::path::Path, scene: &BendingScene, f: &Finished) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let io = |e: std::io::Error| e.to_string();
     let r = &f.result;
     let tmp = dir.join(".cmod_load.tmp.svg");
+    let label = format!(
+        "{}, D = {:.1} mm, R̄ = {:.3} mm, seed {} (dembond)",
+        crate::plot::law_label(&r.law),
+        r.depth_m * 1e3,
+        r.mean_radius_m * 1e3,
+        r.seed
+    );
     output::line_chart(
         &tmp,
-        &format!(
-            "Three-point bending, D = {:.1} mm, R̄ = {:.3} mm, {}",
-            r.depth_m * 1e3,
-            r.mean_radius_m * 1e3,
-            r.law
-        ),
+        "Three-point bending: load against CMOD",
         "CMOD (mm)",
         "load F (N, t = 13 mm)",
-        vec![Series {
-            label: format!("seed {}", r.seed),
-            points: r.rows.iter().map(|w| (w.cmod_m * 1e3, w.load_n)).collect(),
-            markers: false,
-        }],
+        vec![Series::line(
+            label,
+            r.rows.iter().map(|w| (w.cmod_m * 1e3, w.load_n)).collect(),
+        )
+        .color(crate::plot::law_color(&r.law))],
     )?;
     std::fs::rename(&tmp, dir.join("cmod_load.svg")).map_err(io)?;
     let tmp = dir.join(".cracks_at_peak.tmp.svg");
@@ -33,9 +36,17 @@ pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
         &tmp,
         &model_at_peak(f),
         &format!(
-            "At the peak: broken red, softened magenta; L_c/D = {:.3}, L_p/D = {:.3}",
-            r.at_peak.crack_over_depth, r.at_peak.process_zone_over_depth
+            "{}, D = {:.1} mm, R̄ = {:.3} mm, at the peak: L_c/D = {:.3}, L_p/D = {:.3}",
+            crate::plot::law_label(&r.law),
+            r.depth_m * 1e3,
+            r.mean_radius_m * 1e3,
+            r.at_peak.crack_over_depth,
+            r.at_peak.process_zone_over_depth
         ),
+        output::Specimen::Beam {
+            mid: 0.5 * scene.length(),
+            notch: scene.notch(),
+        },
     )?;
     std::fs::rename(&tmp, dir.join("cracks_at_peak.svg")).map_err(io)?;
     output::write_atomic(&dir.join("curve.csv"), csv(&r.rows).as_bytes()).map_err(io)?;

@@ -114,7 +114,7 @@ fn run_bending(text: &str, flags: RunFlags) -> Result<(), String> {
         }
     };
     let f = bending::run(&scene, &mut say)?;
-    dembond_cli::bending_output::write_run(&flags.out, &f)?;
+    dembond_cli::bending_output::write_run(&flags.out, &scene, &f)?;
     let r = &f.result;
     say(&format!(
         "peak {:.1} N at CMOD {:.4} mm, K_IC {:.3} MPa√m, {} steps, {:.1} s",
@@ -283,7 +283,9 @@ fn contact(args: ContactArgs) -> Result<(), String> {
         .collect::<Result<Vec<_>, _>>()?;
     if let Some(file) = plot {
         let refs: Vec<_> = runs.iter().collect();
-        dembond_cli::plot::write_svg(&file, &contact::fig7_panels(&refs))?;
+        let table1 = contact::table1();
+        let paper = contact::is_table1_case(law, &params, &geometry).then_some(&table1[..]);
+        dembond_cli::plot::write_svg(&file, &contact::fig7_panels(&refs, paper))?;
     }
     let mut out = std::io::stdout().lock();
     let io = |e: std::io::Error| e.to_string();

@@ -241,19 +241,70 @@ pub fn write_csv(path: &[Point], out: &mut impl std::io::Write) -> std::io::Resu
     Ok(())
 }
 
-/// The three panels of Fig. 7 (F_α–u_α, F_n–u_n, F_s–u_s), tension drawn positive, in μm and kN.
-pub fn fig7_panels(runs: &[&Run]) -> Vec<crate::plot::Panel> {
+/// One row of the paper's Table 1: α (degrees) and g_n, g_s, g_α (N/m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Table1Row {
+    /// α (degrees).
+    pub alpha_deg: f64,
+    /// Normal fracture energy (N/m).
+    pub g_n: f64,
+    /// Shear fracture energy (N/m).
+    pub g_s: f64,
+    /// Resultant fracture energy (N/m).
+    pub g_alpha: f64,
+}
+
+/// The paper's Table 1 (from its data, `single_contact.table1`), for the section 3.1 bond.
+pub fn table1() -> Vec<Table1Row> {
+    let data: toml::Table = crate::paper::PAPER_DATA
+        .parse()
+        .expect("the embedded paper data parses");
+    let num = |v: &toml::Value, k: &str| {
+        v.get(k)
+            .and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+            .unwrap_or(f64::NAN)
+    };
+    data["single_contact"]["table1"]
+        .as_array()
+        .map(|rows| {
+            rows.iter()
+                .map(|r| Table1Row {
+                    alpha_deg: num(r, "alpha_deg"),
+                    g_n: num(r, "g_n"),
+                    g_s: num(r, "g_s"),
+                    g_alpha: num(r, "g_alpha"),
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Whether a run of `kind` with `params` and `geometry` is the paper's section 3.1 softening
+/// bond, for which Table 1 holds.
+pub fn is_table1_case(kind: LawKind, params: &LawParams, geometry: &Geometry) -> bool {
+    let paper = paper_case(kind, 0.0, 1);
+    kind.softens() && *params == paper.params && *geometry == paper.geometry
+}
+
+/// The three panels of Fig. 7 (F_α–u_α, F_n–u_n, F_s–u_s), tension drawn positive, in μm and kN;
+/// with `table1`, a fourth: the fracture energies against α, ours beside the paper's Table 1.
+pub fn fig7_panels(runs: &[&Run], table1: Option<&[Table1Row]>) -> Vec<crate::plot::Panel> {
     use crate::plot::{Panel, Series};
     let series = |f: &dyn Fn(&Point) -> (f64, f64)| -> Vec<Series> {
         runs.iter()
-            .map(|r| Series {
-                label: format!("{} α={}°", r.summary.law, r.summary.alpha_deg),
-                points: r.path.iter().map(f).collect(),
-                markers: false,
+            .map(|r| {
+                Series::line(
+                    format!(
+                        "{}, α = {}° (dembond)",
+                        crate::plot::law_label(&r.summary.law),
+                        r.summary.alpha_deg
+                    ),
+                    r.path.iter().map(f).collect(),
+                )
             })
             .collect()
     };
-    vec![
+    let mut panels = vec![
         Panel {
             title: "(a) F_α – u_α".into(),
             x_label: "u_α (μm)".into(),
@@ -272,5 +323,40 @@ pub fn fig7_panels(runs: &[&Run]) -> Vec<crate::plot::Panel> {
             y_label: "F_s (kN)".into(),
             series: series(&|p| (p.u_s * 1e6, p.f_s * 1e-3)),
         },
-    ]
+    ];
+    if let Some(rows) = table1 {
+        panels.push(table1_panel(runs, rows));
+    }
+    panels
+}
+
+/// Table 1 as a chart: g_n, g_s and g_α against α, ours (filled) beside the paper's (hollow).
+fn table1_panel(runs: &[&Run], rows: &[Table1Row]) -> crate::plot::Panel {
+    use crate::plot::{Panel, Series, PALETTE};
+    // g_n, g_s or g_α (i = 0, 1, 2) of each run, and of each row of the table.
+    let ours = |i: usize| -> Vec<(f64, f64)> {
+        runs.iter()
+            .map(|r| {
+                let s = &r.summary;
+                (s.alpha_deg, [s.g_n, s.g_s, s.g_alpha][i])
+            })
+            .collect()
+    };
+    let paper = |i: usize| -> Vec<(f64, f64)> {
+        rows.iter()
+            .map(|r| (r.alpha_deg, [r.g_n, r.g_s, r.g_alpha][i]))
+            .collect()
+    };
+    let mut series = vec![];
+    for (i, name) in ["g_n", "g_s", "g_α"].into_iter().enumerate() {
+        let c = PALETTE[i + 3];
+        series.push(Series::markers(format!("{name} (dembond)"), ours(i)).color(c));
+        series.push(Series::paper(format!("{name} (paper, Table 1)"), paper(i)).color(c));
+    }
+    Panel {
+        title: "(d) Table 1: fracture energies".into(),
+        x_label: "loading angle α (°)".into(),
+        y_label: "fracture energy (N/m)".into(),
+        series,
+    }
 }

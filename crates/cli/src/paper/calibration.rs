@@ -120,47 +120,88 @@ fn curves_csv(s: &Calibration) -> String {
     csv
 }
 
-/// The stress curves of both tests, one panel each; `size` (m) is the specimens' width.
+/// A Table 2 figure of the paper's (`law` "experiment" or a law key, `key` e.g. "e_gpa").
+fn table2(s: &Calibration, law: &str, key: &str) -> Option<f64> {
+    s.paper.get(law)?.get(key)?.as_float()
+}
+
+/// The range "lo–hi" of the paper's three laws' Table 2 `key`.
+fn laws_range(s: &Calibration, key: &str) -> String {
+    let v: Vec<f64> = LawKind::all()
+        .iter()
+        .filter_map(|l| table2(s, l.key(), key))
+        .collect();
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    format!("{lo}–{hi}")
+}
+
+/// One law's curve of `test`, x by `x` (from displacement, m) and y in MPa.
+fn curves(s: &Calibration, test: cal::Test, x: &dyn Fn(f64) -> f64) -> Vec<Series> {
+    s.runs
+        .iter()
+        .filter(|o| o.test == test)
+        .map(|o| {
+            let pts = o
+                .rows
+                .iter()
+                .map(|w| (x(w.displacement_m), 1e-6 * w.stress_pa));
+            Series::line(format!("{} (dembond)", law_label(&o.law)), pts.collect())
+                .color(law_color(&o.law))
+        })
+        .collect()
+}
+
+/// The stress curves of both tests, one panel each, with Table 2's targets: E as the slope
+/// of a dashed line and each law's σ_c as a level in compression, f_t as a level in the
+/// Brazilian test; `size` (m) is the specimens' width.
 fn panels(s: &Calibration, size: f64) -> Vec<Panel> {
     let height = 2.0 * size;
+    let mut compression = curves(s, cal::Test::UniaxialCompression, &|u| 1e3 * u / height);
+    let mut brazilian = curves(s, cal::Test::Brazilian, &|u| 1e3 * u);
+    let extent = |v: &[Series]| {
+        let pts = || v.iter().flat_map(|s| s.points.iter());
+        let x = pts().map(|p| p.0).fold(0.0f64, f64::max);
+        (x, pts().map(|p| p.1).fold(0.0f64, f64::max))
+    };
+    let (x_max, y_max) = extent(&compression);
+    if let Some(e) = table2(s, "experiment", "e_gpa") {
+        // σ (MPa) = E (GPa) · ε (‰), up to the highest stress drawn.
+        let top = y_max.max(15.0);
+        let label = format!(
+            "target E = {e} GPa (Table 2; paper's laws {})",
+            laws_range(s, "e_gpa")
+        );
+        compression
+            .push(Series::paper_line(label, vec![(0.0, 0.0), (top / e, top)]).color(REFERENCE));
+    }
+    for law in LawKind::all() {
+        if let Some(ucs) = table2(s, law.key(), "ucs_mpa") {
+            let label = format!("paper σ_c, {}: {ucs} MPa", law_label(law.key()));
+            let level = vec![(0.0, ucs), (x_max, ucs)];
+            compression.push(Series::paper_line(label, level).color(law_color(law.key())));
+        }
+    }
+    let (x_max, _) = extent(&brazilian);
+    if let Some(ft) = table2(s, "experiment", "ft_mpa") {
+        let label = format!(
+            "target f_t = {ft} MPa (Table 2; paper's laws {})",
+            laws_range(s, "ft_mpa")
+        );
+        brazilian.push(Series::paper_line(label, vec![(0.0, ft), (x_max, ft)]).color(REFERENCE));
+    }
     vec![
         Panel {
             title: "Uniaxial compression".into(),
             x_label: "axial strain (‰)".into(),
             y_label: "stress (MPa)".into(),
-            series: s
-                .runs
-                .iter()
-                .filter(|o| o.test == cal::Test::UniaxialCompression)
-                .map(|o| {
-                    Series::line(
-                        law_label(&o.law),
-                        o.rows
-                            .iter()
-                            .map(|w| (1e3 * w.displacement_m / height, 1e-6 * w.stress_pa))
-                            .collect(),
-                    )
-                })
-                .collect(),
+            series: compression,
         },
         Panel {
             title: "Brazilian disk".into(),
             x_label: "platen displacement (mm)".into(),
             y_label: "2F/(πD) (MPa)".into(),
-            series: s
-                .runs
-                .iter()
-                .filter(|o| o.test == cal::Test::Brazilian)
-                .map(|o| {
-                    Series::line(
-                        law_label(&o.law),
-                        o.rows
-                            .iter()
-                            .map(|w| (1e3 * w.displacement_m, 1e-6 * w.stress_pa))
-                            .collect(),
-                    )
-                })
-                .collect(),
+            series: brazilian,
         },
     ]
 }

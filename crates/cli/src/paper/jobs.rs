@@ -211,7 +211,7 @@ impl Runner<'_> {
         let finished = bending::load(&job.scene, beam, start, &mut |_: &str| {})
             .map_err(|e| format!("{}: {e}", job.name))?;
         if job.picture {
-            crate::bending_output::write_run(&dir, &finished)?;
+            crate::bending_output::write_run(&dir, &job.scene, &finished)?;
         } else {
             write_run_data(&dir, &finished.result)?;
         }

@@ -9,7 +9,7 @@
 //! `calibration.rs` ([`calibration()`]).
 
 use crate::output;
-use crate::plot::{Panel, Series};
+use crate::plot::{law_color, law_label, Panel, Series, REFERENCE};
 use dembond::laws::LawKind;
 use dembond_engine::bending::{BendingResult, BendingScene};
 use dembond_engine::fracture;
@@ -248,14 +248,6 @@ fn write_text(path: &Path, text: &str) -> Result<(), String> {
 
 fn svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
     crate::plot::write_svg(path, panels)
-}
-
-fn law_label(law: &str) -> &'static str {
-    match law {
-        "contact_bond" => "contact bond",
-        "linear_softening" => "linear softening",
-        _ => "exponential softening",
-    }
 }
 
 fn cmod_series(r: &BendingResult, label: String) -> Series {

@@ -3,7 +3,7 @@
 
 use super::Summary;
 use crate::output;
-use crate::plot::Series;
+use crate::plot::{law_color, law_label, Series, PALETTE};
 use dembond_engine::tension::{Run, TensionRow};
 use std::path::Path;
 
@@ -96,16 +96,62 @@ fn report(s: &Summary) -> String {
     out
 }
 
+/// The energies chart's series: ours (curves against the grip displacement, mm) and the paper's
+/// end values (section 3.2) at our last displacement, in the colours of the curves they match.
+fn energy_series(run: &Run, summary: &Summary) -> Vec<Series> {
+    let col = |value: fn(&TensionRow) -> f64| -> Vec<(f64, f64)> {
+        run.rows
+            .iter()
+            .map(|r| (r.displacement_m * 1e3, value(r)))
+            .collect()
+    };
+    type Column = fn(&TensionRow) -> f64;
+    let ours: [(&str, Column); 6] = [
+        ("W external work", |r| r.external_work_j),
+        ("U elastic", |r| r.elastic_energy_j),
+        ("G_micro fracture", |r| r.g_micro_j),
+        ("damping", |r| r.damping_work_j),
+        ("kinetic", |r| r.kinetic_energy_j),
+        ("friction", |r| r.friction_work_j),
+    ];
+    let mut v: Vec<Series> = ours
+        .iter()
+        .enumerate()
+        .map(|(i, (label, f))| Series::line(*label, col(*f)).color(PALETTE[i]))
+        .collect();
+    let end = run.rows.last().map_or(0.0, |r| r.displacement_m * 1e3);
+    // The paper's specimen is 100 mm wide; energies scale with the width.
+    let (lo, hi) = output::bounds(&run.model);
+    let width_mm = (hi[1] - lo[1]) * 1e3;
+    let of = if (width_mm / 100.0 - 1.0).abs() > 0.05 {
+        format!(" (100 mm wide; this one {width_mm:.0} mm)")
+    } else {
+        String::new()
+    };
+    let p = &summary.paper;
+    for (i, (name, value)) in [
+        ("W", p.external_work_j),
+        ("U", p.elastic_energy_j),
+        ("G_micro", p.g_micro_j),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        v.push(
+            Series::paper(
+                format!("paper, end: {name} = {value} J{of}"),
+                vec![(end, value)],
+            )
+            .color(PALETTE[i]),
+        );
+    }
+    v
+}
+
 /// Write the run's files into `dir`: the charts, `curve.csv`, `report.md` and `summary.json`.
 pub(super) fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String> {
     let io = |e: std::io::Error| e.to_string();
     let json = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())?;
-    let col = |value: fn(&TensionRow) -> f64, scale: f64| -> Vec<(f64, f64)> {
-        run.rows
-            .iter()
-            .map(|r| (r.displacement_m * 1e3, value(r) * scale))
-            .collect()
-    };
     // Charts first (into temporary names), so that a failure leaves no partial set.
     let charts = [
         ("stress_displacement.svg", 0),
@@ -120,54 +166,27 @@ pub(super) fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<
                 "Uniaxial tension: stress against displacement (Fig. 9)",
                 "grip displacement (mm)",
                 "stress F/(width·t) (MPa)",
-                vec![Series {
-                    label: format!("dembond, {}", summary.law),
-                    points: col(|r| r.stress_pa, 1e-6),
-                    markers: false,
-                }],
+                vec![Series::line(
+                    format!("{} (dembond)", law_label(&summary.law)),
+                    run.rows
+                        .iter()
+                        .map(|r| (r.displacement_m * 1e3, r.stress_pa * 1e-6))
+                        .collect(),
+                )
+                .color(law_color(&summary.law))],
             )?,
             1 => output::line_chart(
                 &tmp,
                 "Energies (J per m of thickness)",
                 "grip displacement (mm)",
                 "energy (J)",
-                vec![
-                    Series {
-                        label: "W external work".into(),
-                        points: col(|r| r.external_work_j, 1.0),
-                        markers: false,
-                    },
-                    Series {
-                        label: "U elastic".into(),
-                        points: col(|r| r.elastic_energy_j, 1.0),
-                        markers: false,
-                    },
-                    Series {
-                        label: "G_micro fracture".into(),
-                        points: col(|r| r.g_micro_j, 1.0),
-                        markers: false,
-                    },
-                    Series {
-                        label: "damping".into(),
-                        points: col(|r| r.damping_work_j, 1.0),
-                        markers: false,
-                    },
-                    Series {
-                        label: "kinetic".into(),
-                        points: col(|r| r.kinetic_energy_j, 1.0),
-                        markers: false,
-                    },
-                    Series {
-                        label: "friction".into(),
-                        points: col(|r| r.friction_work_j, 1.0),
-                        markers: false,
-                    },
-                ],
+                energy_series(run, summary),
             )?,
             _ => output::crack_picture(
                 &tmp,
                 &run.model,
-                "Cracks at the end of loading (Fig. 10): broken red, partially softened magenta",
+                "Cracks at the end of loading (Fig. 10)",
+                output::Specimen::Tension,
             )?,
         }
         std::fs::rename(&tmp, dir.join(name)).map_err(io)?;

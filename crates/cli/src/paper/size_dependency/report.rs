@@ -3,6 +3,8 @@
 
 use super::super::*;
 use super::SizeDependency;
+use crate::plot::PALETTE;
+use plotters::style::RGBColor;
 
 /// Write the study's files into `dir`; `sigma_t` (Pa) is the bonds' tensile strength, for
 /// Eq. (18).
@@ -11,42 +13,129 @@ pub(super) fn write_size_dependency(
     s: &SizeDependency,
     sigma_t: f64,
 ) -> Result<(), String> {
-    fig12(dir, s)?;
+    fig12(dir, s, sigma_t)?;
     fig13(dir, s, sigma_t)?;
     write_text(&dir.join("kic.csv"), &kic_csv(s))?;
     write_json(&dir.join("summary.json"), s)?;
     write_text(&dir.join("report.md"), &size_dependency_report(s))
 }
 
-/// Fig. 12: CMOD–load curves, one panel per law.
-fn fig12(dir: &Path, s: &SizeDependency) -> Result<(), String> {
+/// The peak load (N, t = 13 mm) of a beam of depth `d` (m) and notch 0.4 D whose K_IC (Eq. (19))
+/// is `kic` MPa·√m.
+fn peak_for_kic(kic: f64, d: f64) -> f64 {
+    1e6 * kic / fracture::kic_three_point_bending(1.0, 0.013, d, 0.4 * d)
+}
+
+/// A light shade of `c`, for the single specimens behind their means.
+fn lighter(c: RGBColor) -> RGBColor {
+    let l = |v: u8| ((v as u16 + 2 * 255) / 3) as u8;
+    RGBColor(l(c.0), l(c.1), l(c.2))
+}
+
+/// Fig. 12: CMOD–load curves, one panel per law, with the peak load that the paper's K_IC gives
+/// our beam (Eq. (19)): the exponential bond's 0.777 MPa·√m, and the contact bond's Eq. (18)
+/// with the paper's α = 2.12 at each R̄ (`sigma_t` in Pa), as dashed levels.
+fn fig12(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result<(), String> {
     let n = s.mean_radius_m.len();
-    let panels: Vec<Panel> = ["contact_bond", "exponential_softening"]
-        .iter()
-        .enumerate()
-        .map(|(i, law)| Panel {
+    let d = s.depth_m;
+    let panel = |i: usize, law: &str| {
+        // Seed 1 of each radius (every seed's curve is in its run folder).
+        let curves: Vec<(usize, Series)> = (0..n)
+            .filter_map(|k| s.first_run(law, k).map(|r| (k, r)))
+            .map(|(k, r)| {
+                let label = format!(
+                    "R̄ = {:.2} mm, seed {} (dembond)",
+                    r.mean_radius_m * 1e3,
+                    r.seed
+                );
+                (k, cmod_series(r, label).color(PALETTE[k % PALETTE.len()]))
+            })
+            .collect();
+        let x_max = curves
+            .iter()
+            .flat_map(|(_, c)| c.points.iter().map(|p| p.0))
+            .fold(0.0f64, f64::max);
+        let level = |f: f64| vec![(0.0, f), (x_max, f)];
+        let alpha = s.paper_contact_bond_alpha;
+        let mut series = vec![];
+        for (k, curve) in curves {
+            series.push(curve);
+            if law == "contact_bond" {
+                // Each radius's curve, then the peak that the paper's α gives it.
+                let r = s.mean_radius_m[k];
+                let kic = 1e-6 * sigma_t * (std::f64::consts::PI * alpha * r).sqrt();
+                let f = peak_for_kic(kic, d);
+                let label = format!("paper: α = {alpha} → {f:.0} N (R̄ = {:.2} mm)", r * 1e3);
+                series.push(Series::paper_line(label, level(f)).color(PALETTE[k % PALETTE.len()]));
+            }
+        }
+        if law == "exponential_softening" {
+            let k = s.paper_kic_exponential_mpa_sqrt_m;
+            let f = peak_for_kic(k, d);
+            let label = format!("paper: K_IC = {k} MPa√m → {f:.0} N");
+            series.push(Series::paper_line(label, level(f)).color(REFERENCE));
+        }
+        Panel {
             title: format!("Fig. 12({}): {}", ["a", "b"][i], law_label(law)),
             x_label: "CMOD (mm)".into(),
             y_label: "load F (N, t = 13 mm)".into(),
-            // Seed 1 of each radius (every seed's curve is in its run folder).
-            series: (0..n)
-                .filter_map(|k| s.first_run(law, k))
-                .map(|r| {
-                    cmod_series(
-                        r,
-                        format!("R̄ = {:.2} mm, seed {}", r.mean_radius_m * 1e3, r.seed),
-                    )
-                })
-                .collect(),
-        })
-        .collect();
+            series,
+        }
+    };
+    let panels = [panel(0, "contact_bond"), panel(1, "exponential_softening")];
     svg(&dir.join("fig12_cmod_load.svg"), &panels)
 }
 
-/// Fig. 13: K_IC against √R̄, with Eq. (18) at the fitted α.
+/// Fig. 13's series of the paper: Eq. (18) with its α (`sigma_t` in Pa) and its constant
+/// exponential K_IC, as dashed lines up to √R̄ = `x_hi`, and both at its radii as triangles.
+fn fig13_paper(s: &SizeDependency, sigma_t: f64, x_hi: f64) -> Vec<Series> {
+    let alpha = s.paper_contact_bond_alpha;
+    let kic = s.paper_kic_exponential_mpa_sqrt_m;
+    let eq18 =
+        |sqrt_r_mm: f64| 1e-6 * sigma_t * (std::f64::consts::PI * alpha * 1e-3).sqrt() * sqrt_r_mm;
+    let curve: Vec<(f64, f64)> = (0..=20)
+        .map(|k| x_hi * k as f64 / 20.0)
+        .map(|x| (x, eq18(x)))
+        .collect();
+    let (cb, ex) = (
+        law_color("contact_bond"),
+        law_color("exponential_softening"),
+    );
+    let radii: Vec<f64> = floats(&paper()["size_dependency"]["mean_radius_m"])
+        .iter()
+        .map(|r| (r * 1e3).sqrt())
+        .collect();
+    vec![
+        Series::paper_line(format!("paper: Eq. (18), α = {alpha}"), curve).color(cb),
+        Series::paper_line(
+            format!("paper: exponential K_IC = {kic} MPa√m"),
+            vec![(0.0, kic), (x_hi, kic)],
+        )
+        .color(ex),
+        Series::paper(
+            "paper, contact bond at its R̄ (α = 2.12)",
+            radii.iter().map(|&x| (x, eq18(x))).collect(),
+        )
+        .color(cb),
+        Series::paper(
+            "paper, exponential at its R̄",
+            radii.iter().map(|&x| (x, kic)).collect(),
+        )
+        .color(ex),
+    ]
+}
+
+/// Fig. 13: K_IC against √R̄, ours (each specimen light, the means full) with Eq. (18) at our
+/// fitted α, beside the paper's.
 fn fig13(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result<(), String> {
     let sqrt_r = |r: f64| (r * 1e3).sqrt();
-    let r_hi = s.mean_radius_m.iter().fold(0.0f64, |a, &b| a.max(b));
+    let paper_r = floats(&paper()["size_dependency"]["mean_radius_m"]);
+    let r_hi = s
+        .mean_radius_m
+        .iter()
+        .chain(&paper_r)
+        .fold(0.0f64, |a, &b| a.max(b));
+    let x_hi = sqrt_r(r_hi * 1.1);
     let fit: Vec<(f64, f64)> = (0..=20)
         .map(|k| {
             let r = r_hi * 1.1 * k as f64 / 20.0;
@@ -70,53 +159,41 @@ fn fig13(dir: &Path, s: &SizeDependency, sigma_t: f64) -> Result<(), String> {
             .flat_map(|(&r, v)| v.iter().map(move |&k| (sqrt_r(r), k)))
             .collect()
     };
-    let flat = vec![
-        (0.0, s.paper_kic_exponential_mpa_sqrt_m),
-        (sqrt_r(r_hi * 1.1), s.paper_kic_exponential_mpa_sqrt_m),
-    ];
-    svg(
-        &dir.join("fig13_kic_sqrt_radius.svg"),
-        &[Panel {
-            title: "Fig. 13: K_IC against √R̄".into(),
-            x_label: "√R̄ (√mm)".into(),
-            y_label: "K_IC (MPa·√m)".into(),
-            series: {
-                let mean_of = if s.seeds.len() > 1 {
-                    format!(", mean of up to {}", s.seeds.len())
-                } else {
-                    String::new()
-                };
-                // Each specimen first, so that the means are drawn on top of them.
-                let mut v = vec![];
-                if s.seeds.len() > 1 {
-                    v.push(Series::markers(
-                        "contact bond, each specimen",
-                        each("contact_bond"),
-                    ));
-                    v.push(Series::markers(
-                        "exponential softening, each specimen",
-                        each("exponential_softening"),
-                    ));
-                }
-                v.extend([
-                    Series::markers(
-                        format!("contact bond (dembond{mean_of})"),
-                        pts("contact_bond"),
-                    ),
-                    Series::markers(
-                        format!("exponential softening (dembond{mean_of})"),
-                        pts("exponential_softening"),
-                    ),
-                    Series::line(
-                        format!("Eq. (18), fitted α = {:.2}", s.contact_bond_alpha),
-                        fit,
-                    ),
-                    Series::line("paper: exponential 0.777 MPa·√m", flat),
-                ]);
-                v
-            },
-        }],
-    )
+    let mean_of = if s.seeds.len() > 1 {
+        format!(", mean of up to {}", s.seeds.len())
+    } else {
+        String::new()
+    };
+    let (cb, ex) = ("contact_bond", "exponential_softening");
+    // Each specimen first, so that the means are drawn on top of them.
+    let mut series = vec![];
+    if s.seeds.len() > 1 {
+        series.push(
+            Series::markers("contact bond, each specimen", each(cb)).color(lighter(law_color(cb))),
+        );
+        series.push(
+            Series::markers("exponential softening, each specimen", each(ex))
+                .color(lighter(law_color(ex))),
+        );
+    }
+    series.extend([
+        Series::markers(format!("contact bond (dembond{mean_of})"), pts(cb)).color(law_color(cb)),
+        Series::markers(format!("exponential softening (dembond{mean_of})"), pts(ex))
+            .color(law_color(ex)),
+        Series::line(
+            format!("Eq. (18), our fitted α = {:.2}", s.contact_bond_alpha),
+            fit,
+        )
+        .color(law_color(cb)),
+    ]);
+    series.extend(fig13_paper(s, sigma_t, x_hi));
+    let panel = Panel {
+        title: "Fig. 13: K_IC against √R̄".into(),
+        x_label: "√R̄ (√mm)".into(),
+        y_label: "K_IC (MPa·√m)".into(),
+        series,
+    };
+    svg(&dir.join("fig13_kic_sqrt_radius.svg"), &[panel])
 }
 
 /// Every kept run's peak load and K_IC.

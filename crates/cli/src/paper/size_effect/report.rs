@@ -279,7 +279,7 @@ fn fracture_zone(s: &SizeEffect, out: &mut String) {
     out.push_str(
         "\nL_c: broken crack above the notch tip; L_p: band of softened, unbroken bonds beyond \
          it (both within D/4 of mid-span).\n\n\
-         ![Fig. 14](fig14_cmod_load.svg)\n\n![Fig. 15](fig15_size_effect.svg)\n\n### Fig. 16: \
+         ![Table 4](table4_peak_loads.svg)\n\n![Fig. 14](fig14_cmod_load.svg)\n\n![Fig. 15](fig15_size_effect.svg)\n\n### Fig. 16: \
          cracks at the peak (first specimen of each height)\n\n",
     );
     for &law in &laws {
