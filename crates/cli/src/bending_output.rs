@@ -46,6 +46,7 @@ pub fn write_run(dir: &std::path::Path, scene: &BendingScene, f: &Finished) -> R
         output::Specimen::Beam {
             mid: 0.5 * scene.length(),
             notch: scene.notch(),
+            span: scene.specimen.span_over_depth * scene.specimen.depth_m,
         },
     )?;
     std::fs::rename(&tmp, dir.join("cracks_at_peak.svg")).map_err(io)?;

@@ -32,12 +32,15 @@ pub enum Specimen {
     /// The tension specimen: its held particles are the grips.
     Tension,
     /// A notched beam (three-point bending): the notch, `notch` m long, at x = `mid` m from the
-    /// bottom; its held particles above mid-height are the platen's, below it the supports'.
+    /// bottom; its held particles within a depth of mid-span are the platen's, the others the
+    /// supports'.
     Beam {
         /// Mid-span (m).
         mid: f64,
         /// Notch length a (m).
         notch: f64,
+        /// Span between the supports (m).
+        span: f64,
     },
 }
 
@@ -101,8 +104,8 @@ pub fn crack_picture(
         .build_cartesian_2d(lo[0]..hi[0], lo[1]..hi[1])
         .map_err(e)?;
     draw_particles_and_bonds(&mut chart, model, scale)?;
-    if let Specimen::Beam { mid, notch } = specimen {
-        draw_beam_marks(&mut chart, model, mid, notch)?;
+    if let Specimen::Beam { mid, notch, span } = specimen {
+        draw_beam_marks(&mut chart, model, mid, notch, span)?;
     }
     plot::draw_legend(&strip.margin(0, 0, 20, 20), &entries)?;
     root.present().map_err(e)
@@ -174,13 +177,19 @@ fn draw_particles_and_bonds(chart: &mut Picture, model: &Model, scale: f64) -> R
 }
 
 /// A beam's notch (a black line from the bottom at mid-span, `notch` m up), a triangle under
-/// each support's held particles and a bar with an arrow over the platen's.
-fn draw_beam_marks(chart: &mut Picture, model: &Model, mid: f64, notch: f64) -> Result<(), String> {
+/// each support (at mid-span ± `span`/2, below its held particles) and a bar with an arrow over
+/// the platen's held particles.
+fn draw_beam_marks(
+    chart: &mut Picture,
+    model: &Model,
+    mid: f64,
+    notch: f64,
+    span: f64,
+) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<_>| e.to_string();
     let p = &model.particles;
     let (lo, hi) = bounds(model);
     let depth = hi[1] - lo[1];
-    let centre = 0.5 * (lo[1] + hi[1]);
     // The beam's bottom at mid-span (it deflects there).
     let bottom = (0..p.len())
         .filter(|&q| (p.x[q][0] - mid).abs() < 2.0 * p.r[q])
@@ -216,16 +225,17 @@ fn draw_beam_marks(chart: &mut Picture, model: &Model, mid: f64, notch: f64) -> 
     };
     let (h, w) = (0.07 * depth, 0.05 * depth);
     for left in [true, false] {
-        let below = |q: usize| p.x[q][1] < centre && (p.x[q][0] < mid) == left;
-        if let Some((x0, x1, y)) = group(&below, false) {
-            let c = 0.5 * (x0 + x1);
+        // The supports lie 2 D either side of mid-span, the platen at it.
+        let below = |q: usize| (p.x[q][0] - mid).abs() > depth && (p.x[q][0] < mid) == left;
+        if let Some((_, _, y)) = group(&below, false) {
+            let c = mid + if left { -0.5 * span } else { 0.5 * span };
             let tri = vec![(c, y), (c - w, y - h), (c + w, y - h)];
             chart
                 .draw_series([Polygon::new(tri, BLACK.filled())])
                 .map_err(e)?;
         }
     }
-    if let Some((x0, x1, y)) = group(&|q| p.x[q][1] > centre, true) {
+    if let Some((x0, x1, y)) = group(&|q| (p.x[q][0] - mid).abs() <= depth, true) {
         let top = y + 0.03 * depth;
         chart
             .draw_series([Rectangle::new([(x0, y), (x1, top)], BLACK.filled())])
