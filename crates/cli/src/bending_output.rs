@@ -8,7 +8,6 @@ use dembond_engine::bending::{csv, model_at_peak, Finished};
 /// `cracks_at_peak.svg` (Fig. 16 style), each atomically.
 pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let io = |e: std::io::Error| e.to_string();
     let r = &f.result;
     let tmp = dir.join(".cmod_load.tmp.svg");
     output::line_chart(
@@ -27,7 +26,7 @@ pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
             markers: false,
         }],
     )?;
-    std::fs::rename(&tmp, dir.join("cmod_load.svg")).map_err(io)?;
+    output::rename(&tmp, &dir.join("cmod_load.svg"))?;
     let tmp = dir.join(".cracks_at_peak.tmp.svg");
     output::crack_picture(
         &tmp,
@@ -37,8 +36,8 @@ pub fn write_run(dir: &std::path::Path, f: &Finished) -> Result<(), String> {
             r.at_peak.crack_over_depth, r.at_peak.process_zone_over_depth
         ),
     )?;
-    std::fs::rename(&tmp, dir.join("cracks_at_peak.svg")).map_err(io)?;
-    output::write_atomic(&dir.join("curve.csv"), csv(&r.rows).as_bytes()).map_err(io)?;
+    output::rename(&tmp, &dir.join("cracks_at_peak.svg"))?;
+    output::write_file(&dir.join("curve.csv"), csv(&r.rows).as_bytes())?;
     let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
-    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)
+    output::write_file(&dir.join("summary.json"), json.as_bytes())
 }

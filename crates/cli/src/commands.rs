@@ -1,7 +1,9 @@
 //! What each subcommand does: run a scene, one of the paper's cases, a study, the report, or
 //! the single-contact explorer. A module of the `dembond` binary (its flags are in `main.rs`).
 
-use super::{Cli, Command, ContactArgs, PaperArgs, PaperCase, RunFlags};
+use super::{
+    Cli, Command, ContactArgs, OutFlags, PaperCase, SizeEffectFlags, StudyFlags, TensionFlags,
+};
 use dembond::api::{Geometry, LawParams};
 use dembond::laws::LawKind;
 use dembond_cli::contact;
@@ -12,34 +14,46 @@ use std::path::{Path, PathBuf};
 /// Run the command line's subcommand.
 pub(crate) fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Run { scene, flags } => {
-            let text =
-                std::fs::read_to_string(&scene).map_err(|e| format!("{}: {e}", scene.display()))?;
-            run_scene(&text, flags)
+        Command::Run {
+            scene,
+            out,
+            tension,
+        } => {
+            let text = std::fs::read_to_string(&scene)
+                .map_err(|e| format!("scene file {}: {e}", scene.display()))?;
+            run_scene(&text, &out, &tension, &[])
         }
         Command::Study { name, out, quick } => dembond_cli::study::run(name.key(), &out, quick),
         Command::Report { out, preamble } => report(&out, preamble),
-        Command::Paper { args, flags } => paper(args, flags),
+        Command::Paper { case } => paper(case),
         Command::Contact(args) => contact(args),
     }
 }
 
-fn run_scene(text: &str, flags: RunFlags) -> Result<(), String> {
+/// Run the scene `text` (tension or three-point bending) into `out`; `differences` head its
+/// report (what a quick variant changed from the paper's setting).
+fn run_scene(
+    text: &str,
+    out: &OutFlags,
+    flags: &TensionFlags,
+    differences: &[String],
+) -> Result<(), String> {
     let case = text
         .parse::<toml::Table>()
         .ok()
         .and_then(|t| t.get("case").and_then(|c| c.as_str()).map(String::from));
     if case.as_deref() == Some("three_point_bending") {
-        return run_bending(text, flags);
+        return run_bending(text, out, flags);
     }
     let scene = dembond_engine::scene::Scene::parse(text).map_err(|e| e.to_string())?;
     let opts = dembond_cli::tension::RunOptions {
-        out: flags.out,
-        quiet: flags.quiet,
+        out: out.out.clone(),
+        quiet: out.quiet,
         checkpoint_every: flags.checkpoint_every,
-        resume: flags.resume,
+        resume: flags.resume.clone(),
         max_steps: flags.max_steps,
-        export_packing: flags.export_packing,
+        export_packing: flags.export_packing.clone(),
+        differences: differences.to_vec(),
     };
     dembond_cli::tension::run(text, &scene, &opts)?;
     Ok(())
@@ -54,11 +68,53 @@ fn tension_text(quick: bool) -> String {
     }
 }
 
-/// Check the study knobs of `opts` and the run flags that the studies take.
+/// The study options of a `paper` case from its flags, checked: `se` is the size effect's own
+/// (absent for the size dependency), `laws` its `--laws` (empty: all three).
 fn study_options(
-    flags: &RunFlags,
-    opts: paper::StudyOptions,
+    out: &OutFlags,
+    quick: bool,
+    study: StudyFlags,
+    se: Option<SizeEffectFlags>,
+    laws: Vec<LawKind>,
 ) -> Result<paper::StudyOptions, String> {
+    let defaults = paper::StudyOptions::default();
+    let se = se.unwrap_or(SizeEffectFlags {
+        graded_coarsening: defaults.graded_coarsening,
+        calibrate_strengths: false,
+        calibration_rounds: defaults.calibration_rounds,
+        calibrate_stiffness: false,
+    });
+    let laws = match laws.is_empty() {
+        true => LawKind::all().to_vec(),
+        false => LawKind::all()
+            .into_iter()
+            .filter(|l| laws.contains(l))
+            .collect(),
+    };
+    let opts = paper::StudyOptions {
+        out: out.out.clone(),
+        quick,
+        quiet: out.quiet,
+        seeds: study.seeds,
+        coarsen: study.coarsen,
+        stop_fraction: study.stop_fraction,
+        supports: study.supports,
+        graded: study.graded,
+        graded_coarsening: se.graded_coarsening,
+        seam_bond_gap: study.seam_bond_gap,
+        calibrate_strengths: se.calibrate_strengths,
+        calibration_rounds: se.calibration_rounds,
+        calibrate_stiffness: se.calibrate_stiffness,
+        reuse_runs: study.reuse_runs,
+        laws,
+        warnings: Default::default(),
+    };
+    check_study_options(&opts)?;
+    Ok(opts)
+}
+
+/// Check the study knobs of `opts`, naming the flag that is out of range.
+fn check_study_options(opts: &paper::StudyOptions) -> Result<(), String> {
     if let Some(w) = opts.graded.filter(|w| !(*w > 0.0 && *w < 4.0)) {
         return Err(format!("--graded must be within 0 and 4 (D), got {w}"));
     }
@@ -87,35 +143,36 @@ fn study_options(
             "--stop-fraction must be within 0 and 1, got {stop_fraction}"
         ));
     }
+    Ok(())
+}
+
+/// `dembond run` of a three-point-bending scene: the beam's files in `out.out`.
+fn run_bending(text: &str, out: &OutFlags, flags: &TensionFlags) -> Result<(), String> {
+    use dembond_engine::bending;
     if flags.checkpoint_every.is_some()
         || flags.resume.is_some()
         || flags.export_packing.is_some()
         || flags.max_steps.is_some()
     {
-        return Err("the studies take only --out, --quick and --quiet".into());
-    }
-    Ok(opts)
-}
-
-fn run_bending(text: &str, flags: RunFlags) -> Result<(), String> {
-    use dembond_engine::bending;
-    if flags.checkpoint_every.is_some() || flags.resume.is_some() || flags.export_packing.is_some()
-    {
         return Err(
-            "--checkpoint-every, --resume and --export-packing are for the tension case only"
+            "--checkpoint-every, --resume, --export-packing and --max-steps are for \
+                    the tension case only"
                 .into(),
         );
     }
     let scene = bending::BendingScene::parse(text).map_err(|e| e.to_string())?;
-    let quiet = flags.quiet;
+    let quiet = out.quiet;
     let mut say = |m: &str| {
         if !quiet {
             eprintln!("dembond: {m}");
         }
     };
     let f = bending::run(&scene, &mut say)?;
-    dembond_cli::bending_output::write_run(&flags.out, &f)?;
     let r = &f.result;
+    for w in r.warnings.iter().chain(&r.mechanism) {
+        eprintln!("dembond: warning: {w}");
+    }
+    dembond_cli::bending_output::write_run(&out.out, &f)?;
     say(&format!(
         "peak {:.1} N at CMOD {:.4} mm, K_IC {:.3} MPa√m, {} steps, {:.1} s",
         r.peak_load_n,
@@ -140,64 +197,105 @@ fn report(out: &Path, preamble: Option<PathBuf>) -> Result<(), String> {
     Ok(())
 }
 
-/// `dembond paper CASE`: the tension case on its embedded scene, or a study with its options.
-fn paper(args: PaperArgs, flags: RunFlags) -> Result<(), String> {
-    let PaperArgs {
-        case,
-        quick,
-        seeds,
-        coarsen,
-        stop_fraction,
-        supports,
-        graded,
-        graded_coarsening,
-        seam_bond_gap,
-        calibrate_strengths,
-        calibration_rounds,
-        calibrate_stiffness,
-        reuse_runs,
-        laws,
-    } = args;
-    if matches!(case, PaperCase::Tension) {
-        return run_scene(&tension_text(quick), flags);
-    }
-    if !laws.is_empty() && !matches!(case, PaperCase::SizeEffect) {
-        return Err("--laws applies to the size effect only".into());
-    }
-    let laws = match laws.is_empty() {
-        true => LawKind::all().to_vec(),
-        false => LawKind::all()
-            .into_iter()
-            .filter(|l| laws.contains(l))
-            .collect(),
-    };
-    let opts = study_options(
-        &flags,
-        paper::StudyOptions {
-            out: flags.out.clone(),
+/// `dembond paper CASE`: the tension case on its embedded scene, or a study with its options;
+/// each says its plan first and where its report went last.
+fn paper(case: PaperCase) -> Result<(), String> {
+    use paper::Case;
+    let (case, opts, tension) = match case {
+        PaperCase::Tension {
+            out,
             quick,
-            quiet: flags.quiet,
-            seeds,
-            coarsen,
-            stop_fraction,
-            supports,
-            graded,
-            graded_coarsening,
-            seam_bond_gap,
-            calibrate_strengths,
-            calibration_rounds,
-            calibrate_stiffness,
-            reuse_runs,
+            tension,
+        } => {
+            let opts = study_options(&out, quick, no_study_flags(), None, vec![])?;
+            (Case::Tension, opts, Some((out, tension)))
+        }
+        PaperCase::SizeDependency { out, quick, study } => {
+            let opts = study_options(&out, quick, study, None, vec![])?;
+            (Case::SizeDependency, opts, None)
+        }
+        PaperCase::SizeEffect {
+            out,
+            quick,
+            study,
+            size_effect,
             laws,
-        },
-    )?;
-    run_study(case, quick, &opts)
+        } => {
+            let opts = study_options(&out, quick, study, Some(size_effect), laws)?;
+            (Case::SizeEffect, opts, None)
+        }
+        PaperCase::Calibration { out, quick } => {
+            let opts = study_options(&out, quick, no_study_flags(), None, vec![])?;
+            (Case::Calibration, opts, None)
+        }
+        PaperCase::All {
+            out,
+            quick,
+            study,
+            size_effect,
+        } => {
+            let opts = study_options(&out, quick, study, Some(size_effect), vec![])?;
+            let path = paper::all(&opts, &|dir: &Path| run_tension(dir, &opts, None))?;
+            eprintln!("dembond: report: {}", path.display());
+            return Ok(());
+        }
+    };
+    paper::announce(&[case], &opts);
+    let report = match (case, tension) {
+        (Case::Tension, Some((out, flags))) => {
+            run_tension(&out.out, &opts, Some(&flags))?;
+            out.out.join("report.md")
+        }
+        _ => run_study(case, &opts)?,
+    };
+    eprintln!("dembond: report: {}", report.display());
+    Ok(())
 }
 
-/// Run the study `case` of `dembond paper` with its options and print its headline figures.
-fn run_study(case: PaperCase, quick: bool, opts: &paper::StudyOptions) -> Result<(), String> {
+/// The study flags' defaults (for the cases that take none).
+fn no_study_flags() -> StudyFlags {
+    let d = paper::StudyOptions::default();
+    StudyFlags {
+        seeds: None,
+        coarsen: d.coarsen,
+        stop_fraction: d.stop_fraction,
+        supports: None,
+        graded: None,
+        seam_bond_gap: None,
+        reuse_runs: false,
+    }
+}
+
+/// The tension case on the embedded scene (quick or not) into `dir`, with the tension flags.
+fn run_tension(
+    dir: &Path,
+    opts: &paper::StudyOptions,
+    flags: Option<&TensionFlags>,
+) -> Result<(), String> {
+    let text = tension_text(opts.quick);
+    let differences = match opts.quick {
+        true => paper::quick::differences("tension"),
+        false => vec![],
+    };
+    let none = TensionFlags {
+        checkpoint_every: None,
+        resume: None,
+        max_steps: None,
+        export_packing: None,
+    };
+    let out = OutFlags {
+        out: dir.to_path_buf(),
+        quiet: opts.quiet,
+    };
+    run_scene(&text, &out, flags.unwrap_or(&none), &differences)
+}
+
+/// Run the study `case` of `dembond paper` with its options, print its headline figures and
+/// return the path of its report.
+fn run_study(case: paper::Case, opts: &paper::StudyOptions) -> Result<PathBuf, String> {
+    use paper::Case;
     match case {
-        PaperCase::SizeDependency => {
+        Case::SizeDependency => {
             let s = paper::size_dependency(opts)?;
             eprintln!(
                 "dembond: exponential K_IC {:?} MPa√m (spread {:.1} %), contact bond {:?}, \
@@ -208,7 +306,7 @@ fn run_study(case: PaperCase, quick: bool, opts: &paper::StudyOptions) -> Result
                 s.contact_bond_alpha
             );
         }
-        PaperCase::SizeEffect => {
+        Case::SizeEffect => {
             let s = paper::size_effect(opts)?;
             eprintln!(
                 "dembond: average error (N) {:?}, contact bond < experiment < linear: {:?}, \
@@ -216,7 +314,7 @@ fn run_study(case: PaperCase, quick: bool, opts: &paper::StudyOptions) -> Result
                 s.average_error_n, s.experiment_bracketed, s.ordering_holds, s.provenance.wall_s
             );
         }
-        PaperCase::Calibration => {
+        Case::Calibration => {
             let s = paper::calibration(opts)?;
             for (law, m) in &s.dembond {
                 eprintln!(
@@ -225,19 +323,9 @@ fn run_study(case: PaperCase, quick: bool, opts: &paper::StudyOptions) -> Result
                 );
             }
         }
-        PaperCase::All => paper::all(opts, &|out: &Path| {
-            let text = tension_text(quick);
-            let scene = dembond_engine::scene::Scene::parse(&text).map_err(|e| e.to_string())?;
-            let o = dembond_cli::tension::RunOptions {
-                out: out.to_path_buf(),
-                quiet: opts.quiet,
-                ..Default::default()
-            };
-            dembond_cli::tension::run(&text, &scene, &o).map(|_| ())
-        })?,
-        PaperCase::Tension => unreachable!("handled above"),
+        Case::Tension => unreachable!("run by run_tension"),
     }
-    Ok(())
+    Ok(opts.out.join("report.md"))
 }
 
 /// `dembond contact`: the single contact of section 3.1 at one angle (its path as CSV, or its
@@ -258,6 +346,15 @@ fn contact(args: ContactArgs) -> Result<(), String> {
         json,
         plot,
     } = args;
+    if steps < contact::MIN_STEPS {
+        return Err(format!(
+            "--steps must be at least {} (increments up to the end of the curve), got {steps}",
+            contact::MIN_STEPS
+        ));
+    }
+    if let Some(w) = contact::steps_warning(steps) {
+        eprintln!("dembond: warning: {w}");
+    }
     let params = LawParams::new(
         law,
         kn,
@@ -285,7 +382,13 @@ fn contact(args: ContactArgs) -> Result<(), String> {
         let refs: Vec<_> = runs.iter().collect();
         dembond_cli::plot::write_svg(&file, &contact::fig7_panels(&refs))?;
     }
-    let mut out = std::io::stdout().lock();
+    print_stdout(&contact_text(&runs, json)?)
+}
+
+/// What `dembond contact` prints: the summary as JSON (`json`), the path as CSV (one angle), or
+/// Table 1 (several).
+fn contact_text(runs: &[contact::Run], json: bool) -> Result<String, String> {
+    let mut out: Vec<u8> = vec![];
     let io = |e: std::io::Error| e.to_string();
     if json {
         let value = if runs.len() == 1 {
@@ -294,12 +397,8 @@ fn contact(args: ContactArgs) -> Result<(), String> {
             serde_json::to_value(runs.iter().map(|r| &r.summary).collect::<Vec<_>>())
         }
         .map_err(|e| e.to_string())?;
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?
-        )
-        .map_err(io)?;
+        let text = serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?;
+        writeln!(out, "{text}").map_err(io)?;
     } else if runs.len() == 1 {
         contact::write_csv(&runs[0].path, &mut out).map_err(io)?;
     } else {
@@ -308,7 +407,7 @@ fn contact(args: ContactArgs) -> Result<(), String> {
             "alpha_deg  g_n(N/m)  g_s(N/m)  g_n+g_s  g_alpha  g_f  newton_max"
         )
         .map_err(io)?;
-        for r in &runs {
+        for r in runs {
             let s = &r.summary;
             writeln!(
                 out,
@@ -324,5 +423,14 @@ fn contact(args: ContactArgs) -> Result<(), String> {
             .map_err(io)?;
         }
     }
-    Ok(())
+    String::from_utf8(out).map_err(|e| e.to_string())
+}
+
+/// Print `text` on stdout; a reader that has gone (`| head`) ends the output quietly.
+fn print_stdout(text: &str) -> Result<(), String> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other.map_err(|e| format!("stdout: {e}")),
+    }
 }

@@ -113,6 +113,26 @@ fn expected_end(kind: LawKind, limits: &DirectionLimits) -> f64 {
     }
 }
 
+/// Fewest increments a run takes: below, the first increments overshoot the elastic limit and
+/// the curve is not resolved at all (10 increments give g_α 16.6 N/m for the paper's 25 at
+/// α = 30°, exponential law; 1 gives 0.02).
+pub const MIN_STEPS: u32 = 10;
+
+/// Below this many increments the curve is coarse: the peak force falls between increments
+/// (the exponential law's 35 kN peak at α = 30° is found 6 % low with 100, 3.5 % with 200,
+/// 0.7 % with 500, 0.2 % with the default 2000) and the energies carry per-mille errors.
+pub const FEW_STEPS: u32 = 500;
+
+/// The warning for a run of `steps` increments, if that resolution is coarse.
+pub fn steps_warning(steps: u32) -> Option<String> {
+    (steps < FEW_STEPS).then(|| {
+        format!(
+            "--steps {steps} is a coarse resolution: the peak force may be found a few per cent \
+             low (below {FEW_STEPS} increments; the default 2000 resolves it to 0.2 %)"
+        )
+    })
+}
+
 /// The angle of a case, checked: within 0 and 90 degrees.
 fn checked_angle(case: &Case) -> api::Result<f64> {
     if case.alpha_deg.is_finite() && (0.0..=90.0).contains(&case.alpha_deg) {
@@ -131,13 +151,22 @@ fn checked_angle(case: &Case) -> api::Result<f64> {
 pub fn run(case: &Case) -> api::Result<Run> {
     let law = case.params.validate()?;
     checked_angle(case)?;
+    if case.steps < MIN_STEPS {
+        return Err(api::Error {
+            status: api::Status::InvalidParameter,
+            message: format!(
+                "steps must be at least {MIN_STEPS} (increments up to the end of the curve), got {}",
+                case.steps
+            ),
+        });
+    }
     let mut state = api::create(&case.params, &case.geometry)?;
     let bond = api::bond_properties(&case.params, &state)?;
     let limits = api::direction_limits(&case.params, &state, case.alpha_deg.to_radians())?;
     let (area, k_alpha) = (bond.area, limits.stiffness);
     let (cos, sin) = (limits.alpha.cos(), limits.alpha.sin());
     let end = expected_end(law.kind, &limits);
-    let steps = case.steps.max(1);
+    let steps = case.steps;
     // Increment of λ (N): u_α = λ/K_α.
     let d_lambda = end * 1.02 * k_alpha / steps as f64;
     let du_n = -d_lambda * cos / law.kn;

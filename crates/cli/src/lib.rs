@@ -10,6 +10,7 @@ pub mod contact;
 pub mod output;
 pub mod paper;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod study;
 pub mod tension;

@@ -30,39 +30,155 @@ fn law_parser() -> impl clap::builder::TypedValueParser<Value = LawKind> {
 }
 
 #[derive(clap::Args)]
-struct RunFlags {
-    /// Output folder (summary.json, curve.csv, charts).
+struct OutFlags {
+    /// Output folder (summary.json, curve.csv, charts, report.md).
     #[arg(long)]
     out: PathBuf,
-    /// No progress output.
+    /// No progress output (warnings are still printed).
     #[arg(long)]
     quiet: bool,
+}
+
+#[derive(clap::Args)]
+struct TensionFlags {
     /// Write DIR/checkpoint.bin every N steps.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = at_least_one::<u64>)]
     checkpoint_every: Option<u64>,
     /// Resume from a checkpoint written by --checkpoint-every (same scene).
     #[arg(long, value_name = "FILE")]
     resume: Option<PathBuf>,
     /// Stop after N loading steps.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = at_least_one::<u64>)]
     max_steps: Option<u64>,
     /// Write the model at the start of loading for other hosts (the C harness reads it).
     #[arg(long, value_name = "FILE")]
     export_packing: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+/// A count that must be at least 1 (`--seeds`, `--max-steps`, ...): 0 is refused.
+fn at_least_one<T: std::str::FromStr + From<u8> + PartialOrd>(s: &str) -> Result<T, String> {
+    match s.parse::<T>() {
+        Ok(n) if n >= T::from(1) => Ok(n),
+        Ok(_) => Err("must be at least 1".into()),
+        Err(_) => Err(format!("{s:?} is not a whole number")),
+    }
+}
+
+/// The options of the beam studies (size dependency, size effect, all).
+#[derive(clap::Args)]
+struct StudyFlags {
+    /// Specimens (seeds, at least 1): per height for the size effect (default 3, quick 1), per
+    /// radius for the size dependency (default 1).
+    #[arg(long, value_name = "N", value_parser = at_least_one::<usize>)]
+    seeds: Option<usize>,
+    /// Multiply the softening laws' mean radii by F (size dependency: all radii).
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    coarsen: f64,
+    /// Stop each beam once its load has fallen to this fraction of the peak.
+    #[arg(long, value_name = "F", default_value_t = dembond_cli::paper::STUDY_STOP_FRACTION,
+          allow_negative_numbers = true)]
+    stop_fraction: f64,
+    /// The beams' supports, punch (the embedded scene's: glued windows, which also resist
+    /// rotation) or hinge (one freely rotating particle per support).
+    #[arg(long, value_parser = ["punch", "hinge"])]
+    supports: Option<String>,
+    /// Graded packings, fine in a band W·D wide around mid-span, coarse elsewhere. Size
+    /// effect: --graded-coarsening times coarser (where the coarse radius is at most D/50);
+    /// size dependency: mean radius D/50 for every R̄ (the beams differ only in the band).
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    graded: Option<f64>,
+    /// Graded packings: also bond the pairs across the fine band's edges whose gap is below
+    /// G times the smaller radius (the edges are seams with fewer contacts).
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
+    seam_bond_gap: Option<f64>,
+    /// Reuse the finished runs in OUT/runs/ whose scene.toml is the run's scene (to resume an
+    /// interrupted study, or to add specimens with a larger --seeds). The check is on the
+    /// scene alone: after updating dembond, use a new folder.
+    #[arg(long)]
+    reuse_runs: bool,
+}
+
+/// The size effect's own options (also taken by `paper all`).
+#[derive(clap::Args)]
+struct SizeEffectFlags {
+    /// How much coarser the coarse part of a graded beam is.
+    #[arg(long, value_name = "F", default_value_t = dembond_cli::paper::GRADED_COARSENING,
+          allow_negative_numbers = true)]
+    graded_coarsening: f64,
+    /// Scale each law's σ_t and σ_s so that our packing's Brazilian f_t matches Table 2 (the
+    /// paper calibrated Table 3 on its own packing).
+    #[arg(long)]
+    calibrate_strengths: bool,
+    /// Most secant rounds of --calibrate-strengths (1: one proportional step).
+    #[arg(long, value_name = "N", default_value_t = dembond_cli::paper::CALIBRATION_ROUNDS,
+          value_parser = at_least_one::<usize>)]
+    calibration_rounds: usize,
+    /// Set each law's K_n and K_s so that our packing's E and ν (uniaxial compression) match
+    /// Table 2, before --calibrate-strengths (Table 3's ratio K_s/K_n gives ν = 0.20 on our
+    /// packing against the paper's 0.15).
+    #[arg(long)]
+    calibrate_stiffness: bool,
+}
+
+/// One of the paper's cases, each with its own options.
+#[derive(Subcommand)]
 enum PaperCase {
     /// Uniaxial tension, section 3.2.
-    Tension,
+    Tension {
+        #[command(flatten)]
+        out: OutFlags,
+        #[arg(long, help = dembond_cli::paper::quick::TENSION_HELP)]
+        quick: bool,
+        #[command(flatten)]
+        tension: TensionFlags,
+    },
     /// Particle-size dependency of three-point bending, section 3.3 (Figs. 12-13).
-    SizeDependency,
+    SizeDependency {
+        #[command(flatten)]
+        out: OutFlags,
+        #[arg(long, help = dembond_cli::paper::quick::SIZE_DEPENDENCY_HELP)]
+        quick: bool,
+        #[command(flatten)]
+        study: StudyFlags,
+    },
     /// Size effect of three-point bending, sections 4.2-4.4 (Table 4, Figs. 14-16).
-    SizeEffect,
+    SizeEffect {
+        #[command(flatten)]
+        out: OutFlags,
+        #[arg(long, help = dembond_cli::paper::quick::SIZE_EFFECT_HELP)]
+        quick: bool,
+        #[command(flatten)]
+        study: StudyFlags,
+        #[command(flatten)]
+        size_effect: SizeEffectFlags,
+        /// Run only these laws (comma-separated; default all three). The paper's ordering of
+        /// the laws needs all three and is not assessed otherwise.
+        #[arg(long, value_name = "LAW,...", value_delimiter = ',', value_parser = law_parser())]
+        laws: Vec<LawKind>,
+    },
     /// Calibration tests of section 4.1 (Table 2): uniaxial compression and Brazilian disk.
-    Calibration,
-    /// Every case above, with one index report.
-    All,
+    Calibration {
+        #[command(flatten)]
+        out: OutFlags,
+        #[arg(long, help = dembond_cli::paper::quick::CALIBRATION_HELP)]
+        quick: bool,
+    },
+    /// Every case above, with one index report (OUT/report.md).
+    All {
+        #[command(flatten)]
+        out: OutFlags,
+        #[arg(long, help = dembond_cli::paper::quick::ALL_HELP)]
+        quick: bool,
+        #[command(flatten)]
+        study: StudyFlags,
+        #[command(flatten)]
+        size_effect: SizeEffectFlags,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -92,65 +208,6 @@ impl StudyName {
             StudyName::All => "all",
         }
     }
-}
-
-// The arguments of `dembond paper` (flattened into its subcommand: the same flags, in order).
-#[derive(clap::Args)]
-struct PaperArgs {
-    /// Which case.
-    #[arg(value_enum)]
-    case: PaperCase,
-    /// The quick variant for CI (see README).
-    #[arg(long)]
-    quick: bool,
-    /// Specimens (seeds): per height for the size effect (default 3, quick 1), per radius for
-    /// the size dependency (default 1).
-    #[arg(long, value_name = "N")]
-    seeds: Option<usize>,
-    /// Studies: multiply the softening laws' mean radii by F (size dependency: all radii).
-    #[arg(long, value_name = "F", default_value_t = 1.0)]
-    coarsen: f64,
-    /// Studies: stop each beam once its load has fallen to this fraction of the peak.
-    #[arg(long, value_name = "F", default_value_t = dembond_cli::paper::STUDY_STOP_FRACTION)]
-    stop_fraction: f64,
-    /// Studies: the beams' supports, punch (the embedded scene's: glued windows, which also
-    /// resist rotation) or hinge (one freely rotating particle per support).
-    #[arg(long, value_parser = ["punch", "hinge"])]
-    supports: Option<String>,
-    /// Graded packings, fine in a band W·D wide around mid-span, coarse elsewhere. Size
-    /// effect: --graded-coarsening times coarser (where the coarse radius is at most D/50);
-    /// size dependency: mean radius D/50 for every R̄ (the beams differ only in the band).
-    #[arg(long, value_name = "W")]
-    graded: Option<f64>,
-    /// Size effect: how much coarser the coarse part of a graded beam is.
-    #[arg(long, value_name = "F", default_value_t = dembond_cli::paper::GRADED_COARSENING)]
-    graded_coarsening: f64,
-    /// Graded packings: also bond the pairs across the fine band's edges whose gap is below
-    /// G times the smaller radius (the edges are seams with fewer contacts; README, "Graded
-    /// packing").
-    #[arg(long, value_name = "G")]
-    seam_bond_gap: Option<f64>,
-    /// Size effect: scale each law's σ_t and σ_s so that our packing's Brazilian f_t
-    /// matches Table 2 (the paper calibrated Table 3 on its own packing).
-    #[arg(long)]
-    calibrate_strengths: bool,
-    /// Most secant rounds of --calibrate-strengths (1: one proportional step).
-    #[arg(long, value_name = "N", default_value_t = dembond_cli::paper::CALIBRATION_ROUNDS)]
-    calibration_rounds: usize,
-    /// Size effect: set each law's K_n and K_s so that our packing's E and ν (uniaxial
-    /// compression) match Table 2, before --calibrate-strengths (Table 3's ratio K_s/K_n gives
-    /// ν = 0.20 on our packing against the paper's 0.15).
-    #[arg(long)]
-    calibrate_stiffness: bool,
-    /// Studies: reuse the finished runs in OUT/runs/ whose scene.toml is the run's scene (to
-    /// resume an interrupted study, or to add specimens with a larger --seeds). The check is on
-    /// the scene alone: after updating dembond, use a new folder.
-    #[arg(long)]
-    reuse_runs: bool,
-    /// Size effect: run only these laws (comma-separated; default all three). The paper's
-    /// ordering of the laws needs all three and is not assessed otherwise.
-    #[arg(long, value_name = "LAW,...", value_delimiter = ',', value_parser = law_parser())]
-    laws: Vec<LawKind>,
 }
 
 // The arguments of `dembond contact` (its subcommand's flags, in order).
@@ -186,7 +243,8 @@ struct ContactArgs {
     /// Out-of-plane thickness t (m); the bond area is 2R̄t.
     #[arg(long, default_value_t = 1.0)]
     thickness: f64,
-    /// Increments up to the expected end of the curve.
+    /// Increments up to the expected end of the curve (at least 10; below 500 the peak force
+    /// falls between increments and is found a few per cent low, which is warned).
     #[arg(long, default_value_t = 2000)]
     steps: u32,
     /// Print a JSON summary instead of the CSV path.
@@ -204,17 +262,17 @@ enum Command {
         /// The scene file.
         scene: PathBuf,
         #[command(flatten)]
-        flags: RunFlags,
+        out: OutFlags,
+        #[command(flatten)]
+        tension: TensionFlags,
     },
-    /// Run one of the paper's cases on its embedded defaults.
+    /// Run one of the paper's cases on its embedded defaults (`paper CASE --help`: its options).
     Paper {
-        #[command(flatten)]
-        args: PaperArgs,
-        #[command(flatten)]
-        flags: RunFlags,
+        #[command(subcommand)]
+        case: PaperCase,
     },
-    /// Accuracy against cost (issue 6): run one study and chart its error against its cost with
-    /// the Pareto front (DIR/NAME/points.csv, pareto.svg, report.md; DIR/report.md).
+    /// Accuracy against cost: run one study and chart its error against its cost with the
+    /// Pareto front (DIR/NAME/points.csv, pareto.svg, report.md; DIR/report.md).
     Study {
         /// Which study.
         #[arg(value_enum)]

@@ -6,6 +6,16 @@ pub use dembond_engine::output::{csv, parse_csv, write_atomic};
 use plotters::prelude::*;
 use std::path::Path;
 
+/// Write `data` to `path` atomically ([`write_atomic`]); an error names the path.
+pub fn write_file(path: &Path, data: &[u8]) -> Result<(), String> {
+    write_atomic(path, data).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Rename `from` to `to`; an error names both.
+pub fn rename(from: &Path, to: &Path) -> Result<(), String> {
+    std::fs::rename(from, to).map_err(|e| format!("{} -> {}: {e}", from.display(), to.display()))
+}
+
 /// A line chart of several series into an SVG file (one panel).
 pub fn line_chart(
     path: &Path,
@@ -26,8 +36,12 @@ pub fn line_chart(
 }
 
 /// The crack picture (Fig. 10 / Fig. 16): particles in grey, broken bonds in red, partially
-/// softened bonds in magenta, more opaque the larger their damage D_f.
+/// softened bonds in magenta, more opaque the larger their damage D_f. An error names the path.
 pub fn crack_picture(path: &Path, model: &Model, title: &str) -> Result<(), String> {
+    draw_cracks(path, model, title).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn draw_cracks(path: &Path, model: &Model, title: &str) -> Result<(), String> {
     let p = &model.particles;
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for (x, r) in p.x.iter().zip(&p.r) {

@@ -73,6 +73,10 @@ const COLORS: [RGBColor; 6] = [
 
 /// Draw the panels side by side into an SVG file.
 pub fn write_svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
+    draw_panels(path, panels).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn draw_panels(path: &Path, panels: &[Panel]) -> Result<(), String> {
     let width = 480 * panels.len().max(1) as u32;
     let root = SVGBackend::new(path, (width, 420)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
@@ -141,6 +145,12 @@ pub fn write_loglog_svg(
     y_label: &str,
     series: Vec<Series>,
 ) -> Result<(), String> {
+    draw_loglog(path, [title, x_label, y_label], series)
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn draw_loglog(path: &Path, labels: [&str; 3], series: Vec<Series>) -> Result<(), String> {
+    let [title, x_label, y_label] = labels;
     let root = SVGBackend::new(path, (640, 480)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let positive = |v: &f64| v.is_finite() && *v > 0.0;

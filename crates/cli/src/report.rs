@@ -321,14 +321,57 @@ fn index(cases: &[Found], md: &mut String) {
         }
         let p = s.get("provenance").unwrap_or(&Value::Null);
         let wall = num(p, &["wall_s"]).map_or(String::new(), |w| format!(", {:.1} min", w / 60.0));
+        let differs = strings(&s["differs_from_paper"]);
+        let caveat = match differs.is_empty() {
+            true => String::new(),
+            false => format!(
+                " **Not the paper's setting** (quick variant: {}), so these figures are not \
+                 to be read against the paper's.",
+                differs.join("; ")
+            ),
+        };
         let _ = writeln!(
             md,
-            "- **[{folder}]({folder}/report.md)** (`{}`; {}, {}{wall}): {}",
+            "- **[{folder}]({folder}/report.md)** (`{}`; {}, {}{wall}): {}.{caveat}",
             p["command"].as_str().unwrap_or("command not recorded"),
             p["date"].as_str().unwrap_or("date not recorded"),
             p["machine"].as_str().unwrap_or("machine not recorded"),
             headline(*case, s),
         );
+    }
+    md.push('\n');
+    warnings(cases, md);
+}
+
+/// The strings of a JSON array (none if it is not one).
+fn strings(v: &Value) -> Vec<String> {
+    v.as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The "Warnings" section of the index: every case's warnings (its summary's `warnings`), by
+/// folder; "none" when no case has any.
+fn warnings(cases: &[Found], md: &mut String) {
+    let _ = writeln!(md, "## Warnings\n");
+    let mut any = false;
+    for (_, folder, s) in cases {
+        let w = strings(&s["warnings"]);
+        if w.is_empty() {
+            continue;
+        }
+        any = true;
+        let _ = writeln!(md, "- `{folder}/` ({}):", w.len());
+        for line in w {
+            let _ = writeln!(md, "  - {line}");
+        }
+    }
+    if !any {
+        let _ = writeln!(md, "None: no case recorded a warning.");
     }
     md.push('\n');
 }

@@ -28,6 +28,11 @@ pub struct Calibration {
     pub dembond: BTreeMap<String, MacroProperties>,
     /// The paper's Table 2 (experiment and the three laws), as transcribed.
     pub paper: toml::Value,
+    /// What the run changes from the paper's setting (the quick variant's); empty for the
+    /// paper's.
+    pub differs_from_paper: Vec<String>,
+    /// What a user must know about the runs; empty when nothing.
+    pub warnings: Vec<String>,
     /// Where and when.
     pub provenance: Provenance,
     /// Every test.
@@ -37,39 +42,29 @@ pub struct Calibration {
 /// Section 4.1: compression and Brazilian tests of the three laws with the Table 3 parameters.
 pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
     let start = Instant::now();
+    let opts = &opts.for_case();
     let data = paper();
-    let t3 = &data["limestone"]["table3"];
-    let (size, r) = if opts.quick {
-        (0.025, 0.5e-3)
-    } else {
-        (0.05, 0.5e-3)
-    };
-    let mut specs = vec![];
-    for law in LawKind::all() {
-        let t = &t3[law.key()];
-        let micro = [
-            t["sigma_t_pa"].as_float().unwrap_or(0.0),
-            t["sigma_s_pa"].as_float().unwrap_or(0.0),
-            t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
-        ];
-        specs.extend(table2_specs(law, micro, size, r));
-    }
+    let (size, r) = calibration_size(opts);
+    let specs = calibration_specs(opts);
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-    let bar = if opts.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(specs.len() as u64)
-    };
+    let weights: Vec<f64> = specs.iter().map(calibration_seconds).collect();
+    let expected = schedule(&weights, rayon::current_num_threads());
+    let stage =
+        crate::progress::Stage::items("calibration", "tests", weights, opts.quiet).expect(expected);
     let runs: Vec<cal::Outcome> = specs
         .par_iter()
+        .enumerate()
         .with_max_len(1)
-        .map(|s| {
-            let o = cal::run(s);
-            bar.inc(1);
-            o
+        .map(|(k, s)| {
+            let o = cal::run(s)?;
+            stage.item_done(
+                k,
+                &format!("{} {:?}: {:.2} MPa", o.law, o.test, o.strength_pa * 1e-6),
+            );
+            Ok(o)
         })
-        .collect::<Result<_, _>>()?;
-    bar.finish_and_clear();
+        .collect::<Result<_, String>>()?;
+    stage.finish();
     let mut dembond = BTreeMap::new();
     for pair in runs.chunks(2) {
         let (ucs, bz) = (&pair[0], &pair[1]);
@@ -88,6 +83,8 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
         mean_radius_m: r,
         dembond,
         paper: data["limestone"]["table2"].clone(),
+        differs_from_paper: opts.differences("calibration"),
+        warnings: opts.warnings.list(),
         provenance: Provenance::since(start),
         runs,
     };
@@ -96,6 +93,34 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
     write_json(&opts.out.join("summary.json"), &s)?;
     write_text(&opts.out.join("report.md"), &calibration_report(&s))?;
     Ok(s)
+}
+
+/// The width of the compression specimen (height twice that) and diameter of the disk, and
+/// the mean radius (m): the paper's, or the quick variant's smaller specimens.
+fn calibration_size(opts: &StudyOptions) -> (f64, f64) {
+    if opts.quick {
+        (0.025, 0.5e-3)
+    } else {
+        (0.05, 0.5e-3)
+    }
+}
+
+/// The tests of the study with `opts`: compression and Brazilian of each law, Table 3's
+/// parameters.
+pub(crate) fn calibration_specs(opts: &StudyOptions) -> Vec<cal::Spec> {
+    let (size, r) = calibration_size(opts);
+    let t3 = &paper()["limestone"]["table3"];
+    let mut specs = vec![];
+    for law in LawKind::all() {
+        let t = &t3[law.key()];
+        let micro = [
+            t["sigma_t_pa"].as_float().unwrap_or(0.0),
+            t["sigma_s_pa"].as_float().unwrap_or(0.0),
+            t.get("g_f").and_then(|g| g.as_float()).unwrap_or(0.0),
+        ];
+        specs.extend(table2_specs(law, micro, size, r));
+    }
+    specs
 }
 
 /// Every test's curve (`curves.csv`).
@@ -176,7 +201,7 @@ fn calibration_report(s: &Calibration) -> String {
     };
     let opt = |v: Option<f64>, digits: usize| v.map_or("–".into(), |x| format!("{x:.digits$}"));
     let mut out = format!(
-        "# Calibration (paper section 4.1, Table 2)\n\n\
+        "# Calibration (paper section 4.1, Table 2)\n\n{}\
          Uniaxial compression of a {:.0} × {:.0} mm rectangle and Brazilian splitting of a {:.0} mm \
          disk, R̄ = {:.2} mm, Table 3 micro parameters, frictionless glued platens. E and ν: \
          secant between 10 % and 50 % of the compressive peak, of the 2D disk assembly. `{}` on \
@@ -184,6 +209,7 @@ fn calibration_report(s: &Calibration) -> String {
          | model | E (GPa) paper / ours | ν paper / ours | f_t (MPa) paper / ours | σ_c (MPa) paper / ours |\n\
          | --- | ---: | ---: | ---: | ---: |\n\
          | experiment | 15.3 | 0.15 | 3.45 | – |\n",
+        super::quick::report_caveat(&s.differs_from_paper),
         s.size_m * 1e3,
         2.0 * s.size_m * 1e3,
         s.size_m * 1e3,
@@ -208,7 +234,9 @@ fn calibration_report(s: &Calibration) -> String {
             m.ucs_mpa
         ));
     }
-    out.push_str("\n![stress curves](calibration_curves.svg)\n");
+    out.push('\n');
+    out.push_str(&super::quick::warnings_section(&s.warnings));
+    out.push_str("![stress curves](calibration_curves.svg)\n");
     out
 }
 

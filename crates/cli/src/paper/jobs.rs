@@ -4,10 +4,10 @@
 
 use super::StudyOptions;
 use crate::output;
+use crate::progress::Stage;
 use dembond_engine::bending::{self, Beam2d, BendingResult, BendingScene};
 use dembond_engine::model::Particles;
 use dembond_engine::packing::PackingReport;
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -52,30 +52,21 @@ impl Job {
         self
     }
 
-    /// Relative cost, for scheduling the largest runs first: particles × steps ∝ (D/R̄)³, the
-    /// particles of a graded beam's coarse part fewer by (R̄/R̄_coarse)².
+    /// Expected wall time (s), for scheduling the largest runs first and for the progress.
     fn cost(&self) -> f64 {
-        let s = &self.scene;
-        let r = 0.5 * (s.packing.radius_min_m + s.packing.radius_max_m);
-        let particles = match &s.graded {
-            Some(g) => {
-                let band = g.band_width_over_depth / s.specimen.length_over_depth;
-                let coarse = 0.5 * (g.coarse_radius_min_m + g.coarse_radius_max_m);
-                band + (1.0 - band) * (r / coarse).powi(2)
-            }
-            None => 1.0,
-        };
-        particles * (s.specimen.depth_m / r).powi(3)
+        super::beam_seconds(&self.scene)
     }
 }
 
-/// Run the jobs over the cores, largest first; each run's files go to `out/runs/NAME/`.
+/// Run the jobs over the cores, largest first; each run's files go to `out/runs/NAME/`; `stage`
+/// names their progress.
 pub(crate) fn run_jobs(
+    stage: &str,
     jobs: Vec<Job>,
     packings: &[SharedPacking],
     opts: &StudyOptions,
 ) -> Result<Vec<BendingResult>, String> {
-    let (runs, rejected) = run_jobs_rejecting(jobs, packings, opts)?;
+    let (runs, rejected) = run_jobs_rejecting(stage, jobs, packings, opts)?;
     if let Some(why) = rejected.first() {
         return Err(why.clone());
     }
@@ -89,6 +80,7 @@ pub(crate) fn run_jobs(
 /// lost its load to a mechanism ([`bending::mechanism`]) is left out (`None`) and named in the
 /// second list ("NAME: why") instead of stopping the study.
 pub(crate) fn run_jobs_rejecting(
+    stage: &str,
     jobs: Vec<Job>,
     packings: &[SharedPacking],
     opts: &StudyOptions,
@@ -105,8 +97,10 @@ pub(crate) fn run_jobs_rejecting(
     }
     let mut order: Vec<usize> = (0..jobs.len()).collect();
     order.sort_by(|&a, &b| jobs[b].cost().total_cmp(&jobs[a].cost()));
+    let costs: Vec<f64> = jobs.iter().map(Job::cost).collect();
+    let expected = super::schedule(&costs, rayon::current_num_threads());
     let runner = Runner {
-        bar: progress_bar(jobs.len(), opts.quiet),
+        stage: Stage::items(stage, "beams", costs, opts.quiet).expect(expected),
         results: Mutex::new(vec![None; jobs.len()]),
         rejected: Mutex::new(vec![]),
         jobs,
@@ -127,7 +121,7 @@ pub(crate) fn run_jobs_rejecting(
             *failure.lock().expect("lock") = Some(e);
         }
     });
-    runner.bar.finish_and_clear();
+    runner.stage.finish();
     if let Some(e) = failure.into_inner().expect("lock") {
         return Err(e);
     }
@@ -136,27 +130,12 @@ pub(crate) fn run_jobs_rejecting(
     Ok((runner.results.into_inner().expect("lock"), rejected))
 }
 
-/// The progress bar of `n` runs (hidden when quiet).
-fn progress_bar(n: usize, quiet: bool) -> ProgressBar {
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(n as u64)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs  {msg}")
-            .expect("template")
-            .progress_chars("=> "),
-    );
-    bar
-}
-
 /// The jobs of [`run_jobs_rejecting`] and what their runs give, shared by the workers.
 struct Runner<'a> {
     jobs: Vec<Job>,
     packings: &'a [SharedPacking],
     opts: &'a StudyOptions,
-    bar: ProgressBar,
+    stage: Stage,
     results: Mutex<Vec<Option<BendingResult>>>,
     rejected: Mutex<Vec<String>>,
 }
@@ -164,17 +143,28 @@ struct Runner<'a> {
 impl Runner<'_> {
     /// Name a rejected specimen ("NAME: why").
     fn reject(&self, why: String) {
-        if !self.opts.quiet {
-            eprintln!("dembond: {why}");
-        }
+        self.stage
+            .println(&format!("dembond: warning: {why}"), true);
+        self.opts.warnings.keep(why.clone());
         self.rejected.lock().expect("lock").push(why);
     }
 
     /// Keep run `k`'s result, unless it lost its load to a mechanism: that rejects its specimen,
-    /// as a defective packing does.
+    /// as a defective packing does. Its warnings are said and kept for the report.
     fn keep(&self, k: usize, r: BendingResult) {
+        let name = &self.jobs[k].name;
+        let scene = self.opts.out.join("runs").join(name).join("scene.toml");
+        for w in &r.warnings {
+            let w = format!(
+                "{name}: {w} (to rerun this beam slower: `dembond run {} --out DIR` with a \
+                 lower `[loading] velocity_m_per_s`)",
+                scene.display()
+            );
+            self.stage.println(&format!("dembond: warning: {w}"), true);
+            self.opts.warnings.keep(w);
+        }
         match &r.mechanism {
-            Some(m) => self.reject(format!("{}: {}: {m}", self.jobs[k].name, bending::REJECTED)),
+            Some(m) => self.reject(format!("{name}: {}: {m}", bending::REJECTED)),
             None => self.results.lock().expect("lock")[k] = Some(r),
         }
     }
@@ -186,14 +176,12 @@ impl Runner<'_> {
         let scene_text = toml::to_string(&job.scene).map_err(|e| e.to_string())?;
         if opts.reuse_runs {
             if let Some(mut r) = finished_run(&dir, &scene_text) {
-                self.bar.inc(1);
-                if self.bar.is_hidden() && !opts.quiet {
-                    eprintln!("dembond: {}: reused (same scene)", job.name);
-                }
                 // Judged again: a run stored before the check was written has none.
                 let stop = job.scene.loading.stop_force_fraction;
                 r.mechanism = bending::mechanism(&r.rows, r.peak_load_n, stop);
                 self.keep(k, r);
+                self.stage
+                    .item_done(k, &format!("{}: reused (same scene)", job.name));
                 return Ok(());
             }
         }
@@ -201,7 +189,7 @@ impl Runner<'_> {
         let mut beam = match self.build(job) {
             Err(e) if e.starts_with(bending::REJECTED) => {
                 self.reject(format!("{}: {e}", job.name));
-                self.bar.inc(1);
+                self.stage.item_done(k, &format!("{}: rejected", job.name));
                 return Ok(());
             }
             other => other.map_err(|e| format!("{}: {e}", job.name))?,
@@ -216,20 +204,14 @@ impl Runner<'_> {
             write_run_data(&dir, &finished.result)?;
         }
         // Last, so that a run folder with this scene file is a finished run.
-        output::write_atomic(&dir.join("scene.toml"), scene_text.as_bytes())
-            .map_err(|e| format!("{}: {e}", dir.display()))?;
+        output::write_file(&dir.join("scene.toml"), scene_text.as_bytes())?;
         let r = &finished.result;
         let line = format!(
             "{}: peak {:.1} N, {} particles, {} steps, {:.0} s",
             job.name, r.peak_load_n, r.n_particles, r.steps, r.wall_s
         );
-        self.bar.inc(1);
-        if self.bar.is_hidden() && !opts.quiet {
-            // No terminal (a log file): one line per finished run.
-            eprintln!("dembond: {line}");
-        }
-        self.bar.set_message(line);
         self.keep(k, finished.result);
+        self.stage.item_done(k, &line);
         Ok(())
     }
 
@@ -271,10 +253,9 @@ fn finished_run(dir: &Path, scene_text: &str) -> Option<BendingResult> {
 /// A run's summary and curve, without the pictures.
 fn write_run_data(dir: &Path, r: &BendingResult) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let io = |e: std::io::Error| e.to_string();
-    output::write_atomic(&dir.join("curve.csv"), bending::csv(&r.rows).as_bytes()).map_err(io)?;
+    output::write_file(&dir.join("curve.csv"), bending::csv(&r.rows).as_bytes())?;
     let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
-    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)
+    output::write_file(&dir.join("summary.json"), json.as_bytes())
 }
 
 /// Generate shared packings over the cores.

@@ -13,7 +13,6 @@ use crate::plot::{Panel, Series};
 use dembond::laws::LawKind;
 use dembond_engine::bending::{BendingResult, BendingScene};
 use dembond_engine::fracture;
-use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -21,11 +20,15 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 mod calibration;
+mod estimate;
 mod jobs;
+pub mod quick;
 mod size_dependency;
 mod size_effect;
 
 pub use calibration::*;
+pub use estimate::{announce, plan, tension_seconds, Case, CasePlan};
+pub(crate) use estimate::{beam_seconds, calibration_seconds, schedule, CALIBRATION_TEST_S};
 pub(crate) use jobs::*;
 pub use size_dependency::*;
 pub use size_effect::*;
@@ -97,6 +100,60 @@ pub struct StudyOptions {
     /// Size effect: the laws to run (default all three, [`LawKind::all`]); the paper's ordering
     /// of the laws is assessed only when all three run.
     pub laws: Vec<LawKind>,
+    /// The warnings of the case being run, for its report (each case starts its own list).
+    pub warnings: Warnings,
+}
+
+/// The warnings of a case, gathered from its runs (shared by the clones of its options).
+#[derive(Clone, Debug, Default)]
+pub struct Warnings(std::sync::Arc<std::sync::Mutex<Vec<String>>>);
+
+impl Warnings {
+    /// Print `w` ("dembond: warning: …", also when quiet) and keep it for the report.
+    pub fn warn(&self, w: String) {
+        eprintln!("dembond: warning: {w}");
+        self.keep(w);
+    }
+
+    /// Keep `w` for the report (printed by the caller).
+    pub fn keep(&self, w: String) {
+        self.0.lock().expect("lock").push(w);
+    }
+
+    /// The warnings so far, sorted, each once.
+    pub fn list(&self) -> Vec<String> {
+        let mut v = self.0.lock().expect("lock").clone();
+        v.sort();
+        v.dedup();
+        v
+    }
+}
+
+impl StudyOptions {
+    /// These options with a new, empty list of warnings (one per case).
+    pub fn for_case(&self) -> StudyOptions {
+        StudyOptions {
+            warnings: Warnings::default(),
+            ..self.clone()
+        }
+    }
+
+    /// What this case (its folder name: `size_effect`, ...) changes from the paper's setting:
+    /// the quick variant's changes, and a --coarsen factor.
+    pub fn differences(&self, case: &str) -> Vec<String> {
+        let mut d = match self.quick {
+            true => quick::differences(case),
+            false => vec![],
+        };
+        if self.coarsen != 1.0 && matches!(case, "size_dependency" | "size_effect") {
+            d.push(format!(
+                "mean radii × {} (--coarsen; the contact bond's 0.5 mm of the size effect \
+                 stays)",
+                self.coarsen
+            ));
+        }
+        d
+    }
 }
 
 /// How much coarser than the fine band the coarse part of a graded study beam is, by default.
@@ -126,12 +183,10 @@ fn make_graded(width: f64, coarse_mean: f64, opts: &StudyOptions, s: &mut Bendin
         seam_bond_gap: opts.seam_bond_gap,
     });
     if let Err(e) = s.validate() {
-        if !opts.quiet {
-            eprintln!(
-                "dembond: D = {d} m, {}: no graded packing ({e}); uniform instead",
-                s.bond.law
-            );
-        }
+        opts.warnings.warn(format!(
+            "D = {d} m, {}: no graded packing ({e}); uniform instead",
+            s.bond.law
+        ));
         s.graded = None;
     }
 }
@@ -154,6 +209,7 @@ impl Default for StudyOptions {
             calibrate_stiffness: false,
             reuse_runs: false,
             laws: LawKind::all().to_vec(),
+            warnings: Warnings::default(),
         }
     }
 }
@@ -239,11 +295,11 @@ pub use crate::output::Provenance;
 
 fn write_json(path: &Path, value: &impl Serialize) -> Result<(), String> {
     let json = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
-    output::write_atomic(path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+    output::write_file(path, json.as_bytes())
 }
 
 fn write_text(path: &Path, text: &str) -> Result<(), String> {
-    output::write_atomic(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+    output::write_file(path, text.as_bytes())
 }
 
 fn svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
@@ -274,31 +330,50 @@ fn mean(v: &[f64]) -> f64 {
 
 /// Run every case into sub-folders of `opts.out` (`tension/`, `size_dependency/`,
 /// `calibration/`, `size_effect/`) and write the one report, `report.md`, over everything in
-/// `opts.out` ([`crate::report`]). `tension` runs the tension case
-/// into the folder it is given (the caller owns the scene choice).
+/// `opts.out` ([`crate::report`]); returns its path. The plan is said first, each case's report
+/// as it is written. `tension` runs the tension case into the folder it is given (the caller
+/// owns the scene choice).
 pub fn all(
     opts: &StudyOptions,
     tension: &dyn Fn(&Path) -> Result<(), String>,
-) -> Result<(), String> {
+) -> Result<PathBuf, String> {
     let start = Instant::now();
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-    let sub = |name: &str| StudyOptions {
-        out: opts.out.join(name),
-        ..opts.clone()
+    let plans = announce(&Case::ALL, opts);
+    let sub = |case: Case| StudyOptions {
+        out: opts.out.join(case.folder()),
+        ..opts.for_case()
     };
-    let say = |m: &str| {
+    let begin = |k: usize| {
         if !opts.quiet {
-            eprintln!("dembond: {m}");
+            let p = &plans[k];
+            eprintln!(
+                "dembond: case {}/{}: {}, {} {} (about {})",
+                k + 1,
+                plans.len(),
+                p.case.title(),
+                p.runs,
+                p.unit,
+                crate::progress::eta(p.seconds)
+            );
         }
     };
-    say("uniaxial tension (section 3.2)");
-    tension(&opts.out.join("tension"))?;
-    say("particle-size dependency (section 3.3)");
-    let sd = size_dependency(&sub("size_dependency"))?;
-    say("calibration (section 4.1)");
-    let cal = calibration(&sub("calibration"))?;
-    say("size effect (sections 4.2-4.4)");
-    let se = size_effect(&sub("size_effect"))?;
+    let done = |case: Case| {
+        let path = opts.out.join(case.folder()).join("report.md");
+        eprintln!("dembond: report: {}", path.display());
+    };
+    begin(0);
+    tension(&opts.out.join(Case::Tension.folder()))?;
+    done(Case::Tension);
+    begin(1);
+    let sd = size_dependency(&sub(Case::SizeDependency))?;
+    done(Case::SizeDependency);
+    begin(2);
+    let cal = calibration(&sub(Case::Calibration))?;
+    done(Case::Calibration);
+    begin(3);
+    let se = size_effect(&sub(Case::SizeEffect))?;
+    done(Case::SizeEffect);
     let p = Provenance::since(start);
     let preamble = format!(
         "`{}` on {}, {}{}: wall time {:.0} s ({:.1} min) for the four cases. This run: \
@@ -315,5 +390,5 @@ pub fn all(
         cal.dembond["exponential_softening"].ft_mpa,
         se.average_error_n["exponential_softening"],
     );
-    crate::report::write(&opts.out, &preamble).map(|_| ())
+    crate::report::write(&opts.out, &preamble)
 }

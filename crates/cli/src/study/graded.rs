@@ -374,7 +374,8 @@ pub fn graded(out: &Path, quick: bool) -> Result<Study, String> {
         .into_par_iter()
         .with_max_len(1)
         .map(|(_, _, j)| {
-            paper::run_jobs(vec![j.with_picture()], &packings, &opts).map(|mut v| v.remove(0))
+            paper::run_jobs("graded", vec![j.with_picture()], &packings, &opts)
+                .map(|mut v| v.remove(0))
         })
         .collect();
     let runs = Runs {

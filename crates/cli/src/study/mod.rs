@@ -1,4 +1,4 @@
-//! Accuracy against cost (issue 6): `dembond study NAME --out DIR [--quick]`.
+//! Accuracy against cost: `dembond study NAME --out DIR [--quick]`.
 //!
 //! Each study runs one method at several settings, measures an error against a reference and a
 //! cost, and writes `DIR/NAME/points.csv`, `DIR/NAME/pareto.svg` (error against cost, log-log,
@@ -135,9 +135,8 @@ pub fn write(dir: &Path, study: &Study) -> Result<String, String> {
             }
             acc
         });
-    let io = |e: std::io::Error| e.to_string();
     let csv = points_csv(study, &front, &extra_names);
-    output::write_atomic(&dir.join("points.csv"), csv.as_bytes()).map_err(io)?;
+    output::write_file(&dir.join("points.csv"), csv.as_bytes())?;
     let xy = |p: &Point| (p.cost, p.error);
     let all: Vec<(f64, f64)> = study.points.iter().filter(|p| charted(p)).map(xy).collect();
     let front_xy: Vec<(f64, f64)> = front.iter().map(|&k| xy(&study.points[k])).collect();
@@ -152,7 +151,7 @@ pub fn write(dir: &Path, study: &Study) -> Result<String, String> {
         ],
     )?;
     let md = report_md(study, &front, &extra_names);
-    output::write_atomic(&dir.join("report.md"), md.as_bytes()).map_err(io)?;
+    output::write_file(&dir.join("report.md"), md.as_bytes())?;
     Ok(md)
 }
 
@@ -242,10 +241,7 @@ fn tension_run(
     let opts = tension::RunOptions {
         out: out.join("runs").join(label),
         quiet: true,
-        checkpoint_every: None,
-        resume: None,
-        max_steps: None,
-        export_packing: None,
+        ..Default::default()
     };
     Ok(tension::run(text, &scene, &opts))
 }
@@ -272,26 +268,40 @@ fn tension_sweep(
     extra: &[(&str, &str, toml::Value)],
 ) -> Result<Vec<SweepRun>, String> {
     let mut runs = vec![];
-    for &v in values {
-        let mut text = with(SMALL_TENSION, table, key, toml::Value::Float(v));
-        for (t, k, value) in extra {
-            text = with(&text, t, k, value.clone());
-        }
+    let texts: Vec<String> = values
+        .iter()
+        .map(|&v| {
+            let mut text = with(SMALL_TENSION, table, key, toml::Value::Float(v));
+            for (t, k, value) in extra {
+                text = with(&text, t, k, value.clone());
+            }
+            text
+        })
+        .collect();
+    let weights = texts
+        .iter()
+        .map(|t| Scene::parse(t).map_or(1.0, |s| paper::tension_seconds(&s)))
+        .collect();
+    let stage = crate::progress::Stage::items(prefix.trim_end_matches('_'), "runs", weights, false);
+    for (k, (&v, text)) in values.iter().zip(&texts).enumerate() {
         let start = Instant::now();
-        let r = tension_run(out, &format!("{prefix}{v}"), &text)?;
-        runs.push((v, r, start.elapsed().as_secs_f64()));
+        let r = tension_run(out, &format!("{prefix}{v}"), text)?;
+        let wall = start.elapsed().as_secs_f64();
+        stage.item_done(k, &format!("{prefix}{v}: {wall:.1} s"));
+        runs.push((v, r, wall));
     }
+    stage.finish();
     Ok(runs)
 }
 
-/// Run beams over the cores (quietly, their files in `out/runs/`), in the order given.
-fn run_beams(out: &Path, jobs: Vec<paper::Job>) -> Result<Vec<BendingResult>, String> {
+/// Run beams over the cores (their files in `out/runs/`, their progress as the stage `stage`),
+/// in the order given.
+fn run_beams(out: &Path, stage: &str, jobs: Vec<paper::Job>) -> Result<Vec<BendingResult>, String> {
     let opts = StudyOptions {
         out: out.to_path_buf(),
-        quiet: true,
         ..StudyOptions::default()
     };
-    paper::run_jobs(jobs, &[], &opts)
+    paper::run_jobs(stage, jobs, &[], &opts)
 }
 
 fn beam_point(label: String, setting: f64, r: &BendingResult, reference: f64) -> Point {
@@ -371,5 +381,5 @@ fn write_index(out: &Path, quick: bool) -> Result<(), String> {
             );
         }
     }
-    output::write_atomic(&out.join("report.md"), report.as_bytes()).map_err(|e| e.to_string())
+    output::write_file(&out.join("report.md"), report.as_bytes())
 }

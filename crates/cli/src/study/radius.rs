@@ -24,7 +24,7 @@ pub fn radius(out: &Path, quick: bool) -> Result<Study, String> {
             paper::Job::new(format!("beam_r{}", r * 1e3), scene)
         })
         .collect();
-    let results = run_beams(out, jobs)?;
+    let results = run_beams(out, "radius", jobs)?;
     let finest = results.last().expect("runs");
     let reference = finest.kic_mpa_sqrt_m;
     let points = radii

@@ -74,7 +74,7 @@ pub fn rate(out: &Path, quick: bool) -> Result<Vec<Study>, String> {
             paper::Job::new(format!("beam_v{v}"), scene)
         })
         .collect();
-    let results = run_beams(out, jobs)?;
+    let results = run_beams(out, "rate_bending", jobs)?;
     let reference = results[0].peak_load_n;
     let beam_points = beam_velocities
         .iter()

@@ -3,10 +3,10 @@
 //! paper's), the report and the charts (`report.rs`). The specimen, its loading step and its
 //! measurement are the engine's ([`dembond_engine::tension`]).
 
+use crate::progress::Stage;
 use dembond_engine::packing::PackingReport;
 use dembond_engine::scene::{Scene, SceneError};
 use dembond_engine::tension::{build, Run, TensionCheckpoint};
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -30,6 +30,9 @@ pub struct RunOptions {
     pub max_steps: Option<u64>,
     /// Write the loading-start state for the C harness to this file.
     pub export_packing: Option<PathBuf>,
+    /// What the scene changes from the paper's setting (the quick variant's changes), to head
+    /// the report; empty for the paper's.
+    pub differences: Vec<String>,
 }
 
 /// Run a tension scene into `opts.out`. Returns the summary. Every output file is written
@@ -38,6 +41,9 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
     let law = scene.law_kind().map_err(|e: SceneError| e.to_string())?;
     if opts.checkpoint_every == Some(0) {
         return Err("--checkpoint-every must be positive".into());
+    }
+    if opts.max_steps == Some(0) {
+        return Err("--max-steps must be positive".into());
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     let say = |m: &str| {
@@ -63,7 +69,8 @@ pub fn run(scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<Summary
         steps: run.model.step - start_step,
         start,
     };
-    let summary = Summary::of(scene, law, &run, packing_report, &loading);
+    let mut summary = Summary::of(scene, law, &run, packing_report, &loading);
+    summary.differs_from_paper = opts.differences.clone();
     report::write_outputs(&opts.out, &run, &summary)?;
     for w in &summary.warnings {
         eprintln!("dembond: warning: {w}");
@@ -110,17 +117,8 @@ fn start(
 /// `opts.checkpoint_every`. Returns whether the stop criterion was reached.
 fn load(run: &mut Run, scene_text: &str, scene: &Scene, opts: &RunOptions) -> Result<bool, String> {
     let every = scene.integration.output_every;
-    let max_d = scene.loading.max_displacement_m;
-    let bar = if opts.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(1000)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {msg}")
-            .expect("template")
-            .progress_chars("=> "),
-    );
+    let stage =
+        Stage::continuous("tension", opts.quiet).expect(crate::paper::tension_seconds(scene));
     loop {
         let s = run.step(scene)?;
         let step = run.model.step;
@@ -128,25 +126,73 @@ fn load(run: &mut Run, scene_text: &str, scene: &Scene, opts: &RunOptions) -> Re
             run.model
                 .check_stable(run.elastic0 + run.kinetic0, run.critical_dt)?;
             run.rows.push(run.row(s.force));
-            let frac = (run.displacement() / max_d).min(1.0);
-            bar.set_position((frac * 1000.0) as u64);
-            bar.set_message(format!(
+            let msg = format!(
                 "u = {:.3} mm, F = {:.0} N ({:.0}% of peak)",
                 run.displacement() * 1e3,
                 s.force,
                 100.0 * s.force / run.peak_force.max(f64::MIN_POSITIVE)
-            ));
+            );
+            stage.set_fraction(fraction_done(run, scene, s.force), &msg);
         }
         if let Some(n) = opts.checkpoint_every {
             if step.is_multiple_of(n) {
+                let path = opts.out.join("checkpoint.bin");
                 run.checkpoint(scene_text)
-                    .write(&opts.out.join("checkpoint.bin"))
-                    .map_err(|e| e.to_string())?;
+                    .write(&path)
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
             }
         }
         if s.done || s.too_far || opts.max_steps.is_some_and(|m| step >= m) {
-            bar.finish_and_clear();
+            if s.done || s.too_far {
+                stage.set_fraction(1.0, "done");
+            }
+            stage.finish();
             return Ok(s.done);
+        }
+    }
+}
+
+/// How far a tension run is towards its stop (0 … 1), for its progress: the stop criterion is
+/// the force's fall past the peak to `stop_force_fraction` of it, so the fall so far on a log
+/// scale, ln(F_peak/F)/ln(1/stop), mapped to the loading's share of displacement as the
+/// embedded scene's quick run measured it (u/u_end = 0.25, 0.5, 0.75 at a log fall of 0.46,
+/// 0.67, 0.85: u/u_end ≈ fall^1.8); or the separation's share of `max_displacement_m` where
+/// that is further.
+fn fraction_done(run: &Run, scene: &Scene, force: f64) -> f64 {
+    let l = &scene.loading;
+    let safety = run.displacement() / l.max_displacement_m;
+    stop_fraction_done(run.peak_force, force, l.stop_force_fraction).max(safety.min(1.0))
+}
+
+/// The force's share of the way to the stop, `force` below `peak` towards `stop`·`peak`
+/// (see [`fraction_done`]): 0 at the peak, 1 at the stop.
+fn stop_fraction_done(peak: f64, force: f64, stop: f64) -> f64 {
+    let stop = stop.clamp(1e-6, 0.999);
+    if !(peak > 0.0 && force < peak) {
+        return 0.0;
+    }
+    let fall = (peak / force.max(stop * peak)).ln() / (1.0 / stop).ln();
+    fall.clamp(0.0, 1.0).powf(1.8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stop_fraction_done;
+
+    #[test]
+    fn the_bar_ends_at_the_stop_criterion() {
+        assert_eq!(stop_fraction_done(100.0, 100.0, 0.01), 0.0);
+        assert_eq!(stop_fraction_done(0.0, 0.0, 0.01), 0.0);
+        assert_eq!(stop_fraction_done(100.0, 1.0, 0.01), 1.0);
+        assert_eq!(stop_fraction_done(100.0, 0.5, 0.01), 1.0);
+        // Half the log fall, F = 10 % of the peak: 0.5^1.8 of the way.
+        let half = stop_fraction_done(100.0, 10.0, 0.01);
+        assert!((half - 0.5f64.powf(1.8)).abs() < 1e-12, "{half}");
+        let mut last = 0.0;
+        for f in [90.0, 50.0, 20.0, 5.0, 2.0, 1.0] {
+            let x = stop_fraction_done(100.0, f, 0.01);
+            assert!(x > last, "{f}: {x}");
+            last = x;
         }
     }
 }

@@ -71,10 +71,11 @@ fn report(s: &Summary) -> String {
         ),
     ];
     let mut out = format!(
-        "# Uniaxial tension (paper section 3.2): {}\n\n`{}` on {}, {}.\n\n{} particles, {} \
+        "# Uniaxial tension (paper section 3.2): {}\n\n{}`{}` on {}, {}.\n\n{} particles, {} \
          bonds, grips at {} m/s, {} steps of {:.3e} s, loading wall time {:.1} s, completed: \
          {}.\n\n| quantity | paper | dembond |\n| --- | ---: | ---: |\n",
         s.law,
+        crate::paper::quick::report_caveat(&s.differs_from_paper),
         s.provenance.command,
         s.provenance.date,
         s.provenance.machine,
@@ -89,8 +90,10 @@ fn report(s: &Summary) -> String {
     for (q, a, b) in rows {
         out.push_str(&format!("| {q} | {a} | {b} |\n"));
     }
+    out.push('\n');
+    out.push_str(&crate::paper::quick::warnings_section(&s.warnings));
     out.push_str(
-        "\n![stress against displacement](stress_displacement.svg)\n\n\
+        "![stress against displacement](stress_displacement.svg)\n\n\
          ![energies](energies.svg)\n\n![cracks](cracks.svg)\n",
     );
     out
@@ -98,7 +101,6 @@ fn report(s: &Summary) -> String {
 
 /// Write the run's files into `dir`: the charts, `curve.csv`, `report.md` and `summary.json`.
 pub(super) fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<(), String> {
-    let io = |e: std::io::Error| e.to_string();
     let json = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())?;
     let col = |value: fn(&TensionRow) -> f64, scale: f64| -> Vec<(f64, f64)> {
         run.rows
@@ -170,10 +172,10 @@ pub(super) fn write_outputs(dir: &Path, run: &Run, summary: &Summary) -> Result<
                 "Cracks at the end of loading (Fig. 10): broken red, partially softened magenta",
             )?,
         }
-        std::fs::rename(&tmp, dir.join(name)).map_err(io)?;
+        output::rename(&tmp, &dir.join(name))?;
     }
-    output::write_atomic(&dir.join("curve.csv"), output::csv(&run.rows).as_bytes()).map_err(io)?;
-    output::write_atomic(&dir.join("report.md"), report(summary).as_bytes()).map_err(io)?;
-    output::write_atomic(&dir.join("summary.json"), json.as_bytes()).map_err(io)?;
+    output::write_file(&dir.join("curve.csv"), output::csv(&run.rows).as_bytes())?;
+    output::write_file(&dir.join("report.md"), report(summary).as_bytes())?;
+    output::write_file(&dir.join("summary.json"), json.as_bytes())?;
     Ok(())
 }

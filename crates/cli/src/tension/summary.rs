@@ -47,6 +47,9 @@ pub struct Summary {
     pub kinetic_over_elastic_max_prepeak: f64,
     /// What a user must know about the run (too fast a loading); empty when none.
     pub warnings: Vec<String>,
+    /// What the run changes from the paper's setting (the quick variant's changes); empty for
+    /// the paper's.
+    pub differs_from_paper: Vec<String>,
     /// Peak stress F/(width·t) (Pa).
     pub peak_stress_pa: f64,
     /// Grip separation at the peak (m).
@@ -161,6 +164,7 @@ impl Summary {
             warnings: dembond_engine::model::loading_rate_warning(kinetic_ratio, run.velocity)
                 .into_iter()
                 .collect(),
+            differs_from_paper: vec![],
             peak_stress_pa: run.peak_force / (run.width * run.thickness),
             peak_displacement_m: run.peak_displacement,
             final_displacement_m: run.displacement(),

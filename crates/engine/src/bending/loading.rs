@@ -124,7 +124,9 @@ struct Loaded {
     completed: bool,
 }
 
-/// Load a built beam until the stop criterion; `start` is when its generation began.
+/// Load a built beam until the stop criterion; `start` is when its generation began. What a
+/// user must know about the run is in its result (`warnings`, `mechanism`), for the caller to
+/// say.
 pub fn load(
     scene: &BendingScene,
     beam: Beam2d,
@@ -151,10 +153,6 @@ pub fn load(
     };
     let loaded = drive(scene, &mut model, &gauge, progress)?;
     let (result, at_peak) = result(scene, &model, loaded, start);
-    for w in result.warnings.iter().chain(&result.mechanism) {
-        let d = scene.specimen.depth_m;
-        eprintln!("dembond: warning (D = {d} m, {}): {w}", scene.bond.law);
-    }
     Ok(Finished {
         result,
         model,

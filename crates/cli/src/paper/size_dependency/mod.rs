@@ -51,6 +51,12 @@ pub struct SizeDependency {
     /// Runs rejected, at build time for a defective packing or after loading for a mechanism
     /// ("RUN: why"); their seed is left out at that radius for both laws.
     pub rejected_specimens: Vec<String>,
+    /// What the study changes from the paper's setting (the quick variant's, --coarsen); empty
+    /// for the paper's.
+    pub differs_from_paper: Vec<String>,
+    /// What a user must know about the runs (too fast a loading, rejected specimens); empty
+    /// when nothing.
+    pub warnings: Vec<String>,
     /// Where and when.
     pub provenance: Provenance,
     /// Every run kept, by law, radius and seed.
@@ -96,22 +102,14 @@ const LAWS: [LawKind; 2] = [LawKind::ContactBond, LawKind::ExponentialSoftening]
 /// Section 3.3: contact bond and exponential softening bond at D = 100 mm for three mean radii.
 pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
     let start = Instant::now();
+    let opts = &opts.for_case();
     let data = paper();
     let sd = &data["size_dependency"];
     let micro = size_dependency_micro(sd);
-    let (depth, radii) = if opts.quick {
-        (0.05, vec![1.0e-3, 0.8e-3, 0.65e-3])
-    } else {
-        (
-            sd["height_m"].as_float().unwrap_or(0.1),
-            floats(&sd["mean_radius_m"]),
-        )
-    };
-    let radii: Vec<f64> = radii.iter().map(|r| r * opts.coarsen).collect();
-    let seeds: Vec<u64> = (1..=opts.seeds.unwrap_or(1).max(1) as u64).collect();
+    let (depth, radii, seeds) = setting(opts);
     let jobs = jobs(opts, depth, &radii, &seeds);
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-    let (all, rejected) = run_jobs_rejecting(jobs, &[], opts)?;
+    let (all, rejected) = run_jobs_rejecting("size_dependency", jobs, &[], opts)?;
     let (n, ns) = (radii.len(), seeds.len());
     // A packing rejected for one law is rejected for both (they share it): so are its runs.
     let kept: Vec<bool> = (0..n * ns)
@@ -143,6 +141,8 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
             .unwrap_or(0.777),
         paper_contact_bond_alpha: sd["kic_contact_bond_alpha"].as_float().unwrap_or(2.12),
         rejected_specimens: rejected,
+        differs_from_paper: opts.differences("size_dependency"),
+        warnings: opts.warnings.list(),
         provenance: Provenance::since(start),
         runs: vec![],
     };
@@ -164,6 +164,30 @@ pub fn size_dependency(opts: &StudyOptions) -> Result<SizeDependency, String> {
         .collect();
     report::write_size_dependency(&opts.out, &s, micro.tensile)?;
     Ok(s)
+}
+
+/// The study's depth (m), mean radii (m) and seeds: the paper's (D = 100 mm, R̄ = 1, 0.75,
+/// 0.5 mm) or the quick variant's, the radii times `--coarsen`.
+fn setting(opts: &StudyOptions) -> (f64, Vec<f64>, Vec<u64>) {
+    let data = paper();
+    let sd = &data["size_dependency"];
+    let (depth, radii) = if opts.quick {
+        (0.05, vec![1.0e-3, 0.8e-3, 0.65e-3])
+    } else {
+        (
+            sd["height_m"].as_float().unwrap_or(0.1),
+            floats(&sd["mean_radius_m"]),
+        )
+    };
+    let radii: Vec<f64> = radii.iter().map(|r| r * opts.coarsen).collect();
+    let seeds: Vec<u64> = (1..=opts.seeds.unwrap_or(1).max(1) as u64).collect();
+    (depth, radii, seeds)
+}
+
+/// The study's jobs with `opts`, for its plan.
+pub(crate) fn size_dependency_jobs(opts: &StudyOptions) -> Vec<Job> {
+    let (depth, radii, seeds) = setting(opts);
+    jobs(opts, depth, &radii, &seeds)
 }
 
 /// The study's jobs: law by law, radius by radius, seed by seed.

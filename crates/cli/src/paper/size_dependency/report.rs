@@ -135,13 +135,14 @@ fn kic_csv(s: &SizeDependency) -> String {
 fn size_dependency_report(s: &SizeDependency) -> String {
     let p = &s.provenance;
     let mut out = format!(
-        "# Particle-size dependency (paper section 3.3, Figs. 12–13)\n\n\
+        "# Particle-size dependency (paper section 3.3, Figs. 12–13)\n\n{}\
          Three-point bending, D = {:.0} mm, σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m, {} per \
          radius{}{}. `{}` on {}, {} threads, {}; wall time {:.0} s (the kept runs' own times, \
          reused ones included, sum to {:.1} core-hours).\n\n\
          | R̄ (mm) | particles | contact bond F_max (N) | contact bond K_IC (MPa√m) | \
          exponential F_max (N) | exponential K_IC (MPa√m) | exponential K_IC of each specimen |\n\
          | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n",
+        super::super::quick::report_caveat(&s.differs_from_paper),
         s.depth_m * 1e3,
         if s.seeds.len() == 1 {
             "one specimen (seed 1)".to_string()
@@ -205,6 +206,10 @@ fn size_dependency_report(s: &SizeDependency) -> String {
         for why in &s.rejected_specimens {
             out.push_str(&format!("- {why}\n"));
         }
+    }
+    if !s.warnings.is_empty() {
+        out.push('\n');
+        out.push_str(&super::super::quick::warnings_section(&s.warnings));
     }
     out
 }

@@ -62,6 +62,12 @@ pub struct SizeEffect {
     /// Bažant's law fitted to every specimen (Eq. (20)): ours per law, the paper's
     /// (`paper_<law>`) and the experiment's, where the peaks give a size effect of its shape.
     pub bazant_fit: BTreeMap<String, BazantFit>,
+    /// What the study changes from the paper's setting (the quick variant's, --coarsen); empty
+    /// for the paper's.
+    pub differs_from_paper: Vec<String>,
+    /// What a user must know about the runs (too fast a loading, a graded packing not made);
+    /// empty when nothing.
+    pub warnings: Vec<String>,
     /// Where and when.
     pub provenance: Provenance,
     /// Every run.
@@ -102,6 +108,29 @@ impl BazantFit {
     }
 }
 
+/// The study's beams with `opts` and the time (s) its calibrations are expected to take, for
+/// its plan: Table 3's parameters (the calibrations change the strengths, not the cost), no
+/// packing generated.
+pub(crate) fn size_effect_jobs(opts: &StudyOptions) -> (Vec<Job>, f64) {
+    let data = paper();
+    let Ok(plan) = Plan::new(opts, &data["size_effect"]) else {
+        return (vec![], 0.0);
+    };
+    let params = Parameters::table3(&data);
+    let micro = |law| params.micro(law);
+    let base = plan.base_scenes(opts, &micro);
+    let jobs = plan.job_list(opts, &micro, &base);
+    // Each calibration round: one test per law (compression, or a Brazilian disk), the two
+    // calibrations' first rounds on Table 3 too.
+    let laws = plan.laws.len();
+    let size = if opts.quick { 0.025 } else { 0.05 };
+    let test = CALIBRATION_TEST_S * (size / 0.5e-3f64).powi(3);
+    let rounds = opts.calibrate_stiffness as usize * (1 + STIFFNESS_ROUNDS)
+        + opts.calibrate_strengths as usize * (1 + opts.calibration_rounds);
+    let per_round = schedule(&vec![test; laws], rayon::current_num_threads());
+    (jobs, rounds as f64 * per_round)
+}
+
 /// The limestone's tensile strength with which the paper quotes B (Pa).
 pub(super) const FT_PAPER_PA: f64 = 3.45e6;
 
@@ -113,14 +142,16 @@ pub fn size_effect(opts: &StudyOptions) -> Result<SizeEffect, String> {
     let plan = Plan::new(opts, se)?;
     let opts = &StudyOptions {
         laws: plan.laws.clone(),
-        ..opts.clone()
+        ..opts.for_case()
     };
     let params = Parameters::calibrated(opts, &data)?;
     let (jobs, packings) = plan.jobs(opts, &|law| params.micro(law))?;
-    let runs = run_jobs(jobs, &packings, opts)?;
+    let runs = run_jobs("size_effect", jobs, &packings, opts)?;
     let mut s = SizeEffect::of(&plan, opts, se, runs, start);
     s.stiffness_calibration = params.stiffness;
     s.strength_calibration = params.strengths;
+    s.differs_from_paper = opts.differences("size_effect");
+    s.warnings = opts.warnings.list();
     s.provenance = Provenance::since(start);
     figures::write_size_effect(&opts.out, &s, se)?;
     Ok(s)
@@ -158,6 +189,8 @@ impl SizeEffect {
             paper_peak_loads_n: BTreeMap::new(),
             paper_average_error_n: BTreeMap::new(),
             bazant_fit: BTreeMap::new(),
+            differs_from_paper: vec![],
+            warnings: vec![],
             provenance: Provenance::since(start),
             runs: vec![],
         };

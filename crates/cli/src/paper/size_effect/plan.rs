@@ -56,9 +56,20 @@ impl Plan {
         opts: &StudyOptions,
         micro: &dyn Fn(LawKind) -> Micro,
     ) -> Result<(Vec<Job>, Vec<SharedPacking>), String> {
+        let base = self.base_scenes(opts, micro);
+        std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+        let packings = shared_packings(&base, opts);
+        Ok((self.job_list(opts, micro, &base), packings))
+    }
+
+    /// The beams of the shared packings: one per seed at the largest height.
+    pub(super) fn base_scenes(
+        &self,
+        opts: &StudyOptions,
+        micro: &dyn Fn(LawKind) -> Micro,
+    ) -> Vec<BendingScene> {
         let d_max = self.heights.iter().fold(0.0f64, |a, &b| a.max(b));
-        let base: Vec<BendingScene> = self
-            .seeds
+        self.seeds
             .iter()
             .map(|&seed| {
                 let mut s = beam_scene(
@@ -72,9 +83,17 @@ impl Plan {
                 graded_per(opts, &mut s);
                 s
             })
-            .collect();
-        std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-        let packings = shared_packings(&base, opts);
+            .collect()
+    }
+
+    /// The jobs on the shared packings of `base` ([`Plan::base_scenes`]), in run order.
+    pub(super) fn job_list(
+        &self,
+        opts: &StudyOptions,
+        micro: &dyn Fn(LawKind) -> Micro,
+        base: &[BendingScene],
+    ) -> Vec<Job> {
+        let d_max = self.heights.iter().fold(0.0f64, |a, &b| a.max(b));
         let mut jobs = vec![];
         for &law in &self.laws {
             for &d in &self.heights {
@@ -100,7 +119,7 @@ impl Plan {
                 }
             }
         }
-        Ok((jobs, packings))
+        jobs
     }
 }
 
@@ -125,6 +144,15 @@ pub(super) struct Parameters<'a> {
 }
 
 impl<'a> Parameters<'a> {
+    /// Table 3's parameters, not calibrated.
+    pub(super) fn table3(data: &'a toml::Table) -> Parameters<'a> {
+        Parameters {
+            t3: &data["limestone"]["table3"],
+            stiffness: None,
+            strengths: None,
+        }
+    }
+
     /// Run the calibrations the options ask for, on the paper data `data`.
     pub(super) fn calibrated(
         opts: &StudyOptions,

@@ -13,6 +13,10 @@ pub(super) fn size_effect_report(s: &SizeEffect) -> String {
     orderings(s, &mut out);
     bazant(s, &mut out);
     fracture_zone(s, &mut out);
+    if !s.warnings.is_empty() {
+        out.push('\n');
+        out.push_str(&super::super::quick::warnings_section(&s.warnings));
+    }
     out
 }
 
@@ -25,12 +29,13 @@ fn intro(s: &SizeEffect) -> String {
         format!("{:.0}", s.heights_m[0] / s.mean_radius_m[*l][0])
     });
     format!(
-        "# Size effect of mode I fracture (paper sections 4.2–4.4, Table 4, Figs. 14–16)\n\n\
+        "# Size effect of mode I fracture (paper sections 4.2–4.4, Table 4, Figs. 14–16)\n\n{}\
          Three-point bending with the Table 3 parameters; R̄ = D/{d_over_r} for the softening laws (one \
          packing per seed, scaled to every height: geometrically similar specimens), R̄ = 0.5 mm \
          for the contact bond. Loads for t = 13 mm. `{}` on {}, {} threads, {}; \
          **wall time {:.0} s ({:.1} min)** for {} runs (their own times, reused runs \
          included, sum to {:.2} core-hours). Supports: {}. Packings: {}.\n\n",
+        super::super::quick::report_caveat(&s.differs_from_paper),
         p.command,
         p.date,
         p.threads,
