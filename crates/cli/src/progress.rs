@@ -149,7 +149,7 @@ impl Stage {
             let done = self.shared.done.load(Ordering::Relaxed);
             let _ = write!(s, "{done}/{} {}, ", self.weights.len(), self.unit);
         }
-        let f = self.ticks.load(Ordering::Relaxed) as f64 / TICKS as f64;
+        let f = (self.ticks.load(Ordering::Relaxed) as f64 / TICKS as f64).min(1.0);
         s + &times(self.start.elapsed(), f, expected(&self.shared))
     }
 
@@ -157,15 +157,16 @@ impl Stage {
     pub fn item_done(&self, k: usize, line: &str) {
         let w = self.weights.get(k).copied().unwrap_or(0.0) / self.total_weight;
         let add = (w * TICKS as f64).round() as u64;
-        let ticks = (self.ticks.fetch_add(add, Ordering::Relaxed) + add).min(TICKS);
+        let ticks = self.ticks.fetch_add(add, Ordering::Relaxed) + add;
         let done = self.shared.done.fetch_add(1, Ordering::Relaxed) + 1;
-        let ticks = if done as usize >= self.weights.len() {
-            TICKS
-        } else {
-            ticks
-        };
-        self.ticks.store(ticks, Ordering::Relaxed);
-        self.bar.set_position(ticks);
+        if done as usize >= self.weights.len() {
+            self.ticks.store(TICKS, Ordering::Relaxed);
+        }
+        self.bar
+            .set_position(match done as usize >= self.weights.len() {
+                true => TICKS,
+                false => ticks.min(TICKS),
+            });
         if self.plain {
             eprintln!("dembond: {}: {line}", self.status());
         } else if !self.quiet && !line.is_empty() {
