@@ -4,6 +4,8 @@
 
 mod common;
 
+use dembond::laws::LawKind;
+use dembond_cli::paper;
 use std::io::Read;
 use std::process::{Command, Output, Stdio};
 
@@ -339,4 +341,16 @@ fn the_index_report_gathers_each_cases_warnings_and_caveats() {
         ),
         "{md}"
     );
+}
+
+#[test]
+fn the_studies_contact_bond_beams_load_slowly_enough_to_be_quasi_static() {
+    let opts = paper::StudyOptions::default();
+    let contact = paper::size_dependency_beam(&opts, LawKind::ContactBond, 0.1, 1e-3, 1);
+    assert_eq!(
+        contact.loading.velocity_m_per_s,
+        paper::STUDY_CONTACT_BOND_VELOCITY_M_PER_S
+    );
+    let soft = paper::size_dependency_beam(&opts, LawKind::ExponentialSoftening, 0.1, 1e-3, 1);
+    assert_eq!(soft.loading.velocity_m_per_s, paper::STUDY_VELOCITY_M_PER_S);
 }

@@ -47,6 +47,17 @@ pub const RADIUS_RATIO: f64 = 1.6;
 /// keeps the 36-run size-effect study within the hour on two cores.
 pub const STUDY_VELOCITY_M_PER_S: f64 = 0.02;
 
+/// Platen velocity of the studies' contact-bond beams (m/s). The brittle beam's peak comes
+/// while the platen's motion still dominates the kinetic energy, whose ratio K/U to the elastic
+/// energy grows as v²: on the quick size-dependency beam (D = 50 mm, R̄ = 0.8 mm) K/U before the
+/// peak is 0.062, 0.016 and 0.004 at 0.02, 0.01 and 0.005 m/s, its peak 97.2, 97.9 and 98.9 N.
+/// The size dependency's R̄ = 0.5 mm beam (44,402 disks): K/U 0.174 at 0.02 m/s, 0.0097 at
+/// 0.005, its peak 136.6 and 138.4 N. At 0.02 m/s the default size effect's 101.6 mm
+/// contact-bond beams reached K/U 0.10–0.22 (the quasi-static limit is 0.05) and the size
+/// dependency's 0.05–0.17: 0.005 m/s puts them near 0.014 at most. Their runs take 2.2 to 2.8
+/// times the steps of 0.02 m/s.
+pub const STUDY_CONTACT_BOND_VELOCITY_M_PER_S: f64 = 0.005;
+
 /// The studies' platen slows by this factor once a softening beam's first ligament bond breaks
 /// (`loading.slow_after_break`), to 0.005 m/s. Measured on the linear law's 101.6 mm beam, seed 1:
 /// the quasi-static envelope's peak after such breaks is 442.5, 407.3 and 396.6 N at
@@ -246,7 +257,8 @@ struct Micro {
 }
 
 /// The size-dependency beam (section 3.3: σ_t = 6 MPa, σ_s = 12 MPa, g_f = 61 N/m) of depth `d`
-/// and mean radius `r_mean`, seed 1, at the studies' velocity and stop fraction.
+/// and mean radius `r_mean`, seed 1, at the studies' velocity (the contact bond's slower) and
+/// stop fraction.
 pub fn size_dependency_scene(law: LawKind, d: f64, r_mean: f64) -> BendingScene {
     let micro = size_dependency_micro(&paper()["size_dependency"]);
     beam_scene(law, d, r_mean, 1, micro, STUDY_STOP_FRACTION)
@@ -285,7 +297,11 @@ fn beam_scene(law: LawKind, d: f64, r_mean: f64, seed: u64, m: Micro, stop: f64)
         0.0
     };
     s.loading.max_deflection_m = 0.02 * d;
-    s.loading.velocity_m_per_s = STUDY_VELOCITY_M_PER_S;
+    s.loading.velocity_m_per_s = if law.softens() {
+        STUDY_VELOCITY_M_PER_S
+    } else {
+        STUDY_CONTACT_BOND_VELOCITY_M_PER_S
+    };
     s.loading.slow_after_break = STUDY_SLOW_AFTER_BREAK;
     s.loading.stop_force_fraction = stop;
     s
