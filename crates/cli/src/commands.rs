@@ -193,7 +193,7 @@ fn report(out: &Path, preamble: Option<PathBuf>) -> Result<(), String> {
         None => String::new(),
     };
     let path = dembond_cli::report::write(out, &preamble)?;
-    eprintln!("dembond: wrote {}", path.display());
+    eprintln!("dembond: report: {}", path.display());
     Ok(())
 }
 

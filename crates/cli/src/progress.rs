@@ -3,14 +3,14 @@
 //! indicatif bar on a terminal and printed as plain lines otherwise (a log file, a pipe), where
 //! indicatif draws nothing.
 //!
-//! A stage's bar is scaled to its real end: the items of a stage weigh what they are expected
-//! to cost (a beam's particles × steps), and a continuous stage (the tension loading) reports
-//! the fraction of its own stop criterion that it has reached.
+//! A stage's bar is scaled to its real end. Its items weigh the seconds they are expected to
+//! take (a beam's from its particles × steps), and a running item counts for the share of its
+//! expected time it has run (at the pace the finished items kept, and never past 90 %), so that
+//! one long run beside short ones does not stall the ETA. A continuous stage (the tension
+//! loading) reports the fraction of its own stop criterion that it has reached.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
-use std::fmt::Write as _;
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -19,6 +19,9 @@ const TICKS: u64 = 10_000;
 
 /// Least time between two plain lines of a continuous stage (s).
 const PLAIN_INTERVAL_S: f64 = 20.0;
+
+/// The largest share of its expected time that a running item counts for.
+const RUNNING_CAP: f64 = 0.9;
 
 /// A duration as `45s`, `2m10s` or `1h05m`.
 pub fn clock(s: f64) -> String {
@@ -43,24 +46,66 @@ pub fn eta(s: f64) -> String {
     }
 }
 
-/// What the display of a stage needs, shared with the bar's template keys.
-struct Shared {
-    /// Items finished (a continuous stage has none).
-    done: AtomicU64,
-    /// Expected time of the whole stage before anything finished (s, `f64` bits; 0: unknown).
-    expected_s: AtomicU64,
+/// Where a stage stands: what its items weigh, which are done or running, or (a continuous
+/// stage) its fraction.
+#[derive(Debug, Default)]
+struct Progress {
+    /// Expected seconds of each item (empty: a continuous stage).
+    weights: Vec<f64>,
+    /// Items finished, and their expected and actual seconds.
+    done: usize,
+    done_expected_s: f64,
+    done_actual_s: f64,
+    /// Items running, since when.
+    running: Vec<(usize, Instant)>,
+    /// A continuous stage's fraction.
+    fraction: f64,
+    /// Expected time of the whole stage (s), for the ETA before anything has progressed.
+    expected_s: Option<f64>,
 }
 
-/// One long stage: `total` items of the given weights, or a continuous fraction.
+impl Progress {
+    /// The fraction of the stage done at `now`.
+    fn fraction(&self, now: Instant) -> f64 {
+        if self.weights.is_empty() {
+            return self.fraction;
+        }
+        if self.done >= self.weights.len() {
+            return 1.0;
+        }
+        let total: f64 = self.weights.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        // The finished items' pace: actual over expected seconds.
+        let pace = match self.done_expected_s > 0.0 {
+            true => (self.done_actual_s / self.done_expected_s).max(1e-3),
+            false => 1.0,
+        };
+        let running: f64 = self
+            .running
+            .iter()
+            .map(|&(k, since)| {
+                let w = self.weights[k];
+                let ran = now.saturating_duration_since(since).as_secs_f64();
+                let share = ran / (w * pace).max(f64::MIN_POSITIVE);
+                w * share.min(RUNNING_CAP)
+            })
+            .sum();
+        ((self.done_expected_s + running) / total).min(1.0)
+    }
+
+    /// `k/N unit, ` (nothing for a continuous stage).
+    fn count(&self, unit: &str) -> String {
+        match self.weights.len() {
+            0 => String::new(),
+            n => format!("{}/{n} {unit}, ", self.done),
+        }
+    }
+}
+
+/// One long stage: items of expected durations, or a continuous fraction.
 pub struct Stage {
     name: String,
     unit: &'static str,
-    /// Item weights (empty: a continuous stage).
-    weights: Vec<f64>,
-    total_weight: f64,
-    /// Weight finished (ticks).
-    ticks: AtomicU64,
-    shared: Arc<Shared>,
+    progress: Arc<Mutex<Progress>>,
     bar: ProgressBar,
     /// Plain lines instead of a bar (stderr is not a terminal).
     plain: bool,
@@ -70,50 +115,43 @@ pub struct Stage {
 }
 
 impl Stage {
-    /// A stage of `weights.len()` items (`unit`: "runs", "beams", ...), each expected to cost its
-    /// weight; hidden when `quiet`.
-    pub fn items(name: &str, unit: &'static str, weights: Vec<f64>, quiet: bool) -> Stage {
-        let total_weight = weights.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-        Stage::new(name, unit, weights, total_weight, quiet)
+    /// A stage of `seconds.len()` items (`unit`: "runs", "beams", ...), each expected to take
+    /// its `seconds` (only their ratios matter when `expect` is given); hidden when `quiet`.
+    pub fn items(name: &str, unit: &'static str, seconds: Vec<f64>, quiet: bool) -> Stage {
+        Stage::new(name, unit, seconds, quiet)
     }
 
     /// A continuous stage, whose fraction done is set by [`Stage::set_fraction`].
     pub fn continuous(name: &str, quiet: bool) -> Stage {
-        Stage::new(name, "", vec![], 1.0, quiet)
+        Stage::new(name, "", vec![], quiet)
     }
 
-    fn new(name: &str, unit: &'static str, weights: Vec<f64>, total: f64, quiet: bool) -> Stage {
+    fn new(name: &str, unit: &'static str, weights: Vec<f64>, quiet: bool) -> Stage {
         let tty = std::io::stderr().is_terminal();
-        let shared = Arc::new(Shared {
-            done: AtomicU64::new(0),
-            expected_s: AtomicU64::new(0),
-        });
+        let progress = Arc::new(Mutex::new(Progress {
+            weights,
+            ..Progress::default()
+        }));
         let bar = if quiet || !tty {
             ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::hidden())
         } else {
             ProgressBar::new(TICKS)
         };
-        let n = weights.len() as u64;
-        let counts = shared.clone();
-        let timing = shared.clone();
-        let style = ProgressStyle::with_template("[{prefix}] {count}{times} [{bar:30}] {wide_msg}")
+        let shared = progress.clone();
+        let key = move |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+            let p = shared.lock().expect("lock");
+            let f = p.fraction(Instant::now());
+            let _ = write!(
+                w,
+                "{}{}",
+                p.count(unit),
+                times(s.elapsed(), f, p.expected_s)
+            );
+        };
+        let style = ProgressStyle::with_template("[{prefix}] {status} [{bar:30}] {wide_msg}")
             .expect("template")
             .progress_chars("=> ")
-            .with_key(
-                "count",
-                move |_: &ProgressState, w: &mut dyn std::fmt::Write| {
-                    if n > 0 {
-                        let _ = write!(w, "{}/{n} {unit}, ", counts.done.load(Ordering::Relaxed));
-                    }
-                },
-            )
-            .with_key(
-                "times",
-                move |s: &ProgressState, w: &mut dyn std::fmt::Write| {
-                    let f = s.fraction() as f64;
-                    let _ = w.write_str(&times(s.elapsed(), f, expected(&timing)));
-                },
-            );
+            .with_key("status", key);
         bar.set_style(style);
         bar.set_prefix(name.to_string());
         if !quiet && tty {
@@ -122,10 +160,7 @@ impl Stage {
         Stage {
             name: name.to_string(),
             unit,
-            weights,
-            total_weight: total,
-            ticks: AtomicU64::new(0),
-            shared,
+            progress,
             bar,
             plain: !quiet && !tty,
             quiet,
@@ -134,39 +169,53 @@ impl Stage {
         }
     }
 
-    /// Expect the whole stage to take `seconds` (the ETA until the first item finishes).
+    /// Expect the whole stage to take `seconds` (the ETA until it has progressed).
     pub fn expect(self, seconds: f64) -> Stage {
-        self.shared
-            .expected_s
-            .store(seconds.max(0.0).to_bits(), Ordering::Relaxed);
+        self.lock().expected_s = Some(seconds.max(0.0));
         self
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Progress> {
+        self.progress.lock().expect("lock")
     }
 
     /// The stage's status: `[name] k/N unit, elapsed …, ETA …`.
     pub fn status(&self) -> String {
-        let mut s = format!("[{}] ", self.name);
-        if !self.weights.is_empty() {
-            let done = self.shared.done.load(Ordering::Relaxed);
-            let _ = write!(s, "{done}/{} {}, ", self.weights.len(), self.unit);
-        }
-        let f = (self.ticks.load(Ordering::Relaxed) as f64 / TICKS as f64).min(1.0);
-        s + &times(self.start.elapsed(), f, expected(&self.shared))
+        let p = self.lock();
+        let f = p.fraction(Instant::now());
+        let t = times(self.start.elapsed(), f, p.expected_s);
+        format!("[{}] {}{t}", self.name, p.count(self.unit))
+    }
+
+    /// Move the bar to the fraction done now.
+    fn redraw(&self) {
+        let f = self.lock().fraction(Instant::now());
+        self.bar.set_position((f * TICKS as f64) as u64);
+    }
+
+    /// Item `k` has started.
+    pub fn item_started(&self, k: usize) {
+        self.lock().running.push((k, Instant::now()));
     }
 
     /// Item `k` finished; `line` says how (printed above the bar, or with the status when plain).
     pub fn item_done(&self, k: usize, line: &str) {
-        let w = self.weights.get(k).copied().unwrap_or(0.0) / self.total_weight;
-        let add = (w * TICKS as f64).round() as u64;
-        let ticks = self.ticks.fetch_add(add, Ordering::Relaxed) + add;
-        let done = self.shared.done.fetch_add(1, Ordering::Relaxed) + 1;
-        if done as usize >= self.weights.len() {
-            self.ticks.store(TICKS, Ordering::Relaxed);
+        {
+            let mut p = self.lock();
+            let since = p.running.iter().position(|r| r.0 == k);
+            let started = since.map(|i| p.running.swap_remove(i).1);
+            let w = p.weights.get(k).copied().unwrap_or(0.0);
+            p.done += 1;
+            if let Some(t) = started {
+                // Only timed items tell the pace.
+                p.done_actual_s += t.elapsed().as_secs_f64();
+                p.done_expected_s += w;
+            } else {
+                p.done_actual_s += w;
+                p.done_expected_s += w;
+            }
         }
-        self.bar
-            .set_position(match done as usize >= self.weights.len() {
-                true => TICKS,
-                false => ticks.min(TICKS),
-            });
+        self.redraw();
         if self.plain {
             eprintln!("dembond: {}: {line}", self.status());
         } else if !self.quiet && !line.is_empty() {
@@ -176,9 +225,11 @@ impl Stage {
 
     /// A continuous stage is this fraction (0 … 1) of the way to its end; `msg` says where.
     pub fn set_fraction(&self, fraction: f64, msg: &str) {
-        let ticks = (fraction.clamp(0.0, 1.0) * TICKS as f64) as u64;
-        self.ticks.fetch_max(ticks, Ordering::Relaxed);
-        self.bar.set_position(self.ticks.load(Ordering::Relaxed));
+        {
+            let mut p = self.lock();
+            p.fraction = p.fraction.max(fraction.clamp(0.0, 1.0));
+        }
+        self.redraw();
         self.bar.set_message(msg.to_string());
         if self.plain {
             let mut last = self.last_line.lock().expect("lock");
@@ -205,15 +256,7 @@ impl Stage {
     pub fn finish(&self) {
         self.bar.finish_and_clear();
         if self.plain {
-            let n = self.weights.len();
-            let count = match n {
-                0 => String::new(),
-                _ => format!(
-                    "{}/{n} {}, ",
-                    self.shared.done.load(Ordering::Relaxed),
-                    self.unit
-                ),
-            };
+            let count = self.lock().count(self.unit);
             eprintln!(
                 "dembond: [{}] {count}done in {}",
                 self.name,
@@ -221,12 +264,6 @@ impl Stage {
             );
         }
     }
-}
-
-/// The expected time of a stage (s), if one was given.
-fn expected(shared: &Shared) -> Option<f64> {
-    let e = f64::from_bits(shared.expected_s.load(Ordering::Relaxed));
-    (e > 0.0).then_some(e)
 }
 
 /// `elapsed 2m10s, ETA 6m` for a stage `fraction` done after `elapsed`: the ETA from its rate
@@ -270,12 +307,30 @@ mod tests {
     }
 
     #[test]
-    fn a_stage_counts_its_items_by_weight() {
+    fn a_stage_counts_its_items_by_weight_and_its_running_ones_by_time() {
         let s = Stage::items("size_effect", "beams", vec![3.0, 1.0], true);
         s.item_done(0, "");
         assert!(s.status().starts_with("[size_effect] 1/2 beams, elapsed "));
-        assert_eq!(s.ticks.load(Ordering::Relaxed), 7500);
+        let now = Instant::now();
+        assert_eq!(s.lock().fraction(now), 0.75);
         s.item_done(1, "");
-        assert_eq!(s.ticks.load(Ordering::Relaxed), TICKS);
+        assert_eq!(s.lock().fraction(now), 1.0);
+        // A long item running beside finished short ones counts for its share of its time, at
+        // the pace they kept (here twice as slow as expected), at most 90 %.
+        let p = Progress {
+            weights: vec![100.0, 10.0, 10.0],
+            done: 2,
+            done_expected_s: 20.0,
+            done_actual_s: 40.0,
+            running: vec![(0, now - Duration::from_secs(50))],
+            ..Progress::default()
+        };
+        let f = p.fraction(now);
+        assert!((f - (20.0 + 25.0) / 120.0).abs() < 1e-3, "{f}");
+        let late = Progress {
+            running: vec![(0, now - Duration::from_secs(1000))],
+            ..p
+        };
+        assert!((late.fraction(now) - (20.0 + 90.0) / 120.0).abs() < 1e-9);
     }
 }

@@ -325,14 +325,14 @@ fn index(cases: &[Found], md: &mut String) {
         let caveat = match differs.is_empty() {
             true => String::new(),
             false => format!(
-                " **Not the paper's setting** (quick variant: {}), so these figures are not \
-                 to be read against the paper's.",
+                "**Not the paper's setting** (quick variant: {}): a check of the method, not \
+                 figures to read against the paper's. ",
                 differs.join("; ")
             ),
         };
         let _ = writeln!(
             md,
-            "- **[{folder}]({folder}/report.md)** (`{}`; {}, {}{wall}): {}.{caveat}",
+            "- **[{folder}]({folder}/report.md)** (`{}`; {}, {}{wall}): {caveat}{}.",
             p["command"].as_str().unwrap_or("command not recorded"),
             p["date"].as_str().unwrap_or("date not recorded"),
             p["machine"].as_str().unwrap_or("machine not recorded"),

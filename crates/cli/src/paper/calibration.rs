@@ -56,6 +56,7 @@ pub fn calibration(opts: &StudyOptions) -> Result<Calibration, String> {
         .enumerate()
         .with_max_len(1)
         .map(|(k, s)| {
+            stage.item_started(k);
             let o = cal::run(s)?;
             stage.item_done(
                 k,

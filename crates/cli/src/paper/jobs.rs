@@ -172,6 +172,7 @@ impl Runner<'_> {
     /// Run job `k` (or reuse its finished run) and write its files.
     fn run_one(&self, k: usize) -> Result<(), String> {
         let (job, opts) = (&self.jobs[k], self.opts);
+        self.stage.item_started(k);
         let dir = opts.out.join("runs").join(&job.name);
         let scene_text = toml::to_string(&job.scene).map_err(|e| e.to_string())?;
         if opts.reuse_runs {

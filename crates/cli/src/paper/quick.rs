@@ -57,8 +57,9 @@ pub fn report_caveat(differences: &[String]) -> String {
         "> **Quick variant (`--quick`), not the paper's setting.** It differs from the paper \
          in:\n",
     );
+    md.push_str(">\n");
     for d in differences {
-        md.push_str(&format!(">\n> - {d}\n"));
+        md.push_str(&format!("> - {d}\n"));
     }
     md.push_str(
         ">\n> Smaller and coarser specimens scatter more and sit further from the paper's \

@@ -285,6 +285,7 @@ fn tension_sweep(
     let stage = crate::progress::Stage::items(prefix.trim_end_matches('_'), "runs", weights, false);
     for (k, (&v, text)) in values.iter().zip(&texts).enumerate() {
         let start = Instant::now();
+        stage.item_started(k);
         let r = tension_run(out, &format!("{prefix}{v}"), text)?;
         let wall = start.elapsed().as_secs_f64();
         stage.item_done(k, &format!("{prefix}{v}: {wall:.1} s"));
