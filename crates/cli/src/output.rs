@@ -7,6 +7,16 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
+/// Write `data` to `path` atomically ([`write_atomic`]); an error names the path.
+pub fn write_file(path: &Path, data: &[u8]) -> Result<(), String> {
+    write_atomic(path, data).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Rename `from` to `to`; an error names both.
+pub fn rename(from: &Path, to: &Path) -> Result<(), String> {
+    std::fs::rename(from, to).map_err(|e| format!("{} -> {}: {e}", from.display(), to.display()))
+}
+
 /// A line chart of several series into an SVG file (one panel).
 pub fn line_chart(
     path: &Path,
@@ -71,7 +81,7 @@ pub fn crack_picture(
     title: &str,
     specimen: Specimen,
 ) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let e = |e: DrawingAreaErrorKind<_>| format!("{}: {e}", path.display());
     let (mut lo, mut hi) = bounds(model);
     if let Specimen::Beam { .. } = specimen {
         // Room for the supports' triangles below and the platen's arrow above.

@@ -347,7 +347,7 @@ fn draw_panel(
 
 /// Draw the panels side by side into an SVG file, each with its legend below its plot.
 pub fn write_svg(path: &Path, panels: &[Panel]) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let e = |e: DrawingAreaErrorKind<_>| format!("{}: {e}", path.display());
     let n = panels.len().max(1);
     let legend_h = panels
         .iter()
@@ -386,7 +386,7 @@ pub fn write_loglog_svg(
     y_label: &str,
     series: Vec<Series>,
 ) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let e = |e: DrawingAreaErrorKind<_>| format!("{}: {e}", path.display());
     let (width, plot_h) = (640, 480);
     let legend_h = legend_height(&labels(&series), width - 2 * MARGIN);
     let root = SVGBackend::new(path, (width, plot_h + legend_h)).into_drawing_area();
