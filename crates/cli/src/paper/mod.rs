@@ -44,7 +44,7 @@ pub const RADIUS_RATIO: f64 = 1.6;
 
 /// Platen velocity of the studies (m/s). Measured on D = 50 mm, R̄ = 1 mm, exponential law:
 /// the peak is 250.7 N at 0.0025 m/s, +0.7 % at 0.01, +2.2 % at 0.02 and +6.2 % at 0.04; 0.02
-/// trades that 2 % for a quarter of the steps of 0.005.
+/// trades that 2 % for speed (the loading steps scale as 1/v).
 pub const STUDY_VELOCITY_M_PER_S: f64 = 0.02;
 
 /// Platen velocity of the studies' contact-bond beams (m/s). The brittle beam's peak comes
