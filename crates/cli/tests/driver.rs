@@ -41,12 +41,6 @@ fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
-fn num(s: &serde_json::Value, key: &str) -> f64 {
-    s[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} in summary"))
-}
-
 #[test]
 fn same_seed_same_specimen_and_bonds_at_every_contact() {
     let scene = Scene::parse(SMALL).unwrap();
@@ -107,16 +101,16 @@ fn tension_energy_balance_closes_and_the_run_is_quasi_static() {
         s["completed"], true,
         "ran until the force fell below 1 % of the peak"
     );
-    assert!(num(&s, "final_force_fraction") < 0.01);
+    assert!(common::num(&s, "final_force_fraction") < 0.01);
     // Every joule accounted for: W + U0 + K0 = U + G + friction + damping + K.
-    let residual = num(&s, "full_balance_residual_rel").abs();
+    let residual = common::num(&s, "full_balance_residual_rel").abs();
     println!(
         "full balance residual {residual:e}, paper-metric gap {}",
-        num(&s, "energy_balance_gap_rel")
+        common::num(&s, "energy_balance_gap_rel")
     );
     assert!(residual < 1e-4, "residual {residual}");
     // G_micro is nearly all of W − U; the rest is damping, friction and kinetic energy.
-    let gap = num(&s, "energy_balance_gap_rel");
+    let gap = common::num(&s, "energy_balance_gap_rel");
     assert!(gap < 0.02, "gap {gap}");
     for f in [
         "curve.csv",
@@ -154,11 +148,16 @@ fn tension_energy_balance_closes_and_the_run_is_quasi_static() {
         run_at("0.01", "balance_half"),
         run_at("0.005", "balance_quarter"),
     );
-    let (p1, p2) = (num(&s, "peak_stress_pa"), num(&h, "peak_stress_pa"));
+    let (p1, p2) = (
+        common::num(&s, "peak_stress_pa"),
+        common::num(&h, "peak_stress_pa"),
+    );
     println!("peak stress {p1} Pa at v/2, {p2} Pa at v/4");
     assert!((p1 - p2).abs() < 0.02 * p2, "peak {p1} vs {p2}");
     // Slower loading dissipates less in damping, relative to W.
-    let damping = |s: &serde_json::Value| num(s, "damping_work_j") / num(s, "external_work_j");
+    let damping = |s: &serde_json::Value| {
+        common::num(s, "damping_work_j") / common::num(s, "external_work_j")
+    };
     assert!(
         damping(&h) < damping(&s),
         "damping share {} vs {}",
@@ -202,7 +201,11 @@ fn a_resumed_run_continues_bit_identically() {
         "damping_work_j",
         "steps",
     ] {
-        assert_eq!(num(&sa, key).to_bits(), num(&sb, key).to_bits(), "{key}");
+        assert_eq!(
+            common::num(&sa, key).to_bits(),
+            common::num(&sb, key).to_bits(),
+            "{key}"
+        );
     }
     // A truncated or corrupted checkpoint is refused, not half-read.
     let data = std::fs::read(&ck).unwrap();
@@ -311,23 +314,23 @@ fn quick_paper_tension_balances_energy_and_the_c_host_matches_it() {
         "ran until the force fell below 1 % of its peak"
     );
     // Acceptance of the tension case: |G_macro − G_micro| / G_macro below 0.1 %.
-    let gap = num(&s, "energy_balance_gap_rel");
+    let gap = common::num(&s, "energy_balance_gap_rel");
     println!(
         "quick tension: W {:.4} J, U {:.4} J, G_micro {:.4} J, G_macro {:.4} J, gap {:.4} %, \
          damping {:.2e} J, friction {:.2e} J, wall {:.1} s",
-        num(&s, "external_work_j"),
-        num(&s, "elastic_energy_j"),
-        num(&s, "g_micro_j"),
-        num(&s, "g_macro_j"),
+        common::num(&s, "external_work_j"),
+        common::num(&s, "elastic_energy_j"),
+        common::num(&s, "g_micro_j"),
+        common::num(&s, "g_macro_j"),
         100.0 * gap,
-        num(&s, "damping_work_j"),
-        num(&s, "friction_work_j"),
-        num(&s, "wall_s")
+        common::num(&s, "damping_work_j"),
+        common::num(&s, "friction_work_j"),
+        common::num(&s, "wall_s")
     );
     assert!(gap < 1e-3, "energy balance gap {gap}");
-    assert!(num(&s, "full_balance_residual_rel").abs() < 1e-4);
+    assert!(common::num(&s, "full_balance_residual_rel").abs() < 1e-4);
     assert!(
-        num(&s, "kinetic_over_elastic_max_prepeak") < 0.05,
+        common::num(&s, "kinetic_over_elastic_max_prepeak") < 0.05,
         "quasi-static before the peak"
     );
     assert!(

@@ -6,12 +6,6 @@ mod common;
 
 use std::process::Command;
 
-fn num(s: &serde_json::Value, key: &str) -> f64 {
-    s[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} in summary"))
-}
-
 #[test]
 fn the_custom_scene_runs_to_the_end_and_balances_its_energy() {
     let out_dir = common::target_dir().join("test_out").join("custom_scene");
@@ -38,14 +32,14 @@ fn the_custom_scene_runs_to_the_end_and_balances_its_energy() {
         "no warning on its own settings"
     );
     // Every joule accounted for: W + U0 + K0 = U + G + friction + damping + K (measured 2.1e-6).
-    let residual = num(&s, "full_balance_residual_rel");
+    let residual = common::num(&s, "full_balance_residual_rel");
     assert!(residual.abs() < 1e-4, "full balance residual {residual:e}");
     // The paper's gap (G_macro − G_micro)/G_macro: what damping and kinetic energy took
     // (measured 0.73 %, nearly all damping).
-    let gap = num(&s, "energy_balance_gap_rel");
+    let gap = common::num(&s, "energy_balance_gap_rel");
     assert!(gap.abs() < 0.02, "energy balance gap {gap}");
     // Quasi-static before the peak: the kinetic energy a small fraction of the elastic.
-    assert!(num(&s, "kinetic_over_elastic_max_prepeak") < 0.05);
+    assert!(common::num(&s, "kinetic_over_elastic_max_prepeak") < 0.05);
 }
 
 #[test]
