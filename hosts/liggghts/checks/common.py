@@ -109,7 +109,7 @@ def fmt(x):
     return repr(float(x))
 
 
-def preamble(box, skin, ntypes=1, law="exponential_softening", settings=""):
+def preamble(box, skin, ntypes=1, law="exponential_softening", settings="", cohesion=True):
     """The common head of every input: SI units, granular spheres, Hooke with tangential history
     as the host's contact model and the dembond cohesion model with its fix property/global
     entries (the same bond for every type pair)."""
@@ -142,6 +142,6 @@ fix b4 all property/global dembondShearStrength peratomtypepair {ntypes} {pair(S
 fix b5 all property/global dembondFriction peratomtypepair {ntypes} {pair(MU)}
 fix b6 all property/global dembondFractureEnergy peratomtypepair {ntypes} {pair(GF)}
 variable dembond_law string {law}
-pair_style gran model hooke tangential history cohesion dembond {settings}
+pair_style gran model hooke tangential history {"cohesion dembond " + settings if cohesion else ""}
 pair_coeff * *
 """

@@ -1,0 +1,149 @@
+"""Check 2: which pairs bond, broken bonds stay broken, and 1 vs 2 MPI ranks on a bonded block.
+
+Formation and breakage (contact bond, R = 5 mm): pair P touches at the start (2R (1 + 1e-12)
+apart), pair Q starts 2R (1 + 1e-4) apart (1 um). fix move pulls atoms 2 and 4 away by 2 um,
+pushes them back by 4 um (both pairs then overlap) and pulls them away again by 4 um. With
+bond_gap 1e-9 only P bonds: it holds S_n in tension, breaks, and afterwards it and Q only ever
+repel (the host's Hooke contact). With bond_gap 2e-4 Q bonds too and holds S_n.
+
+Block: 6 x 6 x 8 spheres on a simple cubic lattice (bonds along its edges), exponential softening,
+the two bottom layers held, the two top layers pulled up (and a little sideways, so the bonds
+turn, slide and roll) until the grip force is gone; fix nve/sphere for the rest. Run on 1 and on
+2 ranks (split across x): the grip force history and the final positions, velocities and spins
+are compared.
+"""
+import sys
+from pathlib import Path
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+
+from common import SN, Tally, fmt, preamble, require_host, run_liggghts, thermo
+
+R = 5e-3
+DT = 1e-7
+V = 0.01          # m/s: 1 nm per step in the formation check
+
+
+def formation_script(gap, cohesion=True):
+    s = preamble(((-0.05, -0.05, -0.05), (0.05, 0.05, 0.05)), 0.001, law="contact_bond",
+                 settings=f"bond_gap {fmt(gap)}", cohesion=cohesion)
+    for y, rel in ((-0.02, 1e-12), (0.02, 1e-4)):
+        s += f"create_atoms 1 single {fmt(-R)} {fmt(y)} 0 units box\n"
+        s += f"create_atoms 1 single {fmt(R + 2 * R * rel)} {fmt(y)} 0 units box\n"
+    s += f"""set atom * diameter {fmt(2 * R)} density 2500
+group left id 1 3
+group right id 2 4
+fix hold left move linear 0 0 0
+variable fp equal fx[1]
+variable fq equal fx[3]
+timestep {fmt(DT)}
+thermo_style custom step v_fp v_fq
+thermo_modify format float %.17g norm no
+thermo 10
+fix pull right move linear {fmt(V)} 0 0
+run 2000
+unfix pull
+fix push right move linear {fmt(-V)} 0 0
+run 4000
+unfix push
+fix pull2 right move linear {fmt(V)} 0 0
+run 4000
+"""
+    return s
+
+
+def check_formation(t, work):
+    rows = thermo(run_liggghts(formation_script(1e-9), work, "formation")[0])
+    p1 = [r for r in rows if r["Step"] <= 2000]
+    later = [r for r in rows if r["Step"] > 2000]
+    peak_p = max(r["fp"] for r in p1)
+    t.check(abs(peak_p - SN) <= 1e-3 * SN,
+            f"P (touching at the start) bonded: peak tension {peak_p:.6g} N = S_n {SN:g} N within 1e-3")
+    t.check(abs(p1[-1]["fp"]) <= 1e-9 * SN, f"P broken by the end of the pull: force {p1[-1]['fp']:.3g} N")
+    t.check(max(abs(r["fq"]) for r in p1) == 0.0, "Q (1 um apart, bond_gap 1e-9) carries nothing while apart")
+    host = thermo(run_liggghts(formation_script(1e-9, cohesion=False), work, "formation_host")[0])
+    dp = max(abs(r["fp"] - h["fp"]) for r, h in zip(later, host[len(p1):]))
+    dq = max(abs(r["fq"] - h["fq"]) for r, h in zip(rows, host))
+    t.check(len(host) == len(rows) and dp == 0.0 and min(r["fp"] for r in later) < 0.0,
+            f"P after breakage: the host's Hooke contact alone (max difference {dp:.3g} N from a run "
+            f"without cohesion; min {min(r['fp'] for r in later):.4g} N while pushed): it stays broken")
+    t.check(dq == 0.0 and min(r["fq"] for r in later) < 0.0,
+            f"Q, in contact later: the host's contact alone (difference {dq:.3g} N): no bond forms later")
+    rows = thermo(run_liggghts(formation_script(2e-4), work, "formation_gap")[0])
+    peak_q = max(r["fq"] for r in rows if r["Step"] <= 2000)
+    t.check(abs(peak_q - SN) <= 1e-3 * SN, f"with bond_gap 2e-4, Q (1 um gap) bonded: peak {peak_q:.6g} N")
+
+
+NX, NY, NZ = 6, 6, 8
+
+
+def block_script(steps, dump):
+    a = 2 * R * (1.0 + 1e-12)
+    lo = (-a, -a, -a)
+    hi = (NX * a, NY * a, NZ * a + 0.01)
+    s = preamble((lo, hi), 0.0005, law="exponential_softening", settings="bond_gap 1e-9")
+    for k in range(NZ):
+        for j in range(NY):
+            for i in range(NX):
+                s += f"create_atoms 1 single {fmt(i * a)} {fmt(j * a)} {fmt(k * a)} units box\n"
+    zb, zt = 1.5 * a, (NZ - 2.5) * a
+    s += f"""set atom * diameter {fmt(2 * R)} density 2500
+region rb block INF INF INF INF INF {fmt(zb)} units box
+region rt block INF INF INF INF {fmt(zt)} INF units box
+group bottom region rb
+group top region rt
+group free subtract all bottom top
+fix hold bottom move linear 0 0 0
+fix grip top move linear {fmt(0.2 * V * 5)} 0 {fmt(V * 5)}
+fix integ free nve/sphere
+compute ftop top reduce sum fz
+timestep {fmt(DT)}
+thermo_style custom step c_ftop
+thermo_modify format float %.17g norm no
+thermo 100
+run {steps}
+write_dump all custom {dump} id x y z vx vy vz omegax omegay omegaz modify sort id format "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
+"""
+    return s
+
+
+def read_dump(path):
+    lines = Path(path).read_text().splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
+    return {int(l.split()[0]): [float(x) for x in l.split()[1:]] for l in lines[start:]}
+
+
+def check_block(t, work, steps=6000):
+    out = {}
+    for ranks in (1, 2):
+        log, wall = run_liggghts(block_script(steps, f"block{ranks}.dump"), work, f"block{ranks}", ranks=ranks)
+        out[ranks] = (thermo(log), read_dump(Path(work) / f"block{ranks}.dump"), wall)
+        print(f"block on {ranks} rank(s): {steps} steps, {len(out[ranks][1])} spheres, {wall:.1f} s")
+    f1 = [r["ftop"] for r in out[1][0]]
+    f2 = [r["ftop"] for r in out[2][0]]
+    peak = max(abs(x) for x in f1)
+    t.check(peak > 0.0 and abs(f1[-1]) <= 0.01 * peak,
+            f"block pulled to failure: peak grip force {peak:.6g} N, last {f1[-1]:.3g} N (<= 1 % of the peak)")
+    dforce = max(abs(a - b) for a, b in zip(f1, f2)) / peak
+    a, b = out[1][1], out[2][1]
+    same = sorted(a) == sorted(b)
+    dx = max(abs(a[k][c] - b[k][c]) for k in a for c in range(3)) if same else float("inf")
+    dv = max(abs(a[k][c] - b[k][c]) for k in a for c in range(3, 6)) if same else float("inf")
+    dw = max(abs(a[k][c] - b[k][c]) for k in a for c in range(6, 9)) if same else float("inf")
+    bits = same and all(a[k] == b[k] for k in a)
+    t.check(len(f1) == len(f2) and dforce <= 1e-6 and dx <= 1e-9 * R,
+            f"1 vs 2 ranks: grip force within {dforce:.2e} of the peak, positions within {dx:.2e} m, "
+            f"velocities {dv:.2e} m/s, spins {dw:.2e} rad/s; bit-identical: {bits}")
+
+
+def main():
+    require_host()
+    t = Tally()
+    work = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/dembond-liggghts-usage")
+    check_formation(t, work)
+    check_block(t, work)
+    t.finish()
+
+
+if __name__ == "__main__":
+    main()
