@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The LIGGGHTS host's checks: install Debian's LIGGGHTS and its style headers (idempotent), build
 # libdembond, the dembond binary and the plugin, then run the two-sphere pulls against
-# `dembond contact` and the usage check (which pairs bond, broken bonds stay broken, a bonded
+# `dembond contact`, a sheared bond through a rigid quarter turn, and the usage check (which pairs bond, broken bonds stay broken, a bonded
 # block on 1 and 2 ranks). Exits non-zero on any failure; a missing host is a failure, never a skip.
 # Closing line: "N passed, M failed" (the sum over the checks).
 set -uo pipefail
@@ -16,7 +16,7 @@ bash "$HERE/build.sh" || fail_setup "building the plugin failed"
 PY="${PYTHON:-python3}"
 
 passed=0; failed=0
-for check in check_pull check_usage; do
+for check in check_pull check_rotation check_usage; do
   echo "== $check"
   out="$WORK/$check.out"
   mkdir -p "$WORK"
