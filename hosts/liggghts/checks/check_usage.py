@@ -3,7 +3,7 @@
 Formation and breakage (contact bond, R = 5 mm): pair P touches at the start (2R (1 + 1e-12)
 apart), pair Q starts 2R (1 + 1e-4) apart (1 um). fix move pulls atoms 2 and 4 away by 2 um,
 pushes them back by 4 um (both pairs then overlap) and pulls them away again by 4 um. With
-bond_gap 1e-9 only P bonds: it holds S_n in tension, breaks, and afterwards it and Q only ever
+bond_gap 1e-9 only P bonds (with bond_form no, none): it holds S_n in tension, breaks, and afterwards it and Q only ever
 repel (the host's Hooke contact). With bond_gap 2e-4 Q bonds too and holds S_n.
 
 Block: 6 x 6 x 8 spheres on a simple cubic lattice (bonds along its edges), exponential softening,
@@ -24,9 +24,9 @@ DT = 1e-7
 V = 0.01          # m/s: 1 nm per step in the formation check
 
 
-def formation_script(gap, cohesion=True):
+def formation_script(gap, cohesion=True, extra=""):
     s = preamble(((-0.05, -0.05, -0.05), (0.05, 0.05, 0.05)), 0.001, law="contact_bond",
-                 settings=f"bond_gap {fmt(gap)}", cohesion=cohesion)
+                 settings=f"bond_gap {fmt(gap)} {extra}", cohesion=cohesion)
     for y, rel in ((-0.02, 1e-12), (0.02, 1e-4)):
         s += f"create_atoms 1 single {fmt(-R)} {fmt(y)} 0 units box\n"
         s += f"create_atoms 1 single {fmt(R + 2 * R * rel)} {fmt(y)} 0 units box\n"
@@ -69,6 +69,9 @@ def check_formation(t, work):
             f"without cohesion; min {min(r['fp'] for r in later):.4g} N while pushed): it stays broken")
     t.check(dq == 0.0 and min(r["fq"] for r in later) < 0.0,
             f"Q, in contact later: the host's contact alone (difference {dq:.3g} N): no bond forms later")
+    off = thermo(run_liggghts(formation_script(1e-9, extra="bond_form no"), work, "formation_off")[0])
+    d = max(max(abs(r["fp"] - h["fp"]), abs(r["fq"] - h["fq"])) for r, h in zip(off, host))
+    t.check(len(off) == len(host) and d == 0.0, f"bond_form no: no bond at all (difference {d:.3g} N from the host alone)")
     rows = thermo(run_liggghts(formation_script(2e-4), work, "formation_gap")[0])
     peak_q = max(r["fq"] for r in rows if r["Step"] <= 2000)
     t.check(abs(peak_q - SN) <= 1e-3 * SN, f"with bond_gap 2e-4, Q (1 um gap) bonded: peak {peak_q:.6g} N")

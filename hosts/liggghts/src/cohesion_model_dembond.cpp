@@ -51,7 +51,7 @@ inline void cross(const double *a, const double *b, double *c)
 
 CohesionModel<COHESION_DEMBOND>::CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup,
                                                 class ContactModelBase *cmb)
-    : CohesionModelBase(lmp, hsetup, cmb), gap_(0.0), reach_(0.05), forming_(true), ntypes_(0),
+    : CohesionModelBase(lmp, hsetup, cmb), gap_(0.0), reach_(0.05), form_(true), forming_(true), ntypes_(0),
       kn_(NULL), ks_(NULL), tensile_(NULL), shear_(NULL), friction_(NULL), gf_(NULL),
       thickness_(NULL), area_(NULL)
 {
@@ -74,6 +74,7 @@ void CohesionModel<COHESION_DEMBOND>::registerSettings(Settings &settings)
 {
   settings.registerDoubleSetting("bond_gap", gap_, 0.0);
   settings.registerDoubleSetting("bond_reach", reach_, 0.05);
+  settings.registerYesNo("bond_form", form_, true);
 }
 
 void CohesionModel<COHESION_DEMBOND>::postSettings(IContactHistorySetup *, ContactModelBase *)
@@ -84,6 +85,7 @@ void CohesionModel<COHESION_DEMBOND>::postSettings(IContactHistorySetup *, Conta
   // Pairs up to (1 + reach)(r_i + r_j) apart reach surfacesClose, so a bond keeps carrying
   // tension after its surfaces separate.
   neighbor->register_contact_dist_factor(1.0 + reach_);
+  forming_ = form_;
 }
 
 void CohesionModel<COHESION_DEMBOND>::connectToProperties(PropertyRegistry &registry)
