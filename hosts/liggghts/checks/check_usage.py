@@ -12,6 +12,7 @@ turn, slide and roll) until the grip force is gone; fix nve/sphere for the rest.
 2 ranks (split across x): the grip force history and the final positions, velocities and spins
 are compared.
 """
+import re
 import sys
 from pathlib import Path
 
@@ -82,9 +83,12 @@ NX, NY, NZ = 6, 6, 8
 
 def block_script(steps, dump):
     a = 2 * R * (1.0 + 1e-12)
+    # x from -a to 5a + 6 um: on 2 ranks the cut lies 3 um to the right of the column at x = 2a,
+    # which the grip's sideways motion (6 um) carries across; the 4 um skin re-neighbours every
+    # few hundred steps, so the bond states travel with their atoms and between ranks.
     lo = (-a, -a, -a)
-    hi = (NX * a, NY * a, NZ * a + 0.01)
-    s = preamble((lo, hi), 0.0005, law="exponential_softening", settings="bond_gap 1e-9")
+    hi = ((NX - 1) * a + 6e-6, NY * a, NZ * a + 0.01)
+    s = preamble((lo, hi), 4e-6, law="exponential_softening", settings="bond_gap 1e-9")
     for k in range(NZ):
         for j in range(NY):
             for i in range(NX):
@@ -100,8 +104,9 @@ fix hold bottom move linear 0 0 0
 fix grip top move linear {fmt(0.2 * V * 5)} 0 {fmt(V * 5)}
 fix integ free nve/sphere
 compute ftop top reduce sum fz
+variable xg equal x[{NX * NY * (NZ - 1) + 3}]
 timestep {fmt(DT)}
-thermo_style custom step c_ftop
+thermo_style custom step c_ftop v_xg
 thermo_modify format float %.17g norm no
 thermo 100
 run {steps}
@@ -122,6 +127,13 @@ def check_block(t, work, steps=6000):
         log, wall = run_liggghts(block_script(steps, f"block{ranks}.dump"), work, f"block{ranks}", ranks=ranks)
         out[ranks] = (thermo(log), read_dump(Path(work) / f"block{ranks}.dump"), wall)
         print(f"block on {ranks} rank(s): {steps} steps, {len(out[ranks][1])} spheres, {wall:.1f} s")
+    log2 = (Path(work) / "block2.log").read_text(errors="replace")
+    builds = [int(l.split()[-1]) for l in log2.splitlines() if l.startswith("Neighbor list builds")]
+    xg = [r["xg"] for r in out[2][0]]
+    cut = ((NX - 1) * 2 * R * (1.0 + 1e-12) + 6e-6 - 2 * R * (1.0 + 1e-12)) / 2.0
+    t.check(bool(builds) and builds[-1] >= 5 and xg[0] < cut < xg[-1],
+            f"2 ranks: {builds[-1] if builds else 0} neighbour list builds, a gripped atom crossed the cut "
+            f"(x {xg[0]:.9f} -> {xg[-1]:.9f} m, cut at {cut:.9f} m)")
     f1 = [r["ftop"] for r in out[1][0]]
     f2 = [r["ftop"] for r in out[2][0]]
     peak = max(abs(x) for x in f1)
@@ -139,10 +151,40 @@ def check_block(t, work, steps=6000):
             f"velocities {dv:.2e} m/s, spins {dw:.2e} rad/s; bit-identical: {bits}")
 
 
+def refusal(t, work, name, changes, expect):
+    """An input with one bad entry must stop with the library's (or the model's) message."""
+    s = formation_script(1e-9)
+    for old, new in changes:
+        assert old in s, old
+        s = s.replace(old, new)
+    try:
+        run_liggghts(s.split("run 2000")[0] + "run 1\n", work, "refused_" + re.sub(r"[^a-z0-9]+", "_", name))
+        text = "(it ran)"
+    except RuntimeError as e:
+        text = str(e)
+    line = next((l for l in text.splitlines() if "ERROR" in l), text.splitlines()[0] if text else "")
+    t.check(all(e in line for e in expect), f"refused {name}: {line.strip()[:200]}")
+
+
+def check_refusals(t, work):
+    refusal(t, work, "an unknown law", [("string contact_bond", "string brittle")],
+            ("contact_bond", "linear_softening", "exponential_softening"))
+    refusal(t, work, "an unknown inversion method",
+            [("string contact_bond", "string contact_bond\nvariable dembond_inversion string paper")],
+            ("paper_newton", "lambert_w"))
+    refusal(t, work, "newton_relative_tolerance 2e-3", [("bond_gap 1e-09", "bond_gap 1e-09 newton_relative_tolerance 2e-3")],
+            ("newton_relative_tolerance", "0.001"))
+    refusal(t, work, "g_f 25 J/m^2 on the sphere area (snap-back)",
+            [("string contact_bond", "string exponential_softening"),
+             ("dembondFractureEnergy peratomtypepair 1 2500.0", "dembondFractureEnergy peratomtypepair 1 25.0")],
+            ("snap",))
+
+
 def main():
     require_host()
     t = Tally()
     work = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/dembond-liggghts-usage")
+    check_refusals(t, work)
     check_formation(t, work)
     check_block(t, work)
     t.finish()

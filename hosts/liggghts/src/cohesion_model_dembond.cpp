@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "global_properties.h"
 #include "input.h"
@@ -51,7 +52,7 @@ inline void cross(const double *a, const double *b, double *c)
 
 CohesionModel<COHESION_DEMBOND>::CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup,
                                                 class ContactModelBase *cmb)
-    : CohesionModelBase(lmp, hsetup, cmb), gap_(0.0), reach_(0.05), form_(true), forming_(true), ntypes_(0),
+    : CohesionModelBase(lmp, hsetup, cmb), gap_(0.0), reach_(0.05), newton_tol_(0.0), newton_iters_(0.0), form_(true), forming_(true), ntypes_(0),
       kn_(NULL), ks_(NULL), tensile_(NULL), shear_(NULL), friction_(NULL), gf_(NULL),
       thickness_(NULL), area_(NULL)
 {
@@ -75,12 +76,16 @@ void CohesionModel<COHESION_DEMBOND>::registerSettings(Settings &settings)
   settings.registerDoubleSetting("bond_gap", gap_, 0.0);
   settings.registerDoubleSetting("bond_reach", reach_, 0.05);
   settings.registerYesNo("bond_form", form_, true);
+  settings.registerDoubleSetting("newton_relative_tolerance", newton_tol_, 0.0);
+  settings.registerDoubleSetting("newton_max_iterations", newton_iters_, 0.0);
 }
 
 void CohesionModel<COHESION_DEMBOND>::postSettings(IContactHistorySetup *, ContactModelBase *)
 {
   if (gap_ < 0.0 || reach_ <= 0.0)
     error->all(FLERR, "cohesion dembond: bond_gap must be >= 0 and bond_reach > 0");
+  if (newton_iters_ < 0.0 || newton_iters_ != std::floor(newton_iters_) || newton_iters_ > 4294967295.0)
+    error->all(FLERR, "cohesion dembond: newton_max_iterations must be a whole number >= 0");
   if (reach_ < gap_) reach_ = gap_;
   // Pairs up to (1 + reach)(r_i + r_j) apart reach surfacesClose, so a bond keeps carrying
   // tension after its surfaces separate.
@@ -154,6 +159,8 @@ void CohesionModel<COHESION_DEMBOND>::read_keys(int ntypes)
       p.shear_strength = shear_[i][j];
       p.friction = friction_[i][j];
       p.fracture_energy = gf_[i][j];
+      p.newton_relative_tolerance = newton_tol_;
+      p.newton_max_iterations = static_cast<uint32_t>(newton_iters_);
     }
 }
 
@@ -164,6 +171,11 @@ void CohesionModel<COHESION_DEMBOND>::fail(int status, const char *what, const S
   char line[900];
   snprintf(line, sizeof line, "cohesion dembond: %s of the bond of atoms %d and %d: %s (%s)", what,
            atom->tag[data.i], atom->tag[data.j], dembond_status_message(status), msg);
+  // Error::one aborts without flushing and writes the screen only: say it in the log first.
+  if (logfile) fprintf(logfile, "ERROR on proc %d: %s\n", comm->me, line);
+  if (screen) fprintf(screen, "ERROR on proc %d: %s\n", comm->me, line);
+  if (logfile) fflush(logfile);
+  if (screen) fflush(screen);
   error->one(FLERR, line);
 }
 
