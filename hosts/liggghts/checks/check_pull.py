@@ -9,7 +9,8 @@ the line of centres n = (2, 3, 6)/7 at opposite velocities (du_n), and both spin
 the same rate, which slides the contact along t = (3, -2, 0)/sqrt(13) (du_s). The forces are read
 from the atoms: on atom 1, -F_n n + F_s t; on atom 2 the opposite; torques R F_s (n x t) on both.
 The spheres start 2R (1 + 1e-12) apart, inside bond_gap 1e-9: the host's Hooke contact never
-acts, the bond carries everything.
+acts, the bond carries everything. The exponential 30 degree pull also runs in two halves through
+write_restart / read_restart (the bond states travel in the contact history of the restart file).
 """
 import math
 import subprocess
@@ -87,11 +88,25 @@ run {steps}
     return s
 
 
+def resume_script(law, du_n, du_s, steps, half):
+    """The pull's second half from the restart file `half.restart` written after `half` steps:
+    the atoms, their velocities and spins and the contact histories (the bond states) come from
+    the file; the fix property/global entries, the variables and the pair style are given again,
+    with bond_form no."""
+    full = script(law, du_n, du_s, steps)
+    body = full.split("create_box 1 box\n")[1]
+    keep = [l for l in body.splitlines() if not l.startswith(("create_atoms", "set atom"))]
+    text = "\n".join(keep).replace(f"run {steps}", f"run {steps - half}")
+    text = text.replace("cohesion dembond bond_gap 1e-9", "cohesion dembond bond_gap 1e-9 bond_form no")
+    head = full.split("processors")[0]
+    return head + "read_restart half.restart\n" + text + "\n"
+
+
 def dot(a, b):
     return sum(x * y for x, y in zip(a, b))
 
 
-def compare(t, name, ref, rows):
+def compare(t, name, ref, rows, count=None):
     peak = max(abs(float(r["f_n_n"])) + abs(float(r["f_s_n"])) for r in ref)
     worst, other, n = 0.0, 0.0, 0
     for row in rows:
@@ -108,7 +123,7 @@ def compare(t, name, ref, rows):
         off += [(t1[c] - R * fs * NXT[c]) / R for c in range(3)] + [(t2[c] - R * fs * NXT[c]) / R for c in range(3)]
         other = max(other, max(abs(x) for x in off) / peak)
         n += 1
-    t.check(n == len(ref) and worst <= TOL and other <= TOL,
+    t.check(n == (count or len(ref)) and worst <= TOL and other <= TOL,
             f"{name}: {n} steps, max |dF|/F_peak = {worst:.2e}, other components/torques {other:.2e} "
             f"(tol {TOL:g}, peak {peak:.6g} N)")
     return worst
@@ -128,6 +143,11 @@ def main():
             steps = len(ref) - 1
             log, _ = run_liggghts(script(law, du_n, du_s, steps), work, f"pull_{law}_{angle}")
             table.append((law, angle, compare(t, name, ref, thermo(log))))
+            if law == "exponential_softening" and angle == 30:
+                half = steps // 2
+                run_liggghts(script(law, du_n, du_s, half) + "write_restart half.restart\n", work, "pull_half")
+                log2, _ = run_liggghts(resume_script(law, du_n, du_s, steps, half), work, "pull_resumed")
+                compare(t, f"{name} resumed from a restart at step {half}", ref, thermo(log2), steps - half + 1)
     print("max |F - F_ref| / F_peak per law and angle:")
     for law, angle, err in table:
         print(f"  {law:<22} {angle:>2} deg  {err:.2e}")
