@@ -9,7 +9,8 @@ the line of centres n = (2, 3, 6)/7 at opposite velocities (du_n), and both spin
 the same rate, which slides the contact along t = (3, -2, 0)/sqrt(13) (du_s). The forces are read
 from the atoms: on atom 1, -F_n n + F_s t; on atom 2 the opposite; torques R F_s (n x t) on both.
 The spheres start 2R (1 + 1e-12) apart, inside bond_gap 1e-9: the host's Hooke contact never
-acts, the bond carries everything. The exponential 30 degree pull also runs in two halves through
+acts, the bond carries everything. The linear 60 degree pull is repeated with `model hertz tangential no_history` as the host's
+model (another registered variant). The exponential 30 degree pull also runs in two halves through
 write_restart / read_restart (the bond states travel in the contact history of the restart file).
 """
 import math
@@ -63,11 +64,11 @@ def increment(rows, key):
     return float((lo + hi) / 2)
 
 
-def script(law, du_n, du_s, steps):
+def script(law, du_n, du_s, steps, models="model hooke tangential history"):
     w = -du_n / 2.0                       # du_n = -(v2 - v1).n dt, dt = 1
     om = [-du_s / (2.0 * R) * c for c in NXT]   # -(r1 w1 + r2 w2) x n = du_s t
     half = R * (1.0 + 1e-12)
-    s = preamble(((-0.05,) * 3, (0.05,) * 3), 0.002, law=law, settings="bond_gap 1e-9")
+    s = preamble(((-0.05,) * 3, (0.05,) * 3), 0.002, law=law, settings="bond_gap 1e-9", models=models)
     for k, sign in ((1, -1.0), (2, 1.0)):
         s += f"create_atoms 1 single {fmt(sign * half * N[0])} {fmt(sign * half * N[1])} {fmt(sign * half * N[2])} units box\n"
     s += f"set atom * diameter {fmt(2 * R)} density 2500\n"
@@ -143,6 +144,10 @@ def main():
             steps = len(ref) - 1
             log, _ = run_liggghts(script(law, du_n, du_s, steps), work, f"pull_{law}_{angle}")
             table.append((law, angle, compare(t, name, ref, thermo(log))))
+            if law == "linear_softening" and angle == 60:
+                other = "model hertz tangential no_history"
+                log, _ = run_liggghts(script(law, du_n, du_s, steps, other), work, f"pull_{law}_{angle}_hertz")
+                compare(t, f"{name} with {other}", ref, thermo(log))
             if law == "exponential_softening" and angle == 30:
                 half = steps // 2
                 run_liggghts(script(law, du_n, du_s, half) + "write_restart half.restart\n", work, "pull_half")

@@ -109,9 +109,10 @@ def fmt(x):
     return repr(float(x))
 
 
-def preamble(box, skin, ntypes=1, law="exponential_softening", settings="", cohesion=True):
-    """The common head of every input: SI units, granular spheres, Hooke with tangential history
-    as the host's contact model and the dembond cohesion model with its fix property/global
+def preamble(box, skin, ntypes=1, law="exponential_softening", settings="", cohesion=True,
+             models="model hooke tangential history"):
+    """The common head of every input: SI units, granular spheres, the host's contact model
+    (`models`, Hooke with tangential history by default) and the dembond cohesion model with its fix property/global
     entries (the same bond for every type pair)."""
     lo, hi = box
     n = ntypes * ntypes
@@ -142,6 +143,6 @@ fix b4 all property/global dembondShearStrength peratomtypepair {ntypes} {pair(S
 fix b5 all property/global dembondFriction peratomtypepair {ntypes} {pair(MU)}
 fix b6 all property/global dembondFractureEnergy peratomtypepair {ntypes} {pair(GF)}
 variable dembond_law string {law}
-pair_style gran model hooke tangential history {"cohesion dembond " + settings if cohesion else ""}
+pair_style gran {models} {"cohesion dembond " + settings if cohesion else ""}
 pair_coeff * *
 """
