@@ -25,10 +25,10 @@ DT = 1e-7
 V = 0.01          # m/s: 1 nm per step in the formation check
 
 
-def formation_script(gap, cohesion=True, extra=""):
-    s = preamble(((-0.05, -0.05, -0.05), (0.05, 0.05, 0.05)), 0.001, law="contact_bond",
+def formation_script(gap, cohesion=True, extra="", q_rel=1e-4, ntypes=1):
+    s = preamble(((-0.05, -0.05, -0.05), (0.05, 0.05, 0.05)), 0.001, ntypes=ntypes, law="contact_bond",
                  settings=f"bond_gap {fmt(gap)} {extra}", cohesion=cohesion)
-    for y, rel in ((-0.02, 1e-12), (0.02, 1e-4)):
+    for y, rel in ((-0.02, 1e-12), (0.02, q_rel)):
         s += f"create_atoms 1 single {fmt(-R)} {fmt(y)} 0 units box\n"
         s += f"create_atoms 1 single {fmt(R + 2 * R * rel)} {fmt(y)} 0 units box\n"
     s += f"""set atom * diameter {fmt(2 * R)} density 2500
@@ -76,6 +76,20 @@ def check_formation(t, work):
     rows = thermo(run_liggghts(formation_script(2e-4), work, "formation_gap")[0])
     peak_q = max(r["fq"] for r in rows if r["Step"] <= 2000)
     t.check(abs(peak_q - SN) <= 1e-3 * SN, f"with bond_gap 2e-4, Q (1 um gap) bonded: peak {peak_q:.6g} N")
+
+
+def check_type_pairs(t, work):
+    """Two atom types: dembond_law exponential_softening for every pair but the 1-2 pair, which
+    `dembond_law_1_2 contact_bond` makes brittle (Q touching too, atom 4 of type 2)."""
+    s = formation_script(1e-9, q_rel=1e-12, ntypes=2).replace(
+        "variable dembond_law string contact_bond",
+        "variable dembond_law string exponential_softening\nvariable dembond_law_1_2 string contact_bond")
+    s = s.replace("group left id 1 3", "set atom 4 type 2\ngroup left id 1 3")
+    rows = [r for r in thermo(run_liggghts(s.split("run 2000")[0] + "run 2000\n", work, "type_pairs")[0])]
+    fp, fq = [r["fp"] for r in rows], [r["fq"] for r in rows]
+    t.check(abs(max(fq) - SN) <= 1e-3 * SN and fq[-1] == 0.0 and abs(max(fp) - SN) <= 2e-3 * SN and fp[-1] > 0.1 * SN,
+            f"type pair 1-2 brittle (peak {max(fq):.6g} N, then {fq[-1]:.3g} N), 1-1 softening "
+            f"(peak {max(fp):.6g} N, still {fp[-1]:.6g} N at 2 um)")
 
 
 NX, NY, NZ = 6, 6, 8
@@ -186,6 +200,7 @@ def main():
     work = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/dembond-liggghts-usage")
     check_refusals(t, work)
     check_formation(t, work)
+    check_type_pairs(t, work)
     check_block(t, work)
     t.finish()
 

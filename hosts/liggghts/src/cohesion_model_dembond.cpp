@@ -110,9 +110,9 @@ void CohesionModel<COHESION_DEMBOND>::connectToProperties(PropertyRegistry &regi
     }
 }
 
-// The string parameters, from index-style variables: dembond_law (law key), dembond_inversion
+// The string parameters, from string or index variables: dembond_law (law key), dembond_inversion
 // (inversion key), dembond_strength (force|stress) and dembond_area_kind (sphere|disk2d|given),
-// each overridden for a type pair I J by the variable NAME_I_J.
+// each overridden for the type pair I J (I <= J, for both orders) by the variable NAME_I_J.
 void CohesionModel<COHESION_DEMBOND>::read_keys(int ntypes)
 {
   ntypes_ = ntypes;
@@ -123,7 +123,7 @@ void CohesionModel<COHESION_DEMBOND>::read_keys(int ntypes)
   for (int i = 1; i <= ntypes; i++)
     for (int j = 1; j <= ntypes; j++) {
       auto key = [&](const char *base, const char *fallback) -> std::string {
-        snprintf(name, sizeof name, "%s_%d_%d", base, i, j);
+        snprintf(name, sizeof name, "%s_%d_%d", base, i < j ? i : j, i < j ? j : i);
         const char *v = input->variable->retrieve(name);
         if (!v) {
           snprintf(name, sizeof name, "%s", base);
