@@ -3,7 +3,7 @@
 Reference: a pull whose direction does not turn is the 2D single contact of `dembond contact`
 with the thickness t that makes its area 2 R t the sphere's pi R^2 (t = pi R / 2). Its constant
 increments (du_n, du_s) are recovered from the whole CSV (each printed u_k = k du brackets du;
-the brackets intersect to about 1e-12 relative). LIGGGHTS imposes them with dt = 1 s and no
+the increment is the middle of the brackets' intersection). LIGGGHTS imposes them with dt = 1 s and no
 integrator, so the spheres keep their positions and velocities: the two atoms move apart along
 the line of centres n = (2, 3, 6)/7 at opposite velocities (du_n), and both spin about n x t at
 the same rate, which slides the contact along t = (3, -2, 0)/sqrt(13) (du_s). The forces are read

@@ -22,7 +22,7 @@ namespace {
 const int HISTORY_LEN = DEMBOND_STATE_LEN + 1;   // the state, then the bond flag
 const int FLAG = DEMBOND_STATE_LEN;
 
-// The per-type-pair fix property/global entries, in the order of kProps' users below.
+// The per-type-pair fix property/global entries (peratomtypepair), indexed by connect<K>.
 const char *const kProps[] = {"dembondKn", "dembondKs", "dembondTensileStrength", "dembondShearStrength",
                               "dembondFriction", "dembondFractureEnergy", "dembondThickness", "dembondArea"};
 
@@ -52,8 +52,8 @@ inline void cross(const double *a, const double *b, double *c)
 
 CohesionModel<COHESION_DEMBOND>::CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup,
                                                 class ContactModelBase *cmb)
-    : CohesionModelBase(lmp, hsetup, cmb), gap_(0.0), reach_(0.05), newton_tol_(0.0), newton_iters_(0.0), form_(true), forming_(true), ntypes_(0),
-      kn_(NULL), ks_(NULL), tensile_(NULL), shear_(NULL), friction_(NULL), gf_(NULL),
+    : CohesionModelBase(lmp, hsetup, cmb), history_offset_(0), gap_(0.0), reach_(0.05), newton_tol_(0.0),
+      newton_iters_(0.0), form_(true), forming_(true), ntypes_(0), kn_(NULL), ks_(NULL), tensile_(NULL), shear_(NULL), friction_(NULL), gf_(NULL),
       thickness_(NULL), area_(NULL)
 {
   if (dembond_abi_version() != DEMBOND_ABI_VERSION || dembond_state_len() != DEMBOND_STATE_LEN)
