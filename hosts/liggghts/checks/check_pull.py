@@ -10,7 +10,8 @@ the same rate, which slides the contact along t = (3, -2, 0)/sqrt(13) (du_s). Th
 from the atoms: on atom 1, -F_n n + F_s t; on atom 2 the opposite; torques R F_s (n x t) on both.
 The spheres start 2R (1 + 1e-12) apart, inside bond_gap 1e-9: the host's Hooke contact never
 acts, the bond carries everything. The linear 60 degree pull is repeated with `model hertz tangential no_history` as the host's
-model (another registered variant). The exponential 30 degree pull also runs in two halves through
+model (another registered variant). The exponential 60 degree pull is repeated with the atoms' ids swapped (the pair runs the
+other way: the same forces on the same spheres). The exponential 30 degree pull also runs in two halves through
 write_restart / read_restart (the bond states travel in the contact history of the restart file).
 """
 import math
@@ -64,15 +65,16 @@ def increment(rows, key):
     return float((lo + hi) / 2)
 
 
-def script(law, du_n, du_s, steps, models="model hooke tangential history"):
+def script(law, du_n, du_s, steps, models="model hooke tangential history", swap=False):
     w = -du_n / 2.0                       # du_n = -(v2 - v1).n dt, dt = 1
     om = [-du_s / (2.0 * R) * c for c in NXT]   # -(r1 w1 + r2 w2) x n = du_s t
     half = R * (1.0 + 1e-12)
     s = preamble(((-0.05,) * 3, (0.05,) * 3), 0.002, law=law, settings="bond_gap 1e-9", models=models)
-    for k, sign in ((1, -1.0), (2, 1.0)):
+    order = ((1, 1.0), (2, -1.0)) if swap else ((1, -1.0), (2, 1.0))
+    for k, sign in order:
         s += f"create_atoms 1 single {fmt(sign * half * N[0])} {fmt(sign * half * N[1])} {fmt(sign * half * N[2])} units box\n"
     s += f"set atom * diameter {fmt(2 * R)} density 2500\n"
-    for k, sign in ((1, -1.0), (2, 1.0)):
+    for k, sign in order:
         s += (f"set atom {k} vx {fmt(sign * w * N[0])} vy {fmt(sign * w * N[1])} vz {fmt(sign * w * N[2])} "
               f"omegax {fmt(om[0])} omegay {fmt(om[1])} omegaz {fmt(om[2])}\n")
     cols = []
@@ -148,6 +150,13 @@ def main():
                 other = "model hertz tangential no_history"
                 log, _ = run_liggghts(script(law, du_n, du_s, steps, other), work, f"pull_{law}_{angle}_hertz")
                 compare(t, f"{name} with {other}", ref, thermo(log))
+            if law == "exponential_softening" and angle == 60:
+                a = thermo(log)
+                b = thermo(run_liggghts(script(law, du_n, du_s, steps, swap=True), work, f"pull_{law}_{angle}_swapped")[0])
+                keys = [f"{q}{k}" for q in ("fx", "fy", "fz", "tqx", "tqy", "tqz") for k in (1, 2)]
+                d = max(abs(x[q] - y[q.replace("1", "#").replace("2", "1").replace("#", "2")]) for x, y in zip(a, b) for q in keys)
+                t.check(len(a) == len(b) and d == 0.0,
+                        f"{name} with the atoms' ids swapped: the same forces and torques on the same spheres (max difference {d:.3g})")
             if law == "exponential_softening" and angle == 30:
                 half = steps // 2
                 run_liggghts(script(law, du_n, du_s, half) + "write_restart half.restart\n", work, "pull_half")
