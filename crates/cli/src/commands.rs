@@ -2,7 +2,8 @@
 //! the single-contact explorer. A module of the `dembond` binary (its flags are in `main.rs`).
 
 use super::{
-    Cli, Command, ContactArgs, OutFlags, PaperCase, SizeEffectFlags, StudyFlags, TensionFlags,
+    Cli, Command, ContactArgs, ContactPath, OutFlags, PaperCase, SizeEffectFlags, StudyFlags,
+    TensionFlags,
 };
 use dembond::api::{Geometry, LawParams};
 use dembond::laws::LawKind;
@@ -329,23 +330,10 @@ fn run_study(case: paper::Case, opts: &paper::StudyOptions) -> Result<PathBuf, S
 }
 
 /// `dembond contact`: the single contact of section 3.1 at one angle (its path as CSV, or its
-/// summary), or at several (Table 1).
+/// summary), or at several (Table 1); in 2D or 3D, the pull or (3D) the turning path.
 fn contact(args: ContactArgs) -> Result<(), String> {
-    let ContactArgs {
-        law,
-        angle,
-        kn,
-        ks,
-        tensile_strength,
-        shear_strength,
-        friction,
-        fracture_energy,
-        radius,
-        thickness,
-        steps,
-        json,
-        plot,
-    } = args;
+    contact_flags_fit(&args)?;
+    let steps = args.steps;
     if steps < contact::MIN_STEPS {
         return Err(format!(
             "--steps must be at least {} (increments up to the end of the curve), got {steps}",
@@ -356,61 +344,134 @@ fn contact(args: ContactArgs) -> Result<(), String> {
         eprintln!("dembond: warning: {w}");
     }
     let params = LawParams::new(
-        law,
-        kn,
-        ks,
-        tensile_strength,
-        shear_strength,
-        friction,
-        fracture_energy,
+        args.law,
+        args.kn,
+        args.ks,
+        args.tensile_strength,
+        args.shear_strength,
+        args.friction,
+        args.fracture_energy,
     );
-    let geometry = Geometry::disk_2d(radius, radius, thickness);
-    let runs = angle
+    let geometry = if args.dim == 3 {
+        let r = args.radius.unwrap_or_else(contact::default_sphere_radius);
+        contact::sphere_geometry(r, r)
+    } else {
+        let r = args.radius.unwrap_or(5e-3);
+        Geometry::disk_2d(r, r, args.thickness.unwrap_or(1.0))
+    };
+    let err = |e: dembond::api::Error| e.to_string();
+    if args.path == ContactPath::Turning {
+        let runs = args
+            .angle
+            .iter()
+            .map(|&alpha_deg| {
+                contact::turning::run(&contact::turning::Case {
+                    params,
+                    geometry,
+                    alpha_deg,
+                    azimuth_deg: args.azimuth.unwrap_or(0.0),
+                    preload: args.preload.unwrap_or(0.5),
+                    turn_deg: args.turn.unwrap_or(90.0),
+                    steps,
+                    stop_fraction: 1e-4,
+                })
+                .map_err(err)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let summaries: Vec<_> = runs.iter().map(|r| &r.summary).collect();
+        let csv = |out: &mut Vec<u8>| contact::turning::write_csv(&runs[0].path, out);
+        return print_stdout(&contact_text(&summaries, args.json, csv)?);
+    }
+    let shear = match args.dim {
+        3 => contact::Shear::Axis {
+            azimuth_deg: args.azimuth.unwrap_or(0.0),
+        },
+        _ => contact::Shear::Planar,
+    };
+    let runs = args
+        .angle
         .iter()
         .map(|&alpha_deg| {
             contact::run(&contact::Case {
                 params,
                 geometry,
                 alpha_deg,
+                shear,
                 steps,
                 stop_fraction: 1e-4,
             })
-            .map_err(|e| e.to_string())
+            .map_err(err)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    if let Some(file) = plot {
+    if let Some(file) = &args.plot {
         let refs: Vec<_> = runs.iter().collect();
         let table1 = contact::table1();
-        let paper = contact::is_table1_case(law, &params, &geometry).then_some(&table1[..]);
-        dembond_cli::plot::write_svg(&file, &contact::fig7_panels(&refs, paper))?;
+        let paper = contact::is_table1_case(args.law, &params, &geometry).then_some(&table1[..]);
+        dembond_cli::plot::write_svg(file, &contact::fig7_panels(&refs, paper))?;
     }
-    print_stdout(&contact_text(&runs, json)?)
+    let summaries: Vec<_> = runs.iter().map(|r| &r.summary).collect();
+    let csv = |out: &mut Vec<u8>| contact::write_csv(&runs[0].path, out);
+    print_stdout(&contact_text(&summaries, args.json, csv)?)
 }
 
-/// What `dembond contact` prints: the summary as JSON (`json`), the path as CSV (one angle), or
-/// Table 1 (several).
-fn contact_text(runs: &[contact::Run], json: bool) -> Result<String, String> {
+/// The flags of `dembond contact` that belong to one dimension or one path, refused elsewhere.
+fn contact_flags_fit(args: &ContactArgs) -> Result<(), String> {
+    let given = |flags: &[(&str, bool)]| {
+        let names: Vec<_> = flags.iter().filter(|f| f.1).map(|f| f.0).collect();
+        names.join(", ")
+    };
+    let turning = args.path == ContactPath::Turning;
+    let (preload, turn) = (args.preload.is_some(), args.turn.is_some());
+    if args.dim == 2 {
+        let m = given(&[
+            ("--path turning", turning),
+            ("--azimuth", args.azimuth.is_some()),
+            ("--preload", preload),
+            ("--turn", turn),
+        ]);
+        if !m.is_empty() {
+            return Err(format!("{m} needs --dim 3"));
+        }
+    } else if args.thickness.is_some() {
+        return Err("--thickness is for --dim 2 (in 3D the bond area is πR̄²)".into());
+    }
+    let m = given(&[("--preload", preload), ("--turn", turn)]);
+    if !turning && !m.is_empty() {
+        return Err(format!("{m} needs --path turning"));
+    }
+    if turning && args.plot.is_some() {
+        return Err("--plot draws the pull's Fig. 7 panels, not --path turning".into());
+    }
+    Ok(())
+}
+
+/// What `dembond contact` prints: the summary as JSON (`json`), the path as CSV by `csv` (one
+/// angle), or Table 1 (several).
+fn contact_text(
+    summaries: &[&contact::Summary],
+    json: bool,
+    csv: impl Fn(&mut Vec<u8>) -> std::io::Result<()>,
+) -> Result<String, String> {
     let mut out: Vec<u8> = vec![];
     let io = |e: std::io::Error| e.to_string();
     if json {
-        let value = if runs.len() == 1 {
-            serde_json::to_value(&runs[0].summary)
+        let value = if summaries.len() == 1 {
+            serde_json::to_value(summaries[0])
         } else {
-            serde_json::to_value(runs.iter().map(|r| &r.summary).collect::<Vec<_>>())
+            serde_json::to_value(summaries)
         }
         .map_err(|e| e.to_string())?;
         let text = serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?;
         writeln!(out, "{text}").map_err(io)?;
-    } else if runs.len() == 1 {
-        contact::write_csv(&runs[0].path, &mut out).map_err(io)?;
+    } else if summaries.len() == 1 {
+        csv(&mut out).map_err(io)?;
     } else {
         writeln!(
             out,
             "alpha_deg  g_n(N/m)  g_s(N/m)  g_n+g_s  g_alpha  g_f  newton_max"
         )
         .map_err(io)?;
-        for r in runs {
-            let s = &r.summary;
+        for s in summaries {
             writeln!(
                 out,
                 "{:9.1}  {:8.3}  {:8.3}  {:7.3}  {:7.3}  {:5.2}  {}",

@@ -9,6 +9,13 @@
 //! Fracture energies are reported two ways: from the enclosed areas of the F_n–u_n, F_s–u_s and
 //! F_α–u_α curves (the paper's definition, by the trapezoidal rule, less the elastic energy still
 //! stored), and from the law's own closed-form bookkeeping.
+//!
+//! In 3D ([`Shear::Axis`]) the same pull runs through the 3D update: the normal is e_3 and the
+//! shear lies along the tangent axis t̂ = (cos φ, sin φ, 0) at azimuth φ, so that u_s and F_s
+//! are the components along t̂ and the path is the 2D one of a bond of the same area.
+//! [`turning`] is the 3D path whose shear direction turns.
+
+pub mod turning;
 
 use dembond::api::{self, DirectionLimits, Geometry, LawParams, Response};
 use dembond::laws::LawKind;
@@ -23,10 +30,55 @@ pub struct Case {
     pub geometry: Geometry,
     /// Angle α of the resultant force from the tensile normal (degrees, 0 … 90).
     pub alpha_deg: f64,
+    /// How the shear is given to the law: 2D, or 3D along one tangent axis.
+    pub shear: Shear,
     /// Number of equal increments up to the expected end of the curve.
     pub steps: u32,
     /// Stop when the resultant force is below this fraction of its peak.
     pub stop_fraction: f64,
+}
+
+/// How a pull gives its shear to the law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shear {
+    /// 2D: the scalar shear of `update_2d`.
+    Planar,
+    /// 3D: `update_3d` with the normal e_3 and the shear along the tangent axis
+    /// t̂ = (cos φ, sin φ, 0), φ = `azimuth_deg` (degrees).
+    Axis {
+        /// Azimuth φ of the shear axis in the tangent plane (degrees).
+        azimuth_deg: f64,
+    },
+}
+
+impl Shear {
+    /// The unit shear axis t̂ (first two components; the third is zero), or None in 2D.
+    fn axis(self) -> Option<[f64; 2]> {
+        match self {
+            Shear::Planar => None,
+            Shear::Axis { azimuth_deg } => {
+                let phi = azimuth_deg.to_radians();
+                Some([phi.cos(), phi.sin()])
+            }
+        }
+    }
+
+    /// Update the bond by `du_n` and the shear `du_s` along the axis (m); the response with the
+    /// shear force along the axis in `force_shear[0]`.
+    fn update(
+        self,
+        params: &LawParams,
+        state: &mut [f64; dembond::state::STATE_LEN],
+        du_n: f64,
+        du_s: f64,
+    ) -> api::Result<Response> {
+        let Some([c, s]) = self.axis() else {
+            return api::update_2d(params, state, du_n, du_s);
+        };
+        let mut r = api::update_3d(params, state, du_n, [du_s * c, du_s * s, 0.0])?;
+        r.force_shear = [r.force_shear[0] * c + r.force_shear[1] * s, 0.0, 0.0];
+        Ok(r)
+    }
 }
 
 /// One point of the path (library sign convention: compression positive); the default is the
@@ -92,6 +144,9 @@ pub struct Summary {
     pub broken: bool,
     /// Bond area A (m²).
     pub area_m2: f64,
+    /// The turning path's own figures (absent for the pull).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turning: Option<turning::Balance>,
 }
 
 /// The result of one experiment.
@@ -133,32 +188,48 @@ pub fn steps_warning(steps: u32) -> Option<String> {
     })
 }
 
-/// The angle of a case, checked: within 0 and 90 degrees.
-fn checked_angle(case: &Case) -> api::Result<f64> {
-    if case.alpha_deg.is_finite() && (0.0..=90.0).contains(&case.alpha_deg) {
-        return Ok(case.alpha_deg);
+/// An angle α, checked: within 0 and 90 degrees.
+fn checked_angle(alpha_deg: f64) -> api::Result<f64> {
+    if alpha_deg.is_finite() && (0.0..=90.0).contains(&alpha_deg) {
+        return Ok(alpha_deg);
+    }
+    Err(api::Error {
+        status: api::Status::InvalidParameter,
+        message: format!("angle must be within 0 and 90 degrees, got {alpha_deg}"),
+    })
+}
+
+/// A number of increments, checked: at least [`MIN_STEPS`].
+fn checked_steps(steps: u32) -> api::Result<()> {
+    if steps >= MIN_STEPS {
+        return Ok(());
     }
     Err(api::Error {
         status: api::Status::InvalidParameter,
         message: format!(
-            "angle must be within 0 and 90 degrees, got {}",
-            case.alpha_deg
+            "steps must be at least {MIN_STEPS} (increments up to the end of the curve), got {steps}"
         ),
+    })
+}
+
+/// An azimuth, checked: finite.
+fn checked_azimuth(azimuth_deg: f64) -> api::Result<()> {
+    if azimuth_deg.is_finite() {
+        return Ok(());
+    }
+    Err(api::Error {
+        status: api::Status::InvalidParameter,
+        message: format!("azimuth must be finite (degrees), got {azimuth_deg}"),
     })
 }
 
 /// Run one experiment.
 pub fn run(case: &Case) -> api::Result<Run> {
     let law = case.params.validate()?;
-    checked_angle(case)?;
-    if case.steps < MIN_STEPS {
-        return Err(api::Error {
-            status: api::Status::InvalidParameter,
-            message: format!(
-                "steps must be at least {MIN_STEPS} (increments up to the end of the curve), got {}",
-                case.steps
-            ),
-        });
+    checked_angle(case.alpha_deg)?;
+    checked_steps(case.steps)?;
+    if let Shear::Axis { azimuth_deg } = case.shear {
+        checked_azimuth(azimuth_deg)?;
     }
     let mut state = api::create(&case.params, &case.geometry)?;
     let bond = api::bond_properties(&case.params, &state)?;
@@ -181,7 +252,7 @@ pub fn run(case: &Case) -> api::Result<Run> {
     while step < max_steps {
         step += 1;
         let prev = *path.last().expect("path starts with a point");
-        let r = api::update_2d(&case.params, &mut state, du_n, du_s)?;
+        let r = case.shear.update(&case.params, &mut state, du_n, du_s)?;
         let (u_n, u_s) = (prev.u_n + du_n, prev.u_s + du_s);
         let (f_n, f_s) = (r.force_normal, r.force_shear[0]);
         let f_alpha = f_n.hypot(f_s);
@@ -238,6 +309,7 @@ pub fn run(case: &Case) -> api::Result<Run> {
         final_force_fraction: path.last().map_or(0.0, |p| p.f_alpha) / peak.max(f64::MIN_POSITIVE),
         broken: last.broken == 1,
         area_m2: area,
+        turning: None,
     };
     Ok(Run { path, summary })
 }
@@ -249,9 +321,25 @@ pub fn paper_case(kind: LawKind, alpha_deg: f64, steps: u32) -> Case {
         params: LawParams::new(kind, 33e9, 16.5e9, 35e3, 35e3, 0.5, 25.0),
         geometry: Geometry::disk_2d(5e-3, 5e-3, 1.0),
         alpha_deg,
+        shear: Shear::Planar,
         steps,
         stop_fraction: 1e-4,
     }
+}
+
+/// Two touching spheres of radii `r1`, `r2` (m): the bond area is πR̄² (`DEMBOND_AREA_KIND_SPHERE`).
+pub fn sphere_geometry(r1: f64, r2: f64) -> Geometry {
+    Geometry {
+        area_kind: api::AreaKind::Sphere as u32,
+        thickness: 0.0,
+        ..Geometry::disk_2d(r1, r2, 1.0)
+    }
+}
+
+/// The 3D default radius (m): √(2R̄t/π) of the 2D defaults (R̄ = 5 mm, t = 1 m), the sphere whose
+/// bond area is the paper's section 3.1 bond's, so that the default 3D pull is its curve.
+pub fn default_sphere_radius() -> f64 {
+    (2.0 * 5e-3 * 1.0 / std::f64::consts::PI).sqrt()
 }
 
 /// Write the path as CSV.

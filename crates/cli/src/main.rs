@@ -210,6 +210,16 @@ impl StudyName {
     }
 }
 
+/// The path of `dembond contact`.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ContactPath {
+    /// Displacement along the direction whose elastic force lies at angle α (2D or 3D).
+    Pull,
+    /// 3D only: a preload at angle α, then a steady opening while the shear displacement turns
+    /// on a circle in the tangent plane.
+    Turning,
+}
+
 // The arguments of `dembond contact` (its subcommand's flags, in order).
 #[derive(clap::Args)]
 struct ContactArgs {
@@ -219,6 +229,24 @@ struct ContactArgs {
     /// Angle α of the resultant force from the tensile normal (degrees), or a comma list.
     #[arg(long, value_delimiter = ',', default_value = "30")]
     angle: Vec<f64>,
+    /// Dimension: 2 (disks, area 2R̄t, the 2D update) or 3 (spheres, area πR̄², the 3D update
+    /// with the normal e_3 and the shear in the e_1–e_2 plane).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(2..=3))]
+    dim: u32,
+    /// The path: pull (2D or 3D) or turning (3D; see the description above).
+    #[arg(long, value_enum, default_value_t = ContactPath::Pull)]
+    path: ContactPath,
+    /// 3D: azimuth φ of the shear axis t̂ = (cos φ, sin φ, 0) in the tangent plane (degrees;
+    /// default 0). For the turning path, the preload's shear axis.
+    #[arg(long, value_name = "DEG")]
+    azimuth: Option<f64>,
+    /// Turning path: the preload's resultant as a fraction p of S_α, 0 ≤ p < 1 (default 0.5).
+    #[arg(long, value_name = "P")]
+    preload: Option<f64>,
+    /// Turning path: degrees the shear displacement turns per opening u_e0 = S_n/K_n
+    /// (default 90; negative turns the other way).
+    #[arg(long, value_name = "DEG")]
+    turn: Option<f64>,
     /// Normal stiffness K_n (N/m).
     #[arg(long, default_value_t = 33e9)]
     kn: f64,
@@ -237,12 +265,14 @@ struct ContactArgs {
     /// Fracture energy g_f (J/m² = N/m).
     #[arg(long, default_value_t = 25.0)]
     fracture_energy: f64,
-    /// Radius of each of the two disks (m); the bond radius is their mean.
-    #[arg(long, default_value_t = 5e-3)]
-    radius: f64,
-    /// Out-of-plane thickness t (m); the bond area is 2R̄t.
-    #[arg(long, default_value_t = 1.0)]
-    thickness: f64,
+    /// Radius of each of the two particles (m); the bond radius is their mean. Default 5 mm in
+    /// 2D; in 3D √(2 · 5 mm · 1 m / π) = 56.4 mm, the sphere whose area πR̄² is the 2D default
+    /// bond's 2R̄t, so that the default 3D pull is the paper's section 3.1 curve.
+    #[arg(long, value_name = "R")]
+    radius: Option<f64>,
+    /// 2D: out-of-plane thickness t (m; default 1); the bond area is 2R̄t.
+    #[arg(long, value_name = "T")]
+    thickness: Option<f64>,
     /// Increments up to the expected end of the curve (at least 10; below 500 the peak force
     /// falls between increments and is found a few per cent low, which is warned).
     #[arg(long, default_value_t = 2000)]
@@ -250,7 +280,7 @@ struct ContactArgs {
     /// Print a JSON summary instead of the CSV path.
     #[arg(long)]
     json: bool,
-    /// Write the F_α–u_α, F_n–u_n and F_s–u_s curves of Fig. 7 to this SVG file.
+    /// Write the F_α–u_α, F_n–u_n and F_s–u_s curves of Fig. 7 to this SVG file (pull only).
     #[arg(long)]
     plot: Option<PathBuf>,
 }
@@ -300,9 +330,34 @@ enum Command {
     /// resultant force lies at angle α until the force falls below 1e-4 of its peak.
     /// Defaults are the paper's section 3.1 case. Prints the path as CSV, or a summary with --json.
     /// With several angles (--angle 0,30,45,60,90) it prints Table 1 instead of the path.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, long_about = CONTACT_ABOUT)]
     Contact(ContactArgs),
 }
+
+/// `dembond contact --help`: the two paths, defined.
+const CONTACT_ABOUT: &str = "\
+Single-contact explorer (section 3.1). Defaults are the paper's section 3.1 case. Prints the \
+path as CSV, or a summary with --json; with several angles (--angle 0,30,45,60,90), Table 1 \
+instead of the path. The normal counts compression positive (an opening is u_n < 0).
+
+--path pull (2D, or 3D with --dim 3): displacement u = λ·(−cos α/K_n, sin α/K_s) along the \
+direction whose elastic force F = λ·(−cos α, sin α) lies at angle α from the tensile normal, in \
+equal steps of λ, until the force falls below 1e-4 of its peak. In 3D the normal is e_3 and the \
+shear runs along t̂ = (cos φ, sin φ, 0) (--azimuth φ); u_s and F_s are the components along t̂, \
+so the CSV is the 2D one, and the path is the 2D path of a bond of the same area.
+
+--path turning (3D): (1) preload: the pull at angle α along t̂(φ) to the load λ₁ = p·S_α \
+(--preload p), in ⌈λ₁/Δλ⌉ equal steps; it ends at the opening o₁ = λ₁ cos α/K_n with the shear \
+displacement of magnitude ρ = λ₁ sin α/K_s. (2) turning: step j opens the bond by δ while the \
+shear displacement turns on the circle of radius ρ: u_n = −(o₁ + jδ), \
+u_s = ρ·(cos θ_j, sin θ_j, 0), θ_j = φ + ω·jδ/u_e0, with u_e0 = S_n/K_n, ω = --turn (degrees per \
+opening u_e0) and δ the increment of the pure-tension pull (its expected end × 1.02 / --steps). \
+While elastic |F_s| = K_s ρ stays constant and F_s turns with u_s; once softening, the law scales \
+the trial force F + K·Δu in its own direction (Eq. (17)). It stops when the bond breaks or the \
+resultant falls below 1e-4 of its peak. The CSV gives u_n, u_s (e_1, e_2), F_n, F_s (e_1, e_2), \
+|F_s|, D_f, the work of the imposed displacements (trapezoidal rule), the stored elastic energy, \
+the fracture energies of the two springs and the friction work (J); --json adds \
+\"turning\": the energy balance.";
 
 fn main() -> ExitCode {
     match commands::run(Cli::parse()) {
