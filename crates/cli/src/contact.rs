@@ -397,10 +397,15 @@ pub fn table1() -> Vec<Table1Row> {
 }
 
 /// Whether a run of `kind` with `params` and `geometry` is the paper's section 3.1 softening
-/// bond, for which Table 1 holds.
+/// bond, for which Table 1 holds: its parameters, and its geometry or (3D) a sphere of its area
+/// (to round-off).
 pub fn is_table1_case(kind: LawKind, params: &LawParams, geometry: &Geometry) -> bool {
     let paper = paper_case(kind, 0.0, 1);
-    kind.softens() && *params == paper.params && *geometry == paper.geometry
+    let same_area = || match (api::bond_area(geometry), api::bond_area(&paper.geometry)) {
+        (Ok(a), Ok(b)) => geometry.overlap == 0.0 && (a - b).abs() <= 1e-12 * b,
+        _ => false,
+    };
+    kind.softens() && *params == paper.params && (*geometry == paper.geometry || same_area())
 }
 
 /// The three panels of Fig. 7 (F_α–u_α, F_n–u_n, F_s–u_s), tension drawn positive, in μm and kN;

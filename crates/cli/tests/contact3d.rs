@@ -60,7 +60,7 @@ fn worst_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 #[test]
 fn the_3d_pull_is_the_2d_pull_of_a_bond_of_the_same_area() {
     // R̄ = 30 mm: πR̄² = 2.83e-3 m² keeps the paper's forces clear of snap-back
-    // (A·g_f = 0.071 J > S_n²/(2K_n) = 0.019 J); t = πR̄/2 gives the 2D bond that area.
+    // (A·g_f = 0.071 J > S_s²/(2K_s) = 0.037 J); t = πR̄/2 gives the 2D bond that area.
     let r = 0.03f64;
     let t = (std::f64::consts::PI * r / 2.0).to_string();
     let r = r.to_string();
@@ -137,9 +137,6 @@ fn the_turning_path_is_elastic_on_the_circle_and_softens_along_the_trial() {
         let mut onset = None;
         for w in run.path.windows(2) {
             let (prev, p) = (w[0], w[1]);
-            if p.damage == 0.0 && run.summary.broken && p.step == run.summary.steps {
-                continue; // the contact bond's breaking step
-            }
             if p.damage == 0.0 && p.f_n != 0.0 {
                 let e = [
                     (p.f_n - kn * p.u_n).abs(),
@@ -346,8 +343,46 @@ fn flags_of_the_other_dimension_or_path_are_refused() {
         );
     }
     // The 3D default radius keeps the paper's bond clear of snap-back; 5 mm does not, and the
-    // refusal names the admissible radius.
+    // refusal names the smallest admissible sphere: π R̄² g_f = S_s²/(2K_s) (the larger need).
     let out = dembond(&["contact", "--dim", "3", "--radius", "5e-3"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("snap-back"), "{err}");
+    let given: f64 = err
+        .split("admissible bond radius is ")
+        .nth(1)
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("a radius in {err}"));
+    let need = 35e3f64 * 35e3 / (2.0 * 16.5e9);
+    let smallest = (need / (std::f64::consts::PI * 25.0)).sqrt();
+    println!("smallest admissible sphere {given} m (expected {smallest} m)");
+    assert!((given - smallest).abs() <= 1e-6 * smallest);
+}
+
+#[test]
+fn negative_angles_of_the_tangent_plane_and_the_3d_plot() {
+    // φ = −90° puts the shear on −e_2: the pull's components along t̂ are unchanged.
+    let a = csv(&stdout(&["contact", "--dim", "3", "--azimuth", "-90"])).1;
+    let b = csv(&stdout(&["contact", "--dim", "3"])).1;
+    assert!(worst_difference(&a, &b) <= 1e-9);
+    // A negative turn turns the shear clockwise: from φ = 0, u_s2 leaves zero downwards.
+    let (_, rows) = csv(&stdout(&[
+        "contact", "--dim", "3", "--path", "turning", "--turn", "-45",
+    ]));
+    let first = rows.iter().find(|r| r[3] != 0.0).expect("a turning step");
+    assert!(first[3] < 0.0 && first[2] > 0.0, "{first:?}");
+    // The default 3D bond is the paper's section 3.1 bond: its plot carries Table 1.
+    let svg = common::target_dir().join("fig7_3d_test.svg");
+    let out = dembond(&[
+        "contact",
+        "--dim",
+        "3",
+        "--angle",
+        "0,45,90",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let body = std::fs::read_to_string(&svg).unwrap();
+    assert!(body.contains("F_α") && body.contains("Table 1"));
 }

@@ -205,36 +205,30 @@ fn positions(case: &Case, state: &[f64; dembond::state::STATE_LEN]) -> api::Resu
     })
 }
 
-/// Run one turning experiment.
-pub fn run(case: &Case) -> api::Result<Run> {
-    let law = case.params.validate()?;
-    checked_angle(case.alpha_deg)?;
-    checked(case)?;
-    let mut state = api::create(&case.params, &case.geometry)?;
-    let bond = api::bond_properties(&case.params, &state)?;
-    let pos = positions(case, &state)?;
-    // What the balance is measured against: the fracture work, or the contact bond's release.
-    let scale = if law.kind.softens() {
-        bond.fracture_work
-    } else {
-        0.5 * bond.strength_normal * bond.strength_normal / law.kn
-    };
-    let mut path = vec![Point::default()];
-    let (mut work_n, mut work_s) = (0.0, 0.0);
-    let (mut peak, mut iter_max, mut fallbacks, mut worst) = (0.0f64, 0u32, 0u32, 0.0f64);
-    let mut last = Response::default();
-    let max_steps = pos.preload_steps + case.steps.saturating_mul(20);
-    let mut k = 0;
-    while k < max_steps {
-        k += 1;
-        let prev = *path.last().expect("path starts with a point");
-        let (u_n, u_s) = pos.at(k);
+/// What a run gathers along its path.
+#[derive(Default)]
+struct Tally {
+    /// Work of the normal and of the shear displacements (J).
+    work_n: f64,
+    work_s: f64,
+    /// Peak resultant (N), largest Newton count, fallbacks, worst |balance error| (J).
+    peak: f64,
+    iterations_max: u32,
+    fallbacks: u32,
+    worst_balance: f64,
+    /// The last response.
+    last: Response,
+}
+
+impl Tally {
+    /// Take one step from `prev` by the increments that reach `u_n`, `u_s`, answered by `r`; its
+    /// point.
+    fn step(&mut self, prev: &Point, k: u32, (u_n, u_s): (f64, [f64; 2]), r: Response) -> Point {
         let du_n = u_n - prev.u_n;
         let du_s = [u_s[0] - prev.u_s[0], u_s[1] - prev.u_s[1]];
-        let r = api::update_3d(&case.params, &mut state, du_n, [du_s[0], du_s[1], 0.0])?;
         let f_s = [r.force_shear[0], r.force_shear[1]];
-        work_n += 0.5 * (prev.f_n + r.force_normal) * du_n;
-        work_s += 0.5 * ((prev.f_s[0] + f_s[0]) * du_s[0] + (prev.f_s[1] + f_s[1]) * du_s[1]);
+        self.work_n += 0.5 * (prev.f_n + r.force_normal) * du_n;
+        self.work_s += 0.5 * ((prev.f_s[0] + f_s[0]) * du_s[0] + (prev.f_s[1] + f_s[1]) * du_s[1]);
         let p = Point {
             step: k,
             u_n,
@@ -242,32 +236,80 @@ pub fn run(case: &Case) -> api::Result<Run> {
             f_n: r.force_normal,
             f_s,
             damage: r.damage,
-            work: work_n + work_s,
+            work: self.work_n + self.work_s,
             elastic_energy: r.elastic_energy,
             dissipated_normal: r.dissipated_normal,
             dissipated_shear: r.dissipated_shear,
             friction_work: r.friction_work,
             newton_iterations: r.newton_iterations,
         };
-        peak = peak.max(p.resultant());
-        iter_max = iter_max.max(r.newton_iterations);
-        fallbacks += r.newton_fallback;
-        worst = worst.max(p.balance_error().abs());
+        self.peak = self.peak.max(p.resultant());
+        self.iterations_max = self.iterations_max.max(r.newton_iterations);
+        self.fallbacks += r.newton_fallback;
+        self.worst_balance = self.worst_balance.max(p.balance_error().abs());
+        self.last = r;
+        p
+    }
+}
+
+/// Run one turning experiment.
+pub fn run(case: &Case) -> api::Result<Run> {
+    case.params.validate()?;
+    checked_angle(case.alpha_deg)?;
+    checked(case)?;
+    let mut state = api::create(&case.params, &case.geometry)?;
+    let pos = positions(case, &state)?;
+    let bond = api::bond_properties(&case.params, &state)?;
+    let mut path = vec![Point::default()];
+    let mut tally = Tally::default();
+    let max_steps = pos.preload_steps + case.steps.saturating_mul(20);
+    let mut k = 0;
+    while k < max_steps {
+        k += 1;
+        let prev = *path.last().expect("path starts with a point");
+        let (u_n, u_s) = pos.at(k);
+        let du = [u_s[0] - prev.u_s[0], u_s[1] - prev.u_s[1], 0.0];
+        let r = api::update_3d(&case.params, &mut state, u_n - prev.u_n, du)?;
+        let p = tally.step(&prev, k, (u_n, u_s), r);
         path.push(p);
-        last = r;
         let turning = k > pos.preload_steps;
-        let fallen = p.resultant() < case.stop_fraction * peak && p.resultant() < prev.resultant();
+        let fallen =
+            p.resultant() < case.stop_fraction * tally.peak && p.resultant() < prev.resultant();
         if r.broken == 1 || (turning && fallen) {
             break;
         }
     }
+    let summary = summarize(case, &pos, &bond, &tally, &path)?;
+    Ok(Run { path, summary })
+}
+
+/// The summary of a finished path: the pull's fields, and the turning path's [`Balance`].
+fn summarize(
+    case: &Case,
+    pos: &Positions,
+    bond: &api::BondProperties,
+    tally: &Tally,
+    path: &[Point],
+) -> api::Result<Summary> {
+    let law = case.params.validate()?;
     let end = *path.last().expect("path starts with a point");
+    let steps = end.step;
     let stored_n = 0.5 * end.f_n * end.f_n / law.kn;
     let stored_s = 0.5 * end.shear_force() * end.shear_force() / law.ks;
     let area = bond.area;
-    let (g_n, g_s) = ((work_n - stored_n) / area, (work_s - stored_s) / area);
-    let tension = api::direction_limits(&case.params, &state, 0.0)?;
-    let turned = pos.turn_per_step * k.saturating_sub(pos.preload_steps) as f64;
+    let (g_n, g_s) = (
+        (tally.work_n - stored_n) / area,
+        (tally.work_s - stored_s) / area,
+    );
+    // What the balance is measured against: the fracture work, or the contact bond's release
+    // in pure tension (which is also its g_prescribed).
+    let release = 0.5 * bond.strength_normal * bond.strength_normal / law.kn;
+    let scale = if law.kind.softens() {
+        bond.fracture_work
+    } else {
+        release
+    };
+    let turned = pos.turn_per_step * steps.saturating_sub(pos.preload_steps) as f64;
     let balance = Balance {
         preload: case.preload,
         turn_deg: case.turn_deg,
@@ -280,9 +322,10 @@ pub fn run(case: &Case) -> api::Result<Run> {
         dissipated_j: end.dissipated_normal + end.dissipated_shear,
         friction_work_j: end.friction_work,
         balance_error_j: end.balance_error(),
-        balance_error_max_relative: worst / scale,
+        balance_error_max_relative: tally.worst_balance / scale,
     };
-    let summary = Summary {
+    let last = &tally.last;
+    Ok(Summary {
         law: law.kind.key().to_string(),
         alpha_deg: case.alpha_deg,
         g_n,
@@ -292,20 +335,19 @@ pub fn run(case: &Case) -> api::Result<Run> {
         g_prescribed: if law.kind.softens() {
             case.params.fracture_energy
         } else {
-            tension.fracture_energy / area
+            release / area
         },
         g_n_law: last.dissipated_normal / area,
         g_s_law: last.dissipated_shear / area,
-        peak_force_n: peak,
-        newton_iterations_max: iter_max,
-        newton_fallbacks: fallbacks,
-        steps: k,
-        final_force_fraction: end.resultant() / peak.max(f64::MIN_POSITIVE),
+        peak_force_n: tally.peak,
+        newton_iterations_max: tally.iterations_max,
+        newton_fallbacks: tally.fallbacks,
+        steps,
+        final_force_fraction: end.resultant() / tally.peak.max(f64::MIN_POSITIVE),
         broken: last.broken == 1,
         area_m2: area,
         turning: Some(balance),
-    };
-    Ok(Run { path, summary })
+    })
 }
 
 /// Write the path as CSV.
