@@ -13,6 +13,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <mpi.h>
 
@@ -24,6 +25,14 @@ static constexpr int NEXTRA = 8;
 // Marks the plugin's restart settings and records the ABI and state length they were written
 // with: the coefficients and state blocks of a restart file are only read back by that ABI.
 static constexpr int RESTART_TAG = 0x44454d42;    // "DEMB"
+
+// Lightest 2D disk accepted by the mass check, as a density m / (pi R^2 t) (kg/m^3): a 3D sphere's
+// mass (4/3) pi R^3 rho on a disk of thickness t reads as (4/3)(R/t) rho, below this for any solid
+// denser than 75 kg/m^3 of radius R < t (e.g. 4.8 kg/m^3 for R = 1.5 mm, t = 1 m, rho = 2400).
+static constexpr double MIN_DISK_DENSITY = 100.0;
+
+int BondDembond::reading_data_states = 0;
+int BondDembond::data_states_expected = 0;
 
 // The library's message of the last failed call.
 static std::string last_error()
@@ -41,7 +50,7 @@ static std::string law_key(uint32_t law)
 }
 
 BondDembond::BondDembond(LAMMPS *lmp) :
-    Bond(lmp), history(nullptr), break_flag(0), max_length(0.0), dirty(false), cache_lastcall(-1),
+    Bond(lmp), history(nullptr), break_flag(0), mass_check(1), max_length(0.0), dirty(false), cache_lastcall(-1),
     cache_generation(-1), cache_moves(-1), cache_nbondlist(-1), cache_nlocal(-1)
 {
   if (dembond_abi_version() != DEMBOND_ABI_VERSION)
@@ -71,13 +80,16 @@ void BondDembond::allocate()
   for (int i = 1; i <= n; i++) setflag[i] = 0;
 }
 
-/* bond_style dembond [break yes|no] */
+/* bond_style dembond [break yes|no] [mass_check yes|no] */
 void BondDembond::settings(int narg, char **arg)
 {
   int iarg = 0;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "break") == 0 && iarg + 1 < narg) {
       break_flag = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "mass_check") == 0 && iarg + 1 < narg) {
+      mass_check = utils::logical(FLERR, arg[iarg + 1], false, lmp);
       iarg += 2;
     } else
       error->all(FLERR, "bond_style dembond: unknown or incomplete keyword {}", arg[iarg]);
@@ -121,9 +133,13 @@ void BondDembond::coeff(int narg, char **arg)
       else if (strcmp(val, "stress") == 0) p.strength_unit = DEMBOND_STRENGTH_UNIT_STRESS;
       else error->all(FLERR, "bond_coeff dembond: strength must be force or stress, got {}", val);
     } else if (key == "thickness") g.thickness = num();
-    else if (key == "area") { g.area = num(); g.area_kind = DEMBOND_AREA_KIND_GIVEN; }
-    else if (key == "area_kind") {
+    else if (key == "area") {
+      g.area = num();
+      g.area_kind = DEMBOND_AREA_KIND_GIVEN;
+      if (!(g.area > 0.0)) error->all(FLERR, "bond_coeff dembond: area must be > 0 (m^2), got {}", val);
+    } else if (key == "area_kind") {
       if (strcmp(val, "disk2d") == 0) g.area_kind = DEMBOND_AREA_KIND_DISK2D;
+      else if (strcmp(val, "given") == 0) g.area_kind = DEMBOND_AREA_KIND_GIVEN;
       else if (strcmp(val, "sphere") == 0) g.area_kind = DEMBOND_AREA_KIND_SPHERE;
       else error->all(FLERR, "bond_coeff dembond: area_kind must be disk2d or sphere, got {}", val);
     } else if (key == "newton_relative_tolerance") p.newton_relative_tolerance = num();
@@ -139,6 +155,17 @@ void BondDembond::coeff(int narg, char **arg)
       const int n = utils::inumeric(FLERR, val, false, lmp);
       if (n < 0) error->all(FLERR, "bond_coeff dembond: newton_max_iterations must be >= 0, got {}", n);
       p.newton_max_iterations = (uint32_t) n;
+    } else if (key == "history") {
+      // written by write_data: the bonds of this data file have states in its section
+      if (val != std::string(FixDembondHistory::SECTION))
+        error->all(FLERR, "bond_coeff dembond: history must be {}, got {}", FixDembondHistory::SECTION, val);
+      if (!reading_data_states)
+        error->all(FLERR, "bond_coeff dembond: this data file holds the bond states in its {} "
+                          "section, which read_data cannot hand to fix DEMBOND/HISTORY (no fix "
+                          "exists before the box): read it with `dembond/read_data FILE ...` "
+                          "(the keywords of read_data) instead of `read_data FILE ...`",
+                   FixDembondHistory::SECTION);
+      data_states_expected = 1;
     } else
       error->all(FLERR, "bond_coeff dembond: unknown keyword {}", key);
   }
@@ -147,6 +174,8 @@ void BondDembond::coeff(int narg, char **arg)
   if (p.law != DEMBOND_LAW_KIND_CONTACT_BOND && !have_gf)
     error->all(FLERR, "bond_coeff dembond: law {} needs gf (fracture energy, J/m^2)", law_key(p.law));
   if (p.law == DEMBOND_LAW_KIND_CONTACT_BOND && !have_gf) p.fracture_energy = 1.0;  // ignored
+  if (g.area_kind == DEMBOND_AREA_KIND_GIVEN && !(g.area > 0.0))
+    error->all(FLERR, "bond_coeff dembond: area_kind given needs area A > 0 (m^2)");
 
   // Check the parameters with a nominal geometry (the radius is checked per bond at creation).
   DembondGeometry probe = g;
@@ -156,6 +185,20 @@ void BondDembond::coeff(int narg, char **arg)
   if (st != DEMBOND_STATUS_OK && st != DEMBOND_STATUS_SNAP_BACK)
     error->all(FLERR, "bond_coeff dembond: {}", last_error());
 
+  // A and the strengths in newtons are fixed in each state at creation: a new geometry would
+  // reach only bonds created afterwards, so it is refused for a type whose bonds have states.
+  for (int i = ilo; i <= ihi; i++) {
+    if (!setflag[i]) continue;
+    const DembondGeometry &o = geometry[i];
+    const bool same = o.area_kind == g.area_kind && o.thickness == g.thickness &&
+        (g.area_kind != DEMBOND_AREA_KIND_GIVEN || o.area == g.area);
+    if (!same && type_has_states(i))
+      error->all(FLERR, "bond_coeff dembond: type {} has bonds with states, whose area and "
+                        "strengths were fixed at their creation: thickness, area and area_kind "
+                        "cannot change (was thickness {:g} area {:g} area_kind {})", i,
+                 o.thickness, o.area, o.area_kind == DEMBOND_AREA_KIND_GIVEN ? "given"
+                 : o.area_kind == DEMBOND_AREA_KIND_SPHERE ? "sphere" : "disk2d");
+  }
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
     params[i] = p;
@@ -164,6 +207,26 @@ void BondDembond::coeff(int narg, char **arg)
     count++;
   }
   if (count == 0) error->all(FLERR, "Incorrect args for bond coefficients");
+}
+
+/* Whether any atom holds a created state of a bond of this type (all ranks). */
+bool BondDembond::type_has_states(int type)
+{
+  int local = 0;
+  FixDembondHistory *h = history;
+  if (!h) h = dynamic_cast<FixDembondHistory *>(modify->get_fix_by_id(HISTORY_ID));
+  if (h) {
+    sync();
+    for (int i = 0; i < atom->nlocal && !local; i++)
+      for (int k = 0; k < h->slots(); k++) {
+        const double *b = h->block(i, k);
+        if (b[0] != 0.0 && (int) b[1] == type && b[FixDembondHistory::STATE_OFFSET + DEMBOND_SLOT_TAG] != 0.0)
+          local = 1;
+      }
+  }
+  int any = 0;
+  MPI_Allreduce(&local, &any, 1, MPI_INT, MPI_MAX, world);
+  return any != 0;
 }
 
 void BondDembond::ensure_history()
@@ -178,7 +241,7 @@ void BondDembond::ensure_history()
 
 void BondDembond::sync()
 {
-  if (!dirty) return;
+  if (!dirty || !history) return;
   if (cache_moves != history->moves)
     error->one(FLERR, "bond dembond: internal error: atoms moved before the bond states were saved");
   constexpr int S = FixDembondHistory::STATE_OFFSET;
@@ -206,7 +269,41 @@ void BondDembond::init_style()
   if (!comm->ghost_velocity) error->all(FLERR, "bond dembond needs comm_modify vel yes");
   for (int i = 1; i <= atom->nbondtypes; i++)
     if (!setflag[i]) error->all(FLERR, "bond dembond: bond_coeff missing for type {}", i);
+  // A minimizer moves positions without velocities, while the bonds advance by v dt.
+  if (update->whichflag == 2)
+    error->all(FLERR, "bond dembond: minimize is not supported: the bond states advance from "
+                      "the velocities (v dt), not from the positions a minimizer changes; relax "
+                      "with a damped run instead (fix dembond/cd damping 0.7)");
+  if (mass_check) check_masses();
   ensure_history();
+}
+
+/* 2D: the mass of a disk is the driver's rho pi R^2 t (t the bond type's thickness; per metre of
+   thickness with t = 1). read_data's density column gives a 3D sphere's mass (4/3) pi R^3 rho,
+   which is refused here, with the command that sets the disk's mass. */
+void BondDembond::check_masses()
+{
+  if (!atom->rmass_flag) return;
+  const double *rmass = atom->rmass, *radius = atom->radius;
+  double worst = -1.0;
+  tagint worst_tag = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    int type = 0;
+    for (int m = 0; m < atom->num_bond[i] && type <= 0; m++) type = atom->bond_type[i][m];
+    if (type <= 0 || !(radius[i] > 0.0)) continue;
+    const double t = geometry[type].area_kind == DEMBOND_AREA_KIND_DISK2D ? geometry[type].thickness : 1.0;
+    const double rho = rmass[i] / (M_PI * radius[i] * radius[i] * t);
+    if (rho < MIN_DISK_DENSITY && (worst < 0.0 || rho < worst)) worst = rho, worst_tag = atom->tag[i];
+  }
+  struct { double v; int tag; } in{worst < 0.0 ? 1e300 : worst, (int) worst_tag}, out{};
+  MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  if (out.v >= 1e300) return;
+  error->all(FLERR, "bond dembond: atom {} weighs as a disk of density {:.4g} kg/m^3 "
+                    "(m / (pi R^2 t), t the bond type's thickness): a 3D sphere's mass, as "
+                    "read_data gives from its density column (4/3 pi R^3 rho). Set the 2D mass "
+                    "per thickness with `set group all density/disc RHO` (m = RHO pi R^2, RHO = "
+                    "rho t), or `set ... mass`; `bond_style dembond mass_check no` skips this "
+                    "check (disks lighter than {:g} kg/m^3)", out.tag, out.v, MIN_DISK_DENSITY);
 }
 
 [[noreturn]] void BondDembond::fail(int status, const std::string &what)
@@ -479,11 +576,12 @@ void BondDembond::read_restart(FILE *fp)
   for (int i = 1; i <= n; i++) setflag[i] = 1;
 }
 
-/* [RESTART_TAG, ABI version, DEMBOND_STATE_LEN, break_flag]. A restart of the plugin before
+/* [RESTART_TAG, ABI version, DEMBOND_STATE_LEN, break_flag + 2 (mass_check no)]. A restart of the plugin before
    ABI 3 starts with break_flag alone (0 or 1). */
 void BondDembond::write_restart_settings(FILE *fp)
 {
-  const int head[4] = {RESTART_TAG, (int) DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN, break_flag};
+  const int head[4] = {RESTART_TAG, (int) DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN,
+                       break_flag | (mass_check ? 0 : 2)};
   fwrite(head, sizeof(int), 4, fp);
 }
 
@@ -504,11 +602,15 @@ void BondDembond::read_restart_settings(FILE *fp)
     error->all(FLERR, "bond dembond: this restart file was written for ABI {} ({} doubles per "
                       "state); this plugin is ABI {} ({} doubles)", head[1], head[2],
                DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN);
-  break_flag = head[3];
+  break_flag = head[3] & 1;
+  mass_check = (head[3] & 2) ? 0 : 1;
 }
 
+/* Every keyword, so that read_data gives back the same DembondLawParams and DembondGeometry;
+   `history` marks a data file whose bonds have states in fix DEMBOND/HISTORY's section. */
 void BondDembond::write_data(FILE *fp)
 {
+  const bool states = modify->get_fix_by_id(HISTORY_ID) != nullptr;
   for (int i = 1; i <= atom->nbondtypes; i++) {
     const DembondLawParams &p = params[i];
     const DembondGeometry &g = geometry[i];
@@ -517,12 +619,14 @@ void BondDembond::write_data(FILE *fp)
                p.tensile_strength, p.shear_strength, p.friction, p.fracture_energy,
                p.strength_unit == DEMBOND_STRENGTH_UNIT_STRESS ? "stress" : "force", g.thickness);
     if (g.area_kind == DEMBOND_AREA_KIND_GIVEN) fmt::print(fp, " area {:.17g}", g.area);
-    if (g.area_kind == DEMBOND_AREA_KIND_SPHERE) fmt::print(fp, " area_kind sphere");
+    else fmt::print(fp, " area_kind {}", g.area_kind == DEMBOND_AREA_KIND_SPHERE ? "sphere" : "disk2d");
     const char *inversion = dembond_inversion_method_key(p.inversion);
-    if (inversion) fmt::print(fp, " inversion {}", inversion);
-    if (p.newton_relative_tolerance != 0.0)
-      fmt::print(fp, " newton_relative_tolerance {:.17g}", p.newton_relative_tolerance);
-    if (p.newton_max_iterations != 0) fmt::print(fp, " newton_max_iterations {}", p.newton_max_iterations);
+    if (!inversion)
+      error->all(FLERR, "bond dembond: write_data: type {} has inversion method {}, which the "
+                        "library has no key for", i, p.inversion);
+    fmt::print(fp, " inversion {} newton_relative_tolerance {:.17g} newton_max_iterations {}",
+               inversion, p.newton_relative_tolerance, p.newton_max_iterations);
+    if (states) fmt::print(fp, " history {}", FixDembondHistory::SECTION);
     fmt::print(fp, "\n");
   }
 }

@@ -36,6 +36,10 @@ class BondDembond : public Bond {
   std::vector<DembondGeometry> geometry;
   FixDembondHistory *history;
   int break_flag;    // 1: a broken bond becomes type 0 (as LAMMPS BPM); 0: keep the law's contact
+  int mass_check;    // 1: refuse 2D disks with a 3D sphere's mass (init_style)
+  /* Set by dembond/read_data while its read_data runs (the `history` keyword of bond_coeff is
+     accepted then only), and set by that keyword: the data file's bonds had states. */
+  static int reading_data_states, data_states_expected;
   void ensure_history();
   /* Write the states held in the batch store back into the atoms' blocks (a no-op when clean). */
   void sync();
@@ -45,6 +49,8 @@ class BondDembond : public Bond {
   double *state_of(int i, int j, int type, bool create);
   void create_state(int type, int i1, int i2, double *block);
   [[noreturn]] void fail(int status, const std::string &what);
+  void check_masses();
+  bool type_has_states(int type);
   double max_length;
   std::vector<double> contrib;    // per (local atom, bond slot): fx, fy, shear force
 

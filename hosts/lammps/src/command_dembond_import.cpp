@@ -13,6 +13,7 @@
 #include <mpi.h>
 #include <sstream>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -41,6 +42,8 @@ void DembondImport::command(int narg, char **arg)
   FILE *fp = fopen(arg[0], "r");
   if (!fp) error->one(FLERR, "dembond/import: cannot open {}", arg[0]);
   bigint seen = 0, set_local = 0;
+  std::vector<int> copies;              // per bond line: the atom copies set on this rank
+  std::vector<long long> names;         // its two particle indices
   char line[4096];
   while (fgets(line, sizeof line, fp)) {
     if (line[0] != 'b' || line[1] != ' ') continue;
@@ -61,6 +64,9 @@ void DembondImport::command(int narg, char **arg)
                         "of ABI {} (exported by another ABI?)", a, c, arg[0], DEMBOND_STATE_LEN,
                  DEMBOND_ABI_VERSION);
     seen++;
+    copies.push_back(0);
+    names.push_back(a);
+    names.push_back(c);
     const tagint ta = (tagint) a + offset, tc = (tagint) c + offset;
     const tagint pair[2][2] = {{ta, tc}, {tc, ta}};
     for (auto &p : pair) {
@@ -85,12 +91,30 @@ void DembondImport::command(int narg, char **arg)
       double *b = h->claim(i, p[1], type);
       std::memcpy(b + FixDembondHistory::STATE_OFFSET, state, sizeof state);
       set_local++;
+      copies.back()++;
     }
   }
   fclose(fp);
   h->generation++;    // the bond style re-reads the blocks at its next force computation
   bigint total = 0;
   MPI_Allreduce(&set_local, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  // Every line names two atoms of this system: one that does not (a wrong tag_offset, a data file
+  // of another model) is an error, counted over all ranks.
+  std::vector<int> sum(copies.size(), 0);
+  if (!copies.empty())
+    MPI_Allreduce(copies.data(), sum.data(), (int) copies.size(), MPI_INT, MPI_SUM, world);
+  bigint missing = 0, first = -1;
+  for (size_t k = 0; k < sum.size(); k++)
+    if (sum[k] != 2) {
+      missing++;
+      if (first < 0) first = (bigint) k;
+    }
+  if (missing)
+    error->all(FLERR, "dembond/import: {} of the {} bond lines of {} name atoms that do not exist "
+                      "here (first: particles {} and {}, atoms {} and {} with tag_offset {}): "
+                      "{} atom copies set, {} expected", missing, seen, arg[0], names[2 * first],
+               names[2 * first + 1], names[2 * first] + offset, names[2 * first + 1] + offset,
+               offset, total, 2 * seen);
   if (comm->me == 0)
     utils::logmesg(lmp, "dembond/import: {} bond states from {} ({} atom copies)\n", seen, arg[0], total);
 }

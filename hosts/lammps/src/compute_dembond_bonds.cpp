@@ -34,6 +34,9 @@ void ComputeDembondBonds::init()
   if (!bond) error->all(FLERR, "compute dembond/bonds needs bond_style dembond");
 }
 
+/* Each bond of the atoms' bond lists once (at its atom of smaller tag), both atoms in the group:
+   a bond of type > 0, or of type 0 whose state is broken (break yes). A bond turned off by
+   delete_bonds (type < 0) or removed is not counted, though its block may remain. */
 void ComputeDembondBonds::compute_vector()
 {
   invoked_vector = update->ntimestep;
@@ -42,14 +45,21 @@ void ComputeDembondBonds::compute_vector()
   if (h) {
     bond->sync();
     const tagint *tag = atom->tag;
+    const int *mask = atom->mask;
     constexpr int S = FixDembondHistory::STATE_OFFSET;
-    for (int i = 0; i < atom->nlocal; i++)
-      for (int k = 0; k < h->slots(); k++) {
-        const double *b = h->block(i, k);
-        // each bond once: the copy held by its atom of smaller tag
-        if (b[0] == 0.0 || b[0] < (double) tag[i] || b[S + DEMBOND_SLOT_TAG] == 0.0) continue;
-        const int type = (int) b[1];
+    for (int i = 0; i < atom->nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      for (int m = 0; m < atom->num_bond[i]; m++) {
+        const tagint partner = atom->bond_atom[i][m];
+        if (partner < tag[i]) continue;
+        const int j = atom->map(partner);
+        if (j < 0 || !(mask[j] & groupbit)) continue;
+        const double *b = h->find(i, partner);
+        const int listed = atom->bond_type[i][m];
+        if (!b || b[S + DEMBOND_SLOT_TAG] == 0.0 || listed < 0) continue;
         const double *s = b + S;
+        if (listed == 0 && s[DEMBOND_SLOT_BROKEN] == 0.0) continue;
+        const int type = (int) b[1];
         const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
         local[0] += 1.0;
         if (s[DEMBOND_SLOT_BROKEN] != 0.0) local[1] += 1.0;
@@ -60,6 +70,7 @@ void ComputeDembondBonds::compute_vector()
         local[6] += s[DEMBOND_SLOT_DISSIPATED_SHEAR];
         local[7] += s[DEMBOND_SLOT_FRICTION_WORK];
       }
+    }
   }
   MPI_Allreduce(local, vector, NVEC, MPI_DOUBLE, MPI_SUM, world);
 }

@@ -3,6 +3,7 @@
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "output.h"
 #include "update.h"
 
 #include <cmath>
@@ -13,7 +14,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixDembondCD::FixDembondCD(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), alpha(0.0), inertia_factor(0.5), damping_work(0.0), driven(0)
+    Fix(lmp, narg, arg), alpha(0.0), inertia_factor(0.5), damping_work(0.0), damping_total(0.0), driven(0)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -35,11 +36,13 @@ FixDembondCD::FixDembondCD(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;
   global_freq = 1;
   extscalar = 1;
+  restart_global = 1;
+  nevery = 1;
 }
 
 int FixDembondCD::setmask()
 {
-  return INITIAL_INTEGRATE;
+  return INITIAL_INTEGRATE | END_OF_STEP | POST_RUN;
 }
 
 void FixDembondCD::init()
@@ -86,9 +89,45 @@ void FixDembondCD::initial_integrate(int /*vflag*/)
   damping_work += work;    // this rank's part; summed over ranks in compute_scalar()
 }
 
+/* The ranks' parts into the total, on every rank: before a restart file is written (by rank 0
+   alone, at the end of a step) and at the end of each run. */
+void FixDembondCD::reduce()
+{
+  double sum = 0.0;
+  MPI_Allreduce(&damping_work, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
+  damping_total += sum;
+  damping_work = 0.0;
+}
+
+void FixDembondCD::end_of_step()
+{
+  if (output && output->next_restart == update->ntimestep) reduce();
+}
+
+void FixDembondCD::post_run()
+{
+  reduce();
+}
+
 double FixDembondCD::compute_scalar()
 {
   double sum = 0.0;
   MPI_Allreduce(&damping_work, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
-  return sum;
+  return damping_total + sum;
+}
+
+/* Global restart state: [1, the damping energy so far]; restored to a fix of the same ID. */
+void FixDembondCD::write_restart(FILE *fp)
+{
+  const double list[2] = {1.0, damping_total};
+  const int size = sizeof(list);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 2, fp);
+}
+
+void FixDembondCD::restart(char *buf)
+{
+  const double *list = (const double *) buf;
+  damping_total = list[1];
+  damping_work = 0.0;
 }

@@ -3,10 +3,14 @@
 #include "atom.h"
 #include "error.h"
 #include "memory.h"
+#include "utils.h"
 
 #include "dembond.h"
 
+#include <cstdlib>
 #include <cstring>
+#include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -18,12 +22,13 @@ int FixDembondHistory::block_len()
 
 /* fix ID all DEMBOND/HISTORY  (created by bond_style dembond; not meant for input scripts) */
 FixDembondHistory::FixDembondHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), generation(0), moves(0), nslot(0), hist(nullptr)
+    Fix(lmp, narg, arg), data_atoms_read(0), generation(0), moves(0), nslot(0), hist(nullptr)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix DEMBOND/HISTORY command");
   if (!atom->molecular) error->all(FLERR, "fix DEMBOND/HISTORY needs an atom style with bonds");
   nslot = atom->bond_per_atom > 0 ? atom->bond_per_atom : 1;
   restart_peratom = 1;
+  wd_section = 1;
   create_attribute = 1;
   maxexchange = 1 + nslot * block_len();
 
@@ -190,4 +195,84 @@ double *FixDembondHistory::claim(int i, tagint partner, int type)
   free_block[0] = (double) partner;
   free_block[1] = type;
   return free_block;
+}
+
+/* write_data: one row per local atom, [tag, count, count blocks], padded to the widest row. The
+   block is packed as a whole by its width (block_len()), whatever it holds. */
+void FixDembondHistory::write_data_section_size(int /*mth*/, int &nx, int &ny)
+{
+  if (sync) sync();
+  nx = atom->nlocal;
+  ny = 2 + nslot * block_len();
+}
+
+void FixDembondHistory::write_data_section_pack(int /*mth*/, double **buf)
+{
+  for (int i = 0; i < atom->nlocal; i++) {
+    buf[i][0] = (double) atom->tag[i];
+    buf[i][1] = 0.0;
+    pack_exchange(i, &buf[i][1]);    // [count, blocks]
+  }
+}
+
+void FixDembondHistory::write_data_section_keyword(int /*mth*/, FILE *fp)
+{
+  fmt::print(fp, "\n{}\n\n", SECTION);
+}
+
+/* Every value with 17 significant digits: strtod reads back the same double. */
+void FixDembondHistory::write_data_section(int /*mth*/, FILE *fp, int n, double **buf, int /*index*/)
+{
+  const int len = block_len();
+  for (int r = 0; r < n; r++) {
+    const int count = static_cast<int>(buf[r][1]);
+    fmt::print(fp, "{} {}", static_cast<tagint>(buf[r][0]), count);
+    for (int k = 0; k < count * len; k++) fmt::print(fp, " {:.17g}", buf[r][2 + k]);
+    fmt::print(fp, "\n");
+  }
+}
+
+bigint FixDembondHistory::read_data_skip_lines(char * /*keyword*/)
+{
+  return atom->natoms;    // one line per atom
+}
+
+/* read_data: the lines of the section; each rank keeps those of its atoms. A line of another
+   block width (another plugin build) or with more blocks than bond_per_atom stops the read. */
+void FixDembondHistory::read_data_section(char * /*keyword*/, int n, char *buf, tagint id_offset)
+{
+  const int len = block_len();
+  char *line = buf;
+  for (int r = 0; r < n && line && *line; r++) {
+    char *end = strchr(line, '\n');
+    if (end) *end = '\0';
+    std::vector<double> v;
+    char *p = line, *q = nullptr;
+    for (double x = std::strtod(p, &q); q != p; x = std::strtod(p, &q)) {
+      v.push_back(x);
+      p = q;
+    }
+    const int count = v.size() >= 2 ? static_cast<int>(v[1]) : -1;
+    if (count < 0 || (int) v.size() != 2 + count * len)
+      error->one(FLERR, "fix DEMBOND/HISTORY: data line '{:.60}' is not 'tag count' and count "
+                        "blocks of {} values (written by a plugin with another block width?)",
+                 line, len);
+    const tagint tag = static_cast<tagint>(v[0]) + id_offset;
+    const int i = atom->map(tag);
+    if (i >= 0 && i < atom->nlocal) {
+      if (count > nslot)
+        error->one(FLERR, "fix DEMBOND/HISTORY: atom {} has {} bond states, bond_per_atom is {}",
+                   tag, count, nslot);
+      std::memset(hist[i], 0, sizeof(double) * nslot * len);
+      for (int k = 0; k < count; k++) {
+        double *b = block(i, k);
+        std::memcpy(b, &v[2 + k * len], sizeof(double) * len);
+        if (b[0] != 0.0) b[0] += (double) id_offset;
+      }
+      data_atoms_read++;
+    }
+    line = end ? end + 1 : nullptr;
+  }
+  generation++;
+  moves++;
 }

@@ -4,7 +4,8 @@
  *   [0] partner atom tag (0: free slot), [1] bond type, [2..2+DEMBOND_STATE_LEN) the dembond state.
  * With `newton_bond off` both atoms of a bond hold a copy; the bond style updates the copies of
  * its local atoms identically. The blocks travel with their atom between MPI ranks
- * (pack_exchange) and go into restart files (pack_restart), so the state of a bond needs no
+ * (pack_exchange), go into restart files (pack_restart) and data files (the DembondHistory
+ * section of write_data, read back by dembond/read_data), so the state of a bond needs no
  * side table: it lives in the same place as LAMMPS' own per-atom bond arrays.
  *
  * The wheel of LAMMPS that this host targets does not ship the headers of FixBondHistory or
@@ -40,6 +41,18 @@ class FixDembondHistory : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
   double memory_usage() override;
+
+  /* The data-file section (write_data / read_data): one line per atom,
+     "tag count block_1 ... block_count", each block block_len() values. */
+  static constexpr const char *SECTION = "DembondHistory";
+  void write_data_section_size(int, int &, int &) override;
+  void write_data_section_pack(int, double **) override;
+  void write_data_section_keyword(int, FILE *) override;
+  void write_data_section(int, FILE *, int, double **, int) override;
+  bigint read_data_skip_lines(char *) override;
+  void read_data_section(char *, int, char *, tagint) override;
+  /* Atoms whose blocks a data-file section set on this rank (0 if none was read). */
+  bigint data_atoms_read;
 
   /* The block of local atom i for its bond with `partner`, or nullptr. */
   double *find(int i, tagint partner) const;

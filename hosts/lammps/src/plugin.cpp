@@ -4,6 +4,7 @@
 
 #include "bond_dembond.h"
 #include "command_dembond_import.h"
+#include "command_dembond_read_data.h"
 #include "compute_dembond_bonds.h"
 #include "fix_dembond_cd.h"
 #include "fix_dembond_history.h"
@@ -17,6 +18,10 @@ static void *bond_creator(void *lmp)
 static void *import_creator(void *lmp)
 {
   return new DembondImport((LAMMPS *) lmp);
+}
+static void *read_data_creator(void *lmp)
+{
+  return new DembondReadData((LAMMPS *) lmp);
 }
 static void *history_creator(void *lmp, int narg, char **arg)
 {
@@ -49,6 +54,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   p.name = "dembond/import";
   p.info = "set dembond bond states from a model exported by the dembond driver";
   p.creator.v1 = &import_creator;
+  reg(&p, lmp);
+
+  p.style = "command";
+  p.name = "dembond/read_data";
+  p.info = "read_data of a data file with the dembond bond states (fix DEMBOND/HISTORY's section)";
+  p.creator.v1 = &read_data_creator;
   reg(&p, lmp);
 
   p.style = "fix";
