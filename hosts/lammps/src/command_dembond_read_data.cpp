@@ -26,14 +26,13 @@ static std::string trimmed(const std::string &s)
 }
 
 /* Split FILE into the data file without the DembondHistory section (`main`) and that section
-   (`states`, as a data file of no atoms). Returns whether FILE has the section. Rank 0 only. */
+   (`states`, as a data file of no atoms, read with `add merge`). Returns whether FILE has the section. Rank 0 only. */
 static bool split(const std::string &path, const std::string &main, const std::string &states)
 {
   std::ifstream in(path);
   if (!in) return false;
-  std::ofstream m(main), s(states);
-  s << "dembond bond states of " << path << "\n\n0 atoms\n";
-  std::string line;
+  std::ofstream m(main);
+  std::string line, box, section;
   bool found = false;
   int mode = 0;    // 0: main, 1: section keyword seen, 2: section lines
   while (std::getline(in, line)) {
@@ -41,7 +40,6 @@ static bool split(const std::string &path, const std::string &main, const std::s
     if (mode == 0 && t == FixDembondHistory::SECTION) {
       found = true;
       mode = 1;
-      s << "\n" << FixDembondHistory::SECTION << "\n\n";
       continue;
     }
     if (mode == 1 && t.empty()) continue;
@@ -51,11 +49,18 @@ static bool split(const std::string &path, const std::string &main, const std::s
         continue;
       }
       mode = 2;
-      s << line << "\n";
+      section += line + "\n";
       continue;
     }
+    // the box (read_data add merge would otherwise grow it to its default)
+    for (const char *key : {"xlo xhi", "ylo yhi", "zlo zhi", "xy xz yz"})
+      if (t.find(key) != std::string::npos) box += line + "\n";
     m << line << "\n";
   }
+  // read_data wants a data section of its own first: an empty Atoms section
+  std::ofstream s(states);
+  s << "dembond bond states of " << path << "\n\n0 atoms\n" << box << "\nAtoms\n\n"
+    << FixDembondHistory::SECTION << "\n\n" << section;
   return found;
 }
 
