@@ -12,7 +12,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 
 from pathlib import Path
 
-from common import PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo, two_particle_data
+from common import DISC_MASS, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo, two_particle_data
 
 R, KN, KS, SN = 5e-3, 33e9, 16.5e9, 35e3
 R0 = 2 * R
@@ -28,7 +28,7 @@ def script(style):
                 f"tensile {fmt(SN)} shear {fmt(SN)} friction 0.5\n")
     return PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}
 read_data pull.data
-{bond}set atom 1 vx {fmt(-DU / 2)}
+{DISC_MASS}{bond}set atom 1 vx {fmt(-DU / 2)}
 set atom 2 vx {fmt(DU / 2)}
 timestep 1
 fix move all dembond/cd driven yes

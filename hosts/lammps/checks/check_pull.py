@@ -19,7 +19,8 @@ import subprocess
 from fractions import Fraction
 from pathlib import Path
 
-from common import DEMBOND, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps, thermo, two_particle_data
+from common import (DEMBOND, DISC_MASS, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps,
+                    thermo, two_particle_data)
 
 TOL = 1e-9
 R = 5e-3
@@ -72,7 +73,7 @@ def script(law, du_n, du_s, steps, restart_out=None):
     w = -du_s / (2.0 * R)    # du_s = -(w1 r1 + w2 r2) dt
     s = PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}
 read_data pull.data
-bond_style dembond
+{DISC_MASS}bond_style dembond
 bond_coeff 1 {law} {COEFF}
 set atom 1 vx {fmt(-v)}
 set atom 2 vx {fmt(v)}

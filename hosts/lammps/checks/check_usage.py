@@ -32,7 +32,7 @@ import math
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
-from common import (LIBDIR, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps,  # noqa: E402
+from common import (DISC_MASS, LIBDIR, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_lammps,  # noqa: E402
                     thermo, two_particle_data)
 import hex_layer  # noqa: E402
 
@@ -126,7 +126,7 @@ def pull_script(inversion, data_out=None):
     w = PULL_DU / 2 / (2.0 * PULL_R)    # du_s = -(w1 r1 + w2 r2) dt = -du_n/2
     s = PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}
 read_data pull.data
-bond_style dembond
+{DISC_MASS}bond_style dembond
 bond_coeff 1 {PULL_COEFF} inversion {inversion}
 timestep 1
 fix move all dembond/cd driven yes
@@ -151,7 +151,7 @@ def refused(work, name, coeff):
     """Run a bond_coeff that must be refused: the ERROR line of the log, or None if it ran."""
     script = PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}
 read_data pull.data
-bond_style dembond
+{DISC_MASS}bond_style dembond
 bond_coeff 1 {coeff}
 run 0
 """

@@ -109,6 +109,11 @@ special_bonds lj 0 1 1 coul 1 1 1
 """
 
 
+# The disks of two_particle_data() weigh as 2D disks of density 2400 kg/m^3 per metre of thickness
+# (rho pi R^2): the data file's density column gives a sphere's mass, which bond dembond refuses.
+DISC_MASS = "set group all density/disc 2400.0\n"
+
+
 def fmt(x):
     """A float as LAMMPS reads it back to the same double."""
     return repr(float(x))

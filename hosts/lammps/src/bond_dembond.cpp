@@ -220,7 +220,7 @@ bool BondDembond::type_has_states(int type)
     for (int i = 0; i < atom->nlocal && !local; i++)
       for (int k = 0; k < h->slots(); k++) {
         const double *b = h->block(i, k);
-        if (b[0] != 0.0 && (int) b[1] == type && b[FixDembondHistory::STATE_OFFSET + DEMBOND_SLOT_TAG] != 0.0)
+        if (b[0] != 0.0 && (int) std::fabs(b[1]) == type && b[FixDembondHistory::STATE_OFFSET + DEMBOND_SLOT_TAG] != 0.0)
           local = 1;
       }
   }
@@ -606,28 +606,49 @@ void BondDembond::read_restart_settings(FILE *fp)
   mass_check = (head[3] & 2) ? 0 : 1;
 }
 
+/* The bond_coeff arguments of type i. Numbers in their shortest form that reads back as the same
+   double. `all`: every keyword; else those that differ from their defaults. */
+std::string BondDembond::coeff_line(int i, bool all, bool states)
+{
+  const DembondLawParams &p = params[i];
+  const DembondGeometry &g = geometry[i];
+  std::string s = fmt::format("{} {} kn {} ks {} tensile {} shear {}", i, law_key(p.law), p.kn,
+                              p.ks, p.tensile_strength, p.shear_strength);
+  if (all || p.friction != 0.0) s += fmt::format(" friction {}", p.friction);
+  if (all || p.law != DEMBOND_LAW_KIND_CONTACT_BOND) s += fmt::format(" gf {}", p.fracture_energy);
+  if (all || p.strength_unit == DEMBOND_STRENGTH_UNIT_STRESS)
+    s += fmt::format(" strength {}", p.strength_unit == DEMBOND_STRENGTH_UNIT_STRESS ? "stress" : "force");
+  if (all || g.thickness != 1.0) s += fmt::format(" thickness {}", g.thickness);
+  if (g.area_kind == DEMBOND_AREA_KIND_GIVEN) s += fmt::format(" area {}", g.area);
+  else if (all || g.area_kind == DEMBOND_AREA_KIND_SPHERE)
+    s += fmt::format(" area_kind {}", g.area_kind == DEMBOND_AREA_KIND_SPHERE ? "sphere" : "disk2d");
+  const char *inversion = dembond_inversion_method_key(p.inversion);
+  if (!inversion)
+    error->all(FLERR, "bond dembond: write_data: type {} has inversion method {}, which the "
+                      "library has no key for", i, p.inversion);
+  if (all || p.inversion != DEMBOND_INVERSION_METHOD_PAPER) s += fmt::format(" inversion {}", inversion);
+  if (all || p.newton_relative_tolerance != 0.0)
+    s += fmt::format(" newton_relative_tolerance {}", p.newton_relative_tolerance);
+  if (all || p.newton_max_iterations != 0)
+    s += fmt::format(" newton_max_iterations {}", p.newton_max_iterations);
+  if (states) s += fmt::format(" history {}", FixDembondHistory::SECTION);
+  return s;
+}
+
 /* Every keyword, so that read_data gives back the same DembondLawParams and DembondGeometry;
-   `history` marks a data file whose bonds have states in fix DEMBOND/HISTORY's section. */
+   `history` marks a data file whose bonds have states in fix DEMBOND/HISTORY's section. read_data
+   reads lines of at most 255 characters: a longer line leaves out the keywords at their defaults
+   (the same parameters read back). */
 void BondDembond::write_data(FILE *fp)
 {
   const bool states = modify->get_fix_by_id(HISTORY_ID) != nullptr;
   for (int i = 1; i <= atom->nbondtypes; i++) {
-    const DembondLawParams &p = params[i];
-    const DembondGeometry &g = geometry[i];
-    fmt::print(fp, "{} {} kn {:.17g} ks {:.17g} tensile {:.17g} shear {:.17g} friction {:.17g} "
-                   "gf {:.17g} strength {} thickness {:.17g}", i, law_key(p.law), p.kn, p.ks,
-               p.tensile_strength, p.shear_strength, p.friction, p.fracture_energy,
-               p.strength_unit == DEMBOND_STRENGTH_UNIT_STRESS ? "stress" : "force", g.thickness);
-    if (g.area_kind == DEMBOND_AREA_KIND_GIVEN) fmt::print(fp, " area {:.17g}", g.area);
-    else fmt::print(fp, " area_kind {}", g.area_kind == DEMBOND_AREA_KIND_SPHERE ? "sphere" : "disk2d");
-    const char *inversion = dembond_inversion_method_key(p.inversion);
-    if (!inversion)
-      error->all(FLERR, "bond dembond: write_data: type {} has inversion method {}, which the "
-                        "library has no key for", i, p.inversion);
-    fmt::print(fp, " inversion {} newton_relative_tolerance {:.17g} newton_max_iterations {}",
-               inversion, p.newton_relative_tolerance, p.newton_max_iterations);
-    if (states) fmt::print(fp, " history {}", FixDembondHistory::SECTION);
-    fmt::print(fp, "\n");
+    std::string line = coeff_line(i, true, states);
+    if (line.size() > 255) line = coeff_line(i, false, states);
+    if (line.size() > 255)
+      error->all(FLERR, "bond dembond: write_data: the Bond Coeffs line of type {} is {} "
+                        "characters, read_data reads 255: {}", i, line.size(), line);
+    fmt::print(fp, "{}\n", line);
   }
 }
 

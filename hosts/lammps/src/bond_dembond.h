@@ -50,6 +50,7 @@ class BondDembond : public Bond {
   void create_state(int type, int i1, int i2, double *block);
   [[noreturn]] void fail(int status, const std::string &what);
   void check_masses();
+  std::string coeff_line(int type, bool all, bool states);
   bool type_has_states(int type);
   double max_length;
   std::vector<double> contrib;    // per (local atom, bond slot): fx, fy, shear force

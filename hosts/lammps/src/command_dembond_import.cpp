@@ -70,7 +70,8 @@ void DembondImport::command(int narg, char **arg)
     const tagint ta = (tagint) a + offset, tc = (tagint) c + offset;
     const tagint pair[2][2] = {{ta, tc}, {tc, ta}};
     for (auto &p : pair) {
-      const int i = atom->map(p[0]);
+      // map() is defined for tags up to map_tag_max only
+      const int i = (p[0] >= 1 && p[0] <= atom->map_tag_max) ? atom->map(p[0]) : -1;
       if (i < 0 || i >= atom->nlocal) continue;
       int type = 0;
       for (int m = 0; m < atom->num_bond[i]; m++)

@@ -14,6 +14,8 @@
 #include <mpi.h>
 #include <sstream>
 #include <string>
+#include <vector>
+#include <algorithm>
 
 using namespace LAMMPS_NS;
 
@@ -25,14 +27,14 @@ static std::string trimmed(const std::string &s)
   return s.substr(a, b - a + 1);
 }
 
-/* Split FILE into the data file without the DembondHistory section (`main`) and that section
-   (`states`, as a data file of no atoms, read with `add merge`). Returns whether FILE has the section. Rank 0 only. */
-static bool split(const std::string &path, const std::string &main, const std::string &states)
+/* Copy FILE without its DembondHistory section to `main` and return the section's lines in
+   `section`. Returns whether FILE has the section. Rank 0 only. */
+static bool split(const std::string &path, const std::string &main, std::vector<std::string> &section)
 {
   std::ifstream in(path);
   if (!in) return false;
   std::ofstream m(main);
-  std::string line, box, section;
+  std::string line;
   bool found = false;
   int mode = 0;    // 0: main, 1: section keyword seen, 2: section lines
   while (std::getline(in, line)) {
@@ -49,19 +51,37 @@ static bool split(const std::string &path, const std::string &main, const std::s
         continue;
       }
       mode = 2;
-      section += line + "\n";
+      section.push_back(line);
       continue;
     }
-    // the box (read_data add merge would otherwise grow it to its default)
-    for (const char *key : {"xlo xhi", "ylo yhi", "zlo zhi", "xy xz yz"})
-      if (t.find(key) != std::string::npos) box += line + "\n";
     m << line << "\n";
   }
-  // read_data wants a data section of its own first: an empty Atoms section
-  std::ofstream s(states);
-  s << "dembond bond states of " << path << "\n\n0 atoms\n" << box << "\nAtoms\n\n"
-    << FixDembondHistory::SECTION << "\n\n" << section;
   return found;
+}
+
+/* Hand the section's lines to the fix in chunks, from rank 0 to every rank. The lines are read
+   here rather than by read_data, whose lines are limited to 255 characters. */
+static void scatter(LAMMPS *lmp, FixDembondHistory *h, const std::vector<std::string> &section)
+{
+  constexpr int CHUNK = 1024;
+  bigint total = (bigint) section.size();
+  MPI_Bcast(&total, 1, MPI_LMP_BIGINT, 0, lmp->world);
+  std::string buf;
+  char keyword[] = "DembondHistory";
+  for (bigint start = 0; start < total; start += CHUNK) {
+    const int n = (int) std::min<bigint>(CHUNK, total - start);
+    if (lmp->comm->me == 0) {
+      buf.clear();
+      for (int k = 0; k < n; k++) buf += section[start + k] + "\n";
+    }
+    bigint size = (bigint) buf.size();
+    MPI_Bcast(&size, 1, MPI_LMP_BIGINT, 0, lmp->world);
+    buf.resize(size);
+    MPI_Bcast(&buf[0], (int) size, MPI_CHAR, 0, lmp->world);
+    std::vector<char> text(buf.begin(), buf.end());
+    text.push_back('\0');
+    h->read_data_section(keyword, n, text.data(), 0);
+  }
 }
 
 void DembondReadData::command(int narg, char **arg)
@@ -77,12 +97,13 @@ void DembondReadData::command(int narg, char **arg)
   }
   if (path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0)
     error->all(FLERR, "dembond/read_data: compressed data files are not supported: gunzip {}", path);
-  const std::string main = path + ".dembond-main.tmp", states = path + ".dembond-states.tmp";
+  const std::string main = path + ".dembond-main.tmp";
+  std::vector<std::string> section;
   int head[2] = {0, 0};    // [FILE readable, has the section]
   if (comm->me == 0) {
     std::ifstream probe(path);
     head[0] = probe.good() ? 1 : 0;
-    if (head[0]) head[1] = split(path, main, states) ? 1 : 0;
+    if (head[0]) head[1] = split(path, main, section) ? 1 : 0;
   }
   MPI_Bcast(head, 2, MPI_INT, 0, world);
   if (!head[0]) error->all(FLERR, "dembond/read_data: cannot open {}", path);
@@ -93,11 +114,11 @@ void DembondReadData::command(int narg, char **arg)
   BondDembond::reading_data_states = 0;
   auto bond = dynamic_cast<BondDembond *>(force->bond_match("dembond"));
   if (!bond) {
-    if (comm->me == 0) std::remove(main.c_str()), std::remove(states.c_str());
+    if (comm->me == 0) std::remove(main.c_str());
     error->all(FLERR, "dembond/read_data needs bond_style dembond defined before it");
   }
   if (!head[1]) {
-    if (comm->me == 0) std::remove(main.c_str()), std::remove(states.c_str());
+    if (comm->me == 0) std::remove(main.c_str());
     if (BondDembond::data_states_expected)
       error->all(FLERR, "dembond/read_data: the Bond Coeffs of {} say its bonds had states "
                         "(history {}), but the file has no {} section (written with write_data "
@@ -108,9 +129,7 @@ void DembondReadData::command(int narg, char **arg)
   }
   bond->ensure_history();
   bond->history->data_atoms_read = 0;
-  input->one(fmt::format("read_data {} add merge fix DEMBOND_HISTORY NULL {}", states,
-                         FixDembondHistory::SECTION));
-  if (comm->me == 0) std::remove(main.c_str()), std::remove(states.c_str());
+  scatter(lmp, bond->history, section);
   bigint local = bond->history->data_atoms_read, total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (total != atom->natoms)

@@ -206,12 +206,22 @@ void FixDembondHistory::write_data_section_size(int /*mth*/, int &nx, int &ny)
   ny = 2 + nslot * block_len();
 }
 
+/* write_data leaves out the bonds of type 0 (broken with break yes): their blocks are written
+   with the type negated, so that they are known for broken bonds, not deleted ones, when read. */
 void FixDembondHistory::write_data_section_pack(int /*mth*/, double **buf)
 {
+  const int len = block_len();
   for (int i = 0; i < atom->nlocal; i++) {
     buf[i][0] = (double) atom->tag[i];
     buf[i][1] = 0.0;
     pack_exchange(i, &buf[i][1]);    // [count, blocks]
+    const int count = static_cast<int>(buf[i][1]);
+    for (int k = 0; k < count; k++) {
+      double *b = &buf[i][2 + k * len];
+      for (int m = 0; m < atom->num_bond[i]; m++)
+        if ((double) atom->bond_atom[i][m] == b[0] && atom->bond_type[i][m] == 0 && b[1] > 0.0)
+          b[1] = -b[1];
+    }
   }
 }
 
@@ -220,14 +230,14 @@ void FixDembondHistory::write_data_section_keyword(int /*mth*/, FILE *fp)
   fmt::print(fp, "\n{}\n\n", SECTION);
 }
 
-/* Every value with 17 significant digits: strtod reads back the same double. */
+/* Every value in its shortest form that strtod reads back as the same double. */
 void FixDembondHistory::write_data_section(int /*mth*/, FILE *fp, int n, double **buf, int /*index*/)
 {
   const int len = block_len();
   for (int r = 0; r < n; r++) {
     const int count = static_cast<int>(buf[r][1]);
     fmt::print(fp, "{} {}", static_cast<tagint>(buf[r][0]), count);
-    for (int k = 0; k < count * len; k++) fmt::print(fp, " {:.17g}", buf[r][2 + k]);
+    for (int k = 0; k < count * len; k++) fmt::print(fp, " {}", buf[r][2 + k]);
     fmt::print(fp, "\n");
   }
 }
@@ -237,7 +247,8 @@ bigint FixDembondHistory::read_data_skip_lines(char * /*keyword*/)
   return atom->natoms;    // one line per atom
 }
 
-/* read_data: the lines of the section; each rank keeps those of its atoms. A line of another
+/* The lines of the section (from dembond/read_data; read_data's own reader cuts lines at 255
+   characters, shorter than an atom with bonds); each rank keeps those of its atoms. A line of another
    block width (another plugin build) or with more blocks than bond_per_atom stops the read. */
 void FixDembondHistory::read_data_section(char * /*keyword*/, int n, char *buf, tagint id_offset)
 {
@@ -258,7 +269,7 @@ void FixDembondHistory::read_data_section(char * /*keyword*/, int n, char *buf, 
                         "blocks of {} values (written by a plugin with another block width?)",
                  line, len);
     const tagint tag = static_cast<tagint>(v[0]) + id_offset;
-    const int i = atom->map(tag);
+    const int i = (tag >= 1 && tag <= atom->map_tag_max) ? atom->map(tag) : -1;
     if (i >= 0 && i < atom->nlocal) {
       if (count > nslot)
         error->one(FLERR, "fix DEMBOND/HISTORY: atom {} has {} bond states, bond_per_atom is {}",

@@ -42,8 +42,9 @@ class FixDembondHistory : public Fix {
   int maxsize_restart() override;
   double memory_usage() override;
 
-  /* The data-file section (write_data / read_data): one line per atom,
-     "tag count block_1 ... block_count", each block block_len() values. */
+  /* The data-file section (write_data / dembond/read_data): one line per atom,
+     "tag count block_1 ... block_count", each block block_len() values; a block whose bond was
+     broken with break yes (type 0, which write_data leaves out) has its type negated. */
   static constexpr const char *SECTION = "DembondHistory";
   void write_data_section_size(int, int &, int &) override;
   void write_data_section_pack(int, double **) override;
