@@ -23,6 +23,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 
 import math
 import re
+import struct
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
@@ -191,6 +192,14 @@ read_data half.data
     _, err = attempt(script, wd, "plain_read")
     t.check(err is not None and "dembond/read_data" in err,
             f"plain read_data of a file with states stops, naming the command: {err}")
+    rows, err = attempt(script.replace("read_data half.data", "dembond/read_data layer.data")
+                        + f"bond_coeff 1 {CONTACT}\n" + DISC_MASS + "compute db all dembond/bonds\nthermo_style custom step c_db[1] c_db[2]\nrun 0\n",
+                        wd, "fresh_read")
+    log = (wd / "fresh_read.log").read_text() if err is None else ""
+    t.check(err is None and "layer.data has no bond states" in log and rows[0]["c_db[1]"] == len(hex_layer.layer(NX, NY, R)[1])
+            and rows[0]["c_db[2]"] == 0,
+            f"dembond/read_data of a data file without states (a fresh model): read, its "
+            f"{int(rows[0]['c_db[1]']) if rows else 0} bonds created at the first run ({err})")
     _, err = attempt(script.replace("read_data half.data", "dembond/read_data nofix.data"), wd, "nofix_read")
     t.check(err is not None and "nofix" in err and "lost" in err,
             f"a file written with write_data nofix stops dembond/read_data: {err}")
@@ -361,7 +370,7 @@ def check_import(t, work):
         return
     line = section(work / "state.data")[1].split()
     state = [float(x) for x in line[4:4 + 16]]
-    hexs = " ".join(f"{int.from_bytes(__import__('struct').pack('>d', x), 'big'):016x}" for x in state)
+    hexs = " ".join(struct.pack('>d', x).hex() for x in state)
     (work / "one.txt").write_text(f"b 0 1 {hexs}\n")
     (work / "missing.txt").write_text(f"b 0 1 {hexs}\nb 5 6 {hexs}\n")
     base = PREAMBLE_2D.format(cutoff=0.03) + f"""plugin load {PLUGIN}

@@ -185,8 +185,21 @@ void BondDembond::coeff(int narg, char **arg)
   if (st != DEMBOND_STATUS_OK && st != DEMBOND_STATUS_SNAP_BACK)
     error->all(FLERR, "bond_coeff dembond: {}", last_error());
 
-  // A and the strengths in newtons are fixed in each state at creation: a new geometry would
-  // reach only bonds created afterwards, so it is refused for a type whose bonds have states.
+  refuse_geometry_change(ilo, ihi, g);
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    params[i] = p;
+    geometry[i] = g;
+    setflag[i] = 1;
+    count++;
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for bond coefficients");
+}
+
+/* A and the strengths in newtons are fixed in each state at creation: a new geometry would reach
+   only bonds created afterwards, so it is refused for a type whose bonds have states. */
+void BondDembond::refuse_geometry_change(int ilo, int ihi, const DembondGeometry &g)
+{
   for (int i = ilo; i <= ihi; i++) {
     if (!setflag[i]) continue;
     const DembondGeometry &o = geometry[i];
@@ -199,14 +212,6 @@ void BondDembond::coeff(int narg, char **arg)
                  o.thickness, o.area, o.area_kind == DEMBOND_AREA_KIND_GIVEN ? "given"
                  : o.area_kind == DEMBOND_AREA_KIND_SPHERE ? "sphere" : "disk2d");
   }
-  int count = 0;
-  for (int i = ilo; i <= ihi; i++) {
-    params[i] = p;
-    geometry[i] = g;
-    setflag[i] = 1;
-    count++;
-  }
-  if (count == 0) error->all(FLERR, "Incorrect args for bond coefficients");
 }
 
 /* Whether any atom holds a created state of a bond of this type (all ranks). */

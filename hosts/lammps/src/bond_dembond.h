@@ -52,6 +52,7 @@ class BondDembond : public Bond {
   void check_masses();
   std::string coeff_line(int type, bool all, bool states);
   bool type_has_states(int type);
+  void refuse_geometry_change(int ilo, int ihi, const DembondGeometry &g);
   double max_length;
   std::vector<double> contrib;    // per (local atom, bond slot): fx, fy, shear force
 
