@@ -279,7 +279,7 @@ void BondDembond::init_style()
     error->all(FLERR, "bond dembond: minimize is not supported: the bond states advance from "
                       "the velocities (v dt), not from the positions a minimizer changes; relax "
                       "with a damped run instead (fix dembond/cd damping 0.7)");
-  if (mass_check) check_masses();
+  if (mass_check && domain->dimension == 2) check_masses();
   ensure_history();
 }
 
