@@ -1,7 +1,8 @@
 """Check 1: two-sphere pulls in LIGGGHTS (cohesion dembond) against `dembond contact`.
 
-Reference: a pull whose direction does not turn is the 2D single contact of `dembond contact`
-with the thickness t that makes its area 2 R t the sphere's pi R^2 (t = pi R / 2). Its constant
+Reference: `dembond contact --dim 3 --radius R` (two spheres, area pi R^2, the 3D update), and
+the 2D single contact with the thickness t that makes its area 2 R t the sphere's (t = pi R / 2):
+a pull whose direction does not turn is the same path in both. The 3D path's constant
 increments (du_n, du_s) are recovered from the whole CSV (each printed u_k = k du brackets du;
 the increment is the middle of the brackets' intersection). LIGGGHTS imposes them with dt = 1 s and no
 integrator, so the spheres keep their positions and velocities: the two atoms move apart along
@@ -35,11 +36,13 @@ T = [3.0 / math.sqrt(13.0), -2.0 / math.sqrt(13.0), 0.0]
 NXT = [N[1] * T[2] - N[2] * T[1], N[2] * T[0] - N[0] * T[2], N[0] * T[1] - N[1] * T[0]]
 
 
-def reference(law, angle):
+def reference(law, angle, dim):
+    """`dembond contact`'s path: the 3D pull of two spheres (--dim 3), or the 2D pull of disks
+    whose area 2 R t is the spheres' (t = pi R / 2)."""
+    geometry = ["--dim", "3"] if dim == 3 else ["--thickness", fmt(THICKNESS)]
     out = subprocess.run([str(DEMBOND), "contact", "--law", law, "--angle", str(angle), "--kn", fmt(KN),
                           "--ks", fmt(KS), "--tensile-strength", fmt(SN), "--shear-strength", fmt(SS),
-                          "--friction", fmt(MU), "--fracture-energy", fmt(GF), "--radius", fmt(R),
-                          "--thickness", fmt(THICKNESS)],
+                          "--friction", fmt(MU), "--fracture-energy", fmt(GF), "--radius", fmt(R)] + geometry,
                          check=True, capture_output=True, text=True).stdout
     lines = out.strip().splitlines()
     head = lines[0].split(",")
@@ -140,12 +143,14 @@ def main():
     for law in LAWS:
         for angle in ANGLES:
             name = f"{law} {angle:>2} deg"
-            ref = reference(law, angle)
+            ref, ref2 = reference(law, angle, 3), reference(law, angle, 2)
             du_n = increment(ref, "u_n_m")
             du_s = increment(ref, "u_s_m") if angle else 0.0
             steps = len(ref) - 1
             log, _ = run_liggghts(script(law, du_n, du_s, steps), work, f"pull_{law}_{angle}")
-            table.append((law, angle, compare(t, name, ref, thermo(log))))
+            e3 = compare(t, f"{name} vs --dim 3", ref, thermo(log))
+            e2 = compare(t, f"{name} vs 2D, t = pi R/2", ref2, thermo(log))
+            table.append((law, angle, e3, e2))
             if law == "linear_softening" and angle == 60:
                 other = "model hertz tangential no_history"
                 log, _ = run_liggghts(script(law, du_n, du_s, steps, other), work, f"pull_{law}_{angle}_hertz")
@@ -162,9 +167,9 @@ def main():
                 run_liggghts(script(law, du_n, du_s, half) + "write_restart half.restart\n", work, "pull_half")
                 log2, _ = run_liggghts(resume_script(law, du_n, du_s, steps, half), work, "pull_resumed")
                 compare(t, f"{name} resumed from a restart at step {half}", ref, thermo(log2), steps - half + 1)
-    print("max |F - F_ref| / F_peak per law and angle:")
-    for law, angle, err in table:
-        print(f"  {law:<22} {angle:>2} deg  {err:.2e}")
+    print("max |F - F_ref| / F_peak per law and angle, against --dim 3 and against the 2D reference:")
+    for law, angle, e3, e2 in table:
+        print(f"  {law:<22} {angle:>2} deg  {e3:.2e}  {e2:.2e}")
     t.finish()
 
 

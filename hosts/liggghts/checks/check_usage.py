@@ -176,7 +176,8 @@ def refusal(t, work, name, changes, expect):
         text = "(it ran)"
     except RuntimeError as e:
         text = str(e)
-    line = next((l for l in text.splitlines() if "ERROR" in l), text.splitlines()[0] if text else "")
+    # LIGGGHTS' own error line (OpenMPI's abort may add ORTE_ERROR_LOG lines of its own)
+    line = next((l for l in text.splitlines() if re.match(r"ERROR( on proc \d+)?: ", l)), text.splitlines()[0])
     t.check(all(e in line for e in expect), f"refused {name}: {line.strip()[:200]}")
 
 
