@@ -8,6 +8,14 @@ centres (du_n) and both spinning at the same rate (du_s = -(w1 r1 + w2 r2) dt), 
 centres never turns and the path is the explorer's, step for step. Forces are read through
 compute bond/local (b1 = F_n, b2 = F_s, b3 = damage, b4 = broken).
 
+The bond kinematics take du_n from the change of the bond length between the atoms' positions,
+which LAMMPS rounds at every step (x += v dt): the path LAMMPS follows is off the explorer's by up
+to one ulp of |x| (here ulp(R) = 8.7e-19 m, R = 5 mm) per step (two atoms, half an ulp each),
+against increments du_n of 2.7e-10 to 5.4e-10 m, so up to 1.6e-9 to 3.2e-9 of u_n, in the same
+direction every step when the velocity's rounding is. Each force is therefore asserted within
+TOL of itself plus K_n (k + 1) ulp(R), the most those k roundings can move it (every branch of the
+laws is at most K_n steep in u_n); the figures are printed against both.
+
 The exponential-softening 30 degree case also runs in two halves through write_restart/read_restart
 (the bond state travels in the restart file) and must give the same forces.
 """
@@ -15,6 +23,7 @@ import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 
+import math
 import subprocess
 from fractions import Fraction
 from pathlib import Path
@@ -23,6 +32,8 @@ from common import DEMBOND, PLUGIN, PREAMBLE_2D, Tally, fmt, require_host, run_l
 
 TOL = 1e-9
 R = 5e-3
+KN = 33e9
+ULP = math.ulp(R)    # positions are rounded to this at every step
 # the library's law keys (dembond_law_kind_key), which `dembond contact --law` and bond_coeff both read
 LAWS = ("contact_bond", "linear_softening", "exponential_softening")
 # dembond contact's defaults (section 3.1 of the paper)
@@ -96,7 +107,7 @@ fix move all dembond/cd driven yes
 
 def compare(t, name, ref, rows, offset=0):
     peak = max(abs(float(r["f_n_n"])) + abs(float(r["f_s_n"])) for r in ref)
-    worst_rel, worst_abs, n = 0.0, 0.0, 0
+    worst_rel, worst_abs, worst_bound, n = 0.0, 0.0, 0.0, 0
     for row in rows:
         k = int(row["Step"])
         if k == 0 and offset == 0:
@@ -105,14 +116,16 @@ def compare(t, name, ref, rows, offset=0):
         for lk, rk in (("c_fn", "f_n_n"), ("c_fs", "f_s_n")):
             a, b = row[lk], float(r[rk])
             d = abs(a - b)
+            worst_bound = max(worst_bound, d / (TOL * max(abs(b), 1e-6 * peak) + KN * (k + 1) * ULP))
             worst_abs = max(worst_abs, d / peak)
             if abs(b) > 1e-6 * peak:
                 worst_rel = max(worst_rel, d / abs(b))
             elif d > TOL * peak:
                 worst_rel = max(worst_rel, d / peak)
         n += 1
-    ok = t.check(n == len(ref) - 1 - offset + (1 if offset else 0) and worst_rel <= TOL and worst_abs <= TOL,
-                 f"{name}: {n} steps, max |dF|/|F| = {worst_rel:.2e}, max |dF|/F_peak = {worst_abs:.2e} (tol {TOL:g})")
+    ok = t.check(n == len(ref) - 1 - offset + (1 if offset else 0) and worst_bound <= 1.0,
+                 f"{name}: {n} steps, max |dF|/|F| = {worst_rel:.2e}, max |dF|/F_peak = {worst_abs:.2e}, "
+                 f"max |dF|/(TOL |F| + K_n (k+1) ulp(R)) = {worst_bound:.2f} (<= 1; TOL {TOL:g})")
     return ok, worst_rel
 
 

@@ -5,6 +5,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "dembond_kinematics.h"
 #include "fix_dembond_history.h"
 #include "force.h"
 #include "memory.h"
@@ -21,9 +22,11 @@ using namespace LAMMPS_NS;
 static const char *const HISTORY_ID = "DEMBOND_HISTORY";
 static constexpr int NEXTRA = 8;
 
-// Marks the plugin's restart settings and records the ABI and state length they were written
-// with: the coefficients and state blocks of a restart file are only read back by that ABI.
-static constexpr int RESTART_TAG = 0x44454d42;    // "DEMB"
+// Marks the plugin's restart settings and records the ABI, state length and per-atom block width
+// they were written with: the coefficients and blocks of a restart file are only read back by
+// that layout. RESTART_TAG_V1: the blocks before the bond vector was kept (velocity kinematics).
+static constexpr int RESTART_TAG_V1 = 0x44454d42;    // "DEMB"
+static constexpr int RESTART_TAG = 0x44454d32;       // "DEM2"
 
 // The library's message of the last failed call.
 static std::string last_error()
@@ -42,7 +45,7 @@ static std::string law_key(uint32_t law)
 
 BondDembond::BondDembond(LAMMPS *lmp) :
     Bond(lmp), history(nullptr), break_flag(0), max_length(0.0), dirty(false), cache_lastcall(-1),
-    cache_generation(-1), cache_moves(-1), cache_nbondlist(-1), cache_nlocal(-1)
+    cache_generation(-1), cache_moves(-1), cache_nbondlist(-1), cache_nlocal(-1), dim(2)
 {
   if (dembond_abi_version() != DEMBOND_ABI_VERSION)
     error->all(FLERR, "bond dembond: libdembond ABI {} but the plugin was built for ABI {}",
@@ -98,7 +101,8 @@ void BondDembond::coeff(int narg, char **arg)
 
   DembondLawParams p{};
   DembondGeometry g{};
-  g.area_kind = DEMBOND_AREA_KIND_DISK2D;
+  // 2D disks: A = 2 R t; 3D spheres: A = pi R^2 (the library's area kinds)
+  g.area_kind = domain->dimension == 3 ? DEMBOND_AREA_KIND_SPHERE : DEMBOND_AREA_KIND_DISK2D;
   g.thickness = 1.0;
   p.strength_unit = DEMBOND_STRENGTH_UNIT_FORCE;
   if (dembond_law_kind_from_key(arg[1], &p.law) != DEMBOND_STATUS_OK)
@@ -181,24 +185,32 @@ void BondDembond::sync()
   if (!dirty) return;
   if (cache_moves != history->moves)
     error->one(FLERR, "bond dembond: internal error: atoms moved before the bond states were saved");
-  constexpr int S = FixDembondHistory::STATE_OFFSET;
   constexpr int L = DEMBOND_STATE_LEN;
   for (size_t type = 1; type < by_type.size(); type++) {
     const std::vector<int> &list = by_type[type];
-    for (size_t q = 0; q < list.size(); q++) {
-      const Ref &r = refs[list[q]];
-      const double *st = &store[type][q * L];
-      if (r.k1 >= 0) std::memcpy(history->block(r.i1, r.k1) + S, st, sizeof(double) * L);
-      if (r.k2 >= 0) std::memcpy(history->block(r.i2, r.k2) + S, st, sizeof(double) * L);
-    }
+    for (size_t q = 0; q < list.size(); q++)
+      save_block(refs[list[q]], &store[type][q * L], &vectors[type][3 * q]);
   }
   dirty = false;
 }
 
+/* A bond's state and bond vector into the blocks of its local atoms. */
+void BondDembond::save_block(const Ref &r, const double *state, const double *vec)
+{
+  constexpr int S = FixDembondHistory::STATE_OFFSET, V = FixDembondHistory::BOND_VECTOR_OFFSET;
+  constexpr int L = DEMBOND_STATE_LEN;
+  for (int side = 0; side < 2; side++) {
+    const int k = side ? r.k2 : r.k1, i = side ? r.i2 : r.i1;
+    if (k < 0) continue;
+    double *b = history->block(i, k);
+    std::memcpy(b + S, state, sizeof(double) * L);
+    std::memcpy(b + V, vec, sizeof(double) * 3);
+  }
+}
+
 void BondDembond::init_style()
 {
-  if (domain->dimension != 2)
-    error->all(FLERR, "bond dembond: only 2D disks (dimension 2) are implemented");
+  dim = domain->dimension;
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "bond dembond needs atom radius, omega and torque (atom_style sphere + bond)");
   if (force->newton_bond)
@@ -227,8 +239,11 @@ void BondDembond::create_state(int type, int i1, int i2, double *block)
   DembondGeometry g = geometry[type];
   g.radius_1 = radius[i1];
   g.radius_2 = radius[i2];
-  const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1];
-  g.overlap = radius[i1] + radius[i2] - std::hypot(dx, dy);
+  // the bond vector from the lower tag to the higher: where the kinematics start
+  const int a = atom->tag[i1] < atom->tag[i2] ? i1 : i2, b = a == i1 ? i2 : i1;
+  double *d = block + FixDembondHistory::BOND_VECTOR_OFFSET;
+  for (int k = 0; k < 3; k++) d[k] = dim == 3 || k < 2 ? x[b][k] - x[a][k] : 0.0;
+  g.overlap = radius[i1] + radius[i2] - std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   const int st = dembond_bond_create(&params[type], &g, block + FixDembondHistory::STATE_OFFSET);
   if (st != DEMBOND_STATUS_OK)
     fail(st, fmt::format("creation of the bond of atoms {} and {}", atom->tag[i1], atom->tag[i2]));
@@ -277,7 +292,13 @@ void BondDembond::rebuild_refs()
     }
     double *b = b1 ? b1 : b2;
     if (b[S + DEMBOND_SLOT_TAG] == 0.0) create_state(r.type, r.i1, r.i2, b);
-    if (b1 && b2 && b2[S + DEMBOND_SLOT_TAG] == 0.0) std::memcpy(b2 + S, b1 + S, sizeof(double) * DEMBOND_STATE_LEN);
+    if (b1 && b2 && b2[S + DEMBOND_SLOT_TAG] == 0.0)
+      std::memcpy(b2 + S, b1 + S, sizeof(double) * (len - S));
+    const bool flip = tag[r.i1] > tag[r.i2];
+    r.ia = flip ? r.i2 : r.i1;
+    r.ib = flip ? r.i1 : r.i2;
+    r.ma = flip ? r.m2 : r.m1;
+    r.mb = flip ? r.m1 : r.m2;
     by_type[r.type].push_back(n);
   }
   // slot indices after all claims (a claim may reuse a slot but never moves another)
@@ -287,15 +308,18 @@ void BondDembond::rebuild_refs()
     if (r.i1 < nlocal) r.k1 = history->index_of(r.i1, tag[r.i2]);
     if (r.i2 < nlocal) r.k2 = history->index_of(r.i2, tag[r.i1]);
   }
-  (void) len;
+  constexpr int V = FixDembondHistory::BOND_VECTOR_OFFSET;
   store.assign(by_type.size(), {});
+  vectors.assign(by_type.size(), {});
   for (size_t type = 1; type < by_type.size(); type++) {
     const std::vector<int> &list = by_type[type];
     store[type].resize(list.size() * DEMBOND_STATE_LEN);
+    vectors[type].resize(list.size() * 3);
     for (size_t q = 0; q < list.size(); q++) {
       const Ref &r = refs[list[q]];
       const double *b = r.k1 >= 0 ? history->block(r.i1, r.k1) : history->block(r.i2, r.k2);
       std::memcpy(&store[type][q * DEMBOND_STATE_LEN], b + S, sizeof(double) * DEMBOND_STATE_LEN);
+      std::memcpy(&vectors[type][q * 3], b + V, sizeof(double) * 3);
     }
   }
   cache_moves = history->moves;
@@ -314,130 +338,244 @@ void BondDembond::compute(int eflag, int vflag)
       cache_nlocal != atom->nlocal)
     rebuild_refs();
 
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  double **omega = atom->omega, **torque = atom->torque;
-  const double *radius = atom->radius;
-  int **bond_type = atom->bond_type;
-  const int *num_bond = atom->num_bond;
-  const int nlocal = atom->nlocal;
-  const int newton_bond = force->newton_bond;
-  int **bondlist = neighbor->bondlist;
-  const int nslot = atom->bond_per_atom;
-  const double dt = update->dt;
-  const bool advance = !update->setupflag;
-  constexpr int S = FixDembondHistory::STATE_OFFSET;
-  constexpr int L = DEMBOND_STATE_LEN;
-
-  contrib.assign((size_t) nlocal * nslot * 3, 0.0);
+  // At setup (run's first force call) no time passes: only what moved the atoms since the
+  // bonds' last update (displace_atoms, change_box remap, set) advances them.
+  const bool setup = update->setupflag;
+  contrib.assign((size_t) atom->nlocal * atom->bond_per_atom * CW, 0.0);
   bool any_broke = false;
-
   for (int type = 1; type < (int) by_type.size(); type++) {
-    const std::vector<int> &list = by_type[type];
-    const size_t count = list.size();
-    if (!count) continue;
-    double *states = store[type].data();
-    du_n.resize(count);
-    du_s.resize(count);
-    normal.resize(2 * count);
+    if (by_type[type].empty()) continue;
+    kinematics(type, setup);
+    advance(type, setup);
+    any_broke |= forces(type, eflag);
+  }
+  if (any_broke) drop_broken();
+  sum_forces();
+}
 
-    // The driver's kinematics (crates/engine/src/model/): normal from i1 to i2, increments from the
-    // half-step velocities that LAMMPS holds when forces are computed.
-    for (size_t q = 0; q < count; q++) {
-      const Ref &r = refs[list[q]];
-      const int i1 = r.i1, i2 = r.i2;
-      const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1];
-      const double inv = 1.0 / sqrt(dx * dx + dy * dy);
-      const double nx = dx * inv, ny = dy * inv;
-      normal[2 * q] = nx;
-      normal[2 * q + 1] = ny;
-      const double spin = omega[i1][2] * radius[i1] + omega[i2][2] * radius[i2];
-      const double vx = v[i2][0] - v[i1][0] + spin * ny;    // v_rel - spin t, t = (-ny, nx)
-      const double vy = v[i2][1] - v[i1][1] - spin * nx;
-      du_n[q] = -(vx * nx + vy * ny) * dt;    // approach, compression positive
-      du_s[q] = (-vx * ny + vy * nx) * dt;
+/* The increments of the bonds of one type from the atoms' positions and spins
+   (dembond_kinematics.h): normal, du_n, du_s (2D: along t = z x n; 3D: the tangent vector),
+   the new bond vectors and (3D) the twist of the pair about the normal. */
+void BondDembond::kinematics(int type, bool setup)
+{
+  double **x = atom->x, **omega = atom->omega;
+  const double *radius = atom->radius;
+  const std::vector<int> &list = by_type[type];
+  const size_t count = list.size();
+  const double dt = setup ? 0.0 : update->dt;
+  const int ds_len = dim == 3 ? 3 : 1;
+  normal.resize(3 * count);
+  bond_vec.resize(3 * count);
+  du_n.resize(count);
+  du_s.resize(ds_len * count);
+  twist.assign(count, 0.0);
+  advanced.assign(count, 0);
+  const double *old = vectors[type].data();
+  for (size_t q = 0; q < count; q++) {
+    const Ref &r = refs[list[q]];
+    const int a = r.ia, b = r.ib;
+    double *d = &bond_vec[3 * q], *n = &normal[3 * q];
+    const double *d0 = old + 3 * q;
+    double phi_a[3] = {0.0, 0.0, 0.0}, phi_b[3] = {0.0, 0.0, 0.0}, ds[3];
+    for (int k = 0; k < 3; k++) d[k] = dim == 3 || k < 2 ? x[b][k] - x[a][k] : 0.0;
+    for (int k = dim == 3 ? 0 : 2; k < 3; k++) {
+      phi_a[k] = omega[a][k] * dt;
+      phi_b[k] = omega[b][k] * dt;
     }
-    if (advance) {
-      size_t failed = 0;
-      const int st = dembond_bond_update_batch_2d(&params[type], count, states, du_n.data(),
-                                                   du_s.data(), nullptr, &failed);
+    dembond_kinematics::step(d, d0, radius[a], radius[b], phi_a, phi_b, n, du_n[q], ds);
+    advanced[q] = !setup || d[0] != d0[0] || d[1] != d0[1] || d[2] != d0[2];
+    if (dim == 3) {
+      const double dn = dembond_kinematics::dot(ds, n);
+      for (int k = 0; k < 3; k++) du_s[3 * q + k] = ds[k] - dn * n[k];
+      twist[q] = 0.5 * (dembond_kinematics::dot(phi_a, n) + dembond_kinematics::dot(phi_b, n));
+    } else
+      du_s[q] = -ds[0] * n[1] + ds[1] * n[0];
+  }
+}
+
+/* 3D: turn the stored shear forces of one type with their bonds before the update: into the
+   tangent plane of the new normal (dembond_bond_project_shear), then about the normal by the
+   pair's mean spin in the step. The ABI's only turning entry is a projection that keeps |F_s|:
+   projecting F_s onto the plane normal to m = n x g (g the wanted direction, F_s.g > 0) gives
+   |F_s| g/|g| exactly, so a twist by beta (|beta| < pi/2 per step) is that projection too. */
+void BondDembond::turn_shear(int type)
+{
+  const std::vector<int> &list = by_type[type];
+  double *states = store[type].data();
+  for (size_t q = 0; q < list.size(); q++) {
+    if (!advanced[q]) continue;
+    double *s = &states[q * DEMBOND_STATE_LEN];
+    const double *n = &normal[3 * q];
+    const Ref &r = refs[list[q]];
+    auto where = [&]() {
+      return fmt::format("turning the shear force of the bond of atoms {} and {} (type {})",
+                         atom->tag[r.ia], atom->tag[r.ib], type);
+    };
+    int st = dembond_bond_project_shear(&params[type], s, n);
+    if (st != DEMBOND_STATUS_OK) fail(st, where());
+    const double beta = twist[q];
+    const double *f = s + DEMBOND_SLOT_FORCE_SHEAR;
+    if (beta == 0.0 || dembond_kinematics::dot(f, f) == 0.0) continue;
+    if (!(std::fabs(beta) < 0.5 * M_PI))
+      error->one(FLERR, "bond dembond: the bond of atoms {} and {} turned by {} rad about its "
+                        "axis in one step (at most pi/2)", atom->tag[r.ia], atom->tag[r.ib], beta);
+    double nf[3], g[3], m[3];
+    dembond_kinematics::cross(n, f, nf);
+    for (int k = 0; k < 3; k++) g[k] = std::cos(beta) * f[k] + std::sin(beta) * nf[k];
+    dembond_kinematics::cross(n, g, m);
+    st = dembond_bond_project_shear(&params[type], s, m);
+    if (st != DEMBOND_STATUS_OK) fail(st, where());
+  }
+}
+
+/* Advance the bonds of one type: one batched call per step; at setup, the bonds that moved one
+   by one (displace_atoms, change_box remap and the like between runs). */
+void BondDembond::advance(int type, bool setup)
+{
+  const std::vector<int> &list = by_type[type];
+  const size_t count = list.size();
+  double *states = store[type].data();
+  double *vec = vectors[type].data();
+  if (dim == 3) turn_shear(type);
+  size_t failed = count;
+  int st = DEMBOND_STATUS_OK;
+  if (!setup) {
+    st = dim == 3 ? dembond_bond_update_batch_3d(&params[type], count, states, du_n.data(),
+                                                 du_s.data(), nullptr, &failed)
+                  : dembond_bond_update_batch_2d(&params[type], count, states, du_n.data(),
+                                                 du_s.data(), nullptr, &failed);
+  } else {
+    for (size_t q = 0; q < count && st == DEMBOND_STATUS_OK; q++) {
+      if (!advanced[q]) continue;
+      double *s = &states[q * DEMBOND_STATE_LEN];
+      st = dim == 3 ? dembond_bond_update_3d(&params[type], s, du_n[q], &du_s[3 * q], nullptr)
+                    : dembond_bond_update_2d(&params[type], s, du_n[q], du_s[q], nullptr);
+      if (st != DEMBOND_STATUS_OK) failed = q;
+    }
+  }
+  for (size_t q = 0; q < count; q++)
+    if (advanced[q]) {
+      std::memcpy(vec + 3 * q, &bond_vec[3 * q], sizeof(double) * 3);
       dirty = true;
-      if (st != DEMBOND_STATUS_OK) {
-        const Ref &r = refs[list[failed < count ? failed : 0]];
-        fail(st, fmt::format("update of the bond of atoms {} and {} (type {})", atom->tag[r.i1],
-                             atom->tag[r.i2], type));
+    }
+  if (st != DEMBOND_STATUS_OK) {
+    const Ref &r = refs[list[failed < count ? failed : 0]];
+    fail(st, fmt::format("update of the bond of atoms {} and {} (type {})", atom->tag[r.ia],
+                         atom->tag[r.ib], type));
+  }
+}
+
+/* Forces of one type into per-slot contributions: F_n n - F_s on b, the opposite on a, torque
+   r n x F_s on both (F_s: the shear force on a; 2D: F_s t with t = z x n). Energy and virial
+   tallies; a bond that broke leaves the bond list (break yes). Returns whether one broke. */
+bool BondDembond::forces(int type, int eflag)
+{
+  double **x = atom->x;
+  int **bond_type = atom->bond_type;
+  int **bondlist = neighbor->bondlist;
+  const int nlocal = atom->nlocal, nslot = atom->bond_per_atom;
+  const std::vector<int> &list = by_type[type];
+  const double *states = store[type].data();
+  bool any_broke = false;
+  for (size_t q = 0; q < list.size(); q++) {
+    const int n = list[q];
+    Ref &r = refs[n];
+    const double *s = &states[q * DEMBOND_STATE_LEN];
+    const double *nv = &normal[3 * q];
+    const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL];
+    const double *fs = s + DEMBOND_SLOT_FORCE_SHEAR;
+    double fb[3], c[3];    // force on b, n x F_s
+    if (dim == 3) {
+      for (int k = 0; k < 3; k++) fb[k] = f_n * nv[k] - fs[k];
+      dembond_kinematics::cross(nv, fs, c);
+    } else {
+      fb[0] = f_n * nv[0] + fs[0] * nv[1];
+      fb[1] = f_n * nv[1] - fs[0] * nv[0];
+      fb[2] = c[0] = c[1] = 0.0;
+      c[2] = fs[0];
+    }
+    for (int side = 0; side < 2; side++) {
+      const int m = side ? r.mb : r.ma, i = side ? r.ib : r.ia;
+      if (m < 0) continue;
+      double *out = &contrib[((size_t) i * nslot + m) * CW];
+      for (int k = 0; k < 3; k++) {
+        out[k] = side ? fb[k] : -fb[k];
+        out[3 + k] = c[k];
       }
     }
-
-    // Forces into per-slot contributions.
-    for (size_t q = 0; q < count; q++) {
-      const int n = list[q];
-      Ref &r = refs[n];
-      const double *s = &states[q * L];
-      const double nx = normal[2 * q], ny = normal[2 * q + 1];
-      const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
-      const double cx = f_n * nx + f_s * ny, cy = f_n * ny - f_s * nx;    // force on i2
-      if (r.m1 >= 0) {
-        double *c = &contrib[((size_t) r.i1 * nslot + r.m1) * 3];
-        c[0] = -cx;
-        c[1] = -cy;
-        c[2] = f_s;
-      }
-      if (r.m2 >= 0) {
-        double *c = &contrib[((size_t) r.i2 * nslot + r.m2) * 3];
-        c[0] = cx;
-        c[1] = cy;
-        c[2] = f_s;
-      }
-      if (evflag) {
-        const double ebond =
-            eflag ? 0.5 * f_n * f_n / params[type].kn + 0.5 * f_s * f_s / params[type].ks : 0.0;
-        const double dx = x[r.i2][0] - x[r.i1][0], dy = x[r.i2][1] - x[r.i1][1];
-        ev_tally_xyz(r.i1, r.i2, nlocal, newton_bond, ebond, -cx, -cy, 0.0, -dx, -dy, 0.0);
-      }
-      if (break_flag && advance && s[DEMBOND_SLOT_BROKEN] != 0.0) {
-        // As LAMMPS BPM: the broken bond becomes type 0 (its history keeps the energies).
-        bondlist[n][2] = 0;
-        if (r.m1 >= 0) bond_type[r.i1][r.m1] = 0;
-        if (r.m2 >= 0) bond_type[r.i2][r.m2] = 0;
-        r.type = 0;
-        any_broke = true;
-      }
+    if (evflag) {
+      const double fs2 = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
+      const double ebond = eflag ? 0.5 * f_n * f_n / params[type].kn + 0.5 * fs2 / params[type].ks : 0.0;
+      double d[3];
+      for (int k = 0; k < 3; k++) d[k] = x[r.ib][k] - x[r.ia][k];
+      if (dim == 2) d[2] = 0.0;
+      ev_tally_xyz(r.ia, r.ib, nlocal, force->newton_bond, ebond, -fb[0], -fb[1], -fb[2], -d[0],
+                   -d[1], -d[2]);
+    }
+    if (break_flag && advanced[q] && s[DEMBOND_SLOT_BROKEN] != 0.0) {
+      // As LAMMPS BPM: the broken bond becomes type 0 (its history keeps the energies).
+      bondlist[n][2] = 0;
+      if (r.m1 >= 0) bond_type[r.i1][r.m1] = 0;
+      if (r.m2 >= 0) bond_type[r.i2][r.m2] = 0;
+      r.type = 0;
+      any_broke = true;
     }
   }
-  if (any_broke) {
-    // Broken bonds leave the batch: save their final state in the blocks, close the gaps.
-    for (size_t type = 1; type < by_type.size(); type++) {
-      std::vector<int> &list = by_type[type];
-      double *st = store[type].data();
-      size_t w = 0;
-      for (size_t q = 0; q < list.size(); q++) {
-        const Ref &r = refs[list[q]];
-        if (!r.type) {
-          if (r.k1 >= 0) std::memcpy(history->block(r.i1, r.k1) + S, st + q * L, sizeof(double) * L);
-          if (r.k2 >= 0) std::memcpy(history->block(r.i2, r.k2) + S, st + q * L, sizeof(double) * L);
-          continue;
-        }
-        if (w != q) std::memmove(st + w * L, st + q * L, sizeof(double) * L);
-        list[w++] = list[q];
-      }
-      list.resize(w);
-      store[type].resize(w * L);
-    }
-  }
+  return any_broke;
+}
 
-  // Sum each atom's bonds in the order of its bond list (the data file's order, kept through
-  // migration): the same sums whatever the domain decomposition, and the same as the driver's.
+/* Broken bonds leave the batch: save their final state in the blocks, close the gaps. */
+void BondDembond::drop_broken()
+{
+  constexpr int L = DEMBOND_STATE_LEN;
+  for (size_t type = 1; type < by_type.size(); type++) {
+    std::vector<int> &list = by_type[type];
+    double *st = store[type].data(), *vec = vectors[type].data();
+    size_t w = 0;
+    for (size_t q = 0; q < list.size(); q++) {
+      const Ref &r = refs[list[q]];
+      if (!r.type) {
+        save_block(r, st + q * L, vec + 3 * q);
+        continue;
+      }
+      if (w != q) {
+        std::memmove(st + w * L, st + q * L, sizeof(double) * L);
+        std::memmove(vec + 3 * w, vec + 3 * q, sizeof(double) * 3);
+      }
+      list[w++] = list[q];
+    }
+    list.resize(w);
+    store[type].resize(w * L);
+    vectors[type].resize(w * 3);
+  }
+}
+
+/* Sum each atom's bonds in the order of its bond list (the data file's order, kept through
+   migration): the same sums whatever the domain decomposition, and the same as the driver's. */
+void BondDembond::sum_forces()
+{
+  double **f = atom->f, **torque = atom->torque;
+  const double *radius = atom->radius;
+  const int *num_bond = atom->num_bond;
+  const int nlocal = atom->nlocal, nslot = atom->bond_per_atom;
   for (int i = 0; i < nlocal; i++) {
-    double sx = 0.0, sy = 0.0, t = 0.0;
-    const double *c = &contrib[(size_t) i * nslot * 3];
-    for (int m = 0; m < num_bond[i]; m++) {
-      sx += c[3 * m];
-      sy += c[3 * m + 1];
-      t += radius[i] * c[3 * m + 2];
+    double sf[3] = {0.0, 0.0, 0.0}, st[3] = {0.0, 0.0, 0.0};
+    const double *c = &contrib[(size_t) i * nslot * CW];
+    for (int m = 0; m < num_bond[i]; m++)
+      for (int k = 0; k < 3; k++) {
+        sf[k] += c[CW * m + k];
+        st[k] += radius[i] * c[CW * m + 3 + k];
+      }
+    if (dim == 3) {
+      for (int k = 0; k < 3; k++) {
+        f[i][k] += sf[k];
+        torque[i][k] += st[k];
+      }
+    } else {
+      f[i][0] += sf[0];
+      f[i][1] += sf[1];
+      torque[i][2] += st[2];
     }
-    f[i][0] += sx;
-    f[i][1] += sy;
-    torque[i][2] += t;
   }
 }
 
@@ -479,22 +617,29 @@ void BondDembond::read_restart(FILE *fp)
   for (int i = 1; i <= n; i++) setflag[i] = 1;
 }
 
-/* [RESTART_TAG, ABI version, DEMBOND_STATE_LEN, break_flag]. A restart of the plugin before
-   ABI 3 starts with break_flag alone (0 or 1). */
+/* [RESTART_TAG, ABI version, DEMBOND_STATE_LEN, break_flag, block width]. A restart of the
+   plugin before ABI 3 starts with break_flag alone (0 or 1); one of ABI 3 before the bond vector
+   was kept has RESTART_TAG_V1 and no block width. */
 void BondDembond::write_restart_settings(FILE *fp)
 {
-  const int head[4] = {RESTART_TAG, (int) DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN, break_flag};
-  fwrite(head, sizeof(int), 4, fp);
+  const int head[5] = {RESTART_TAG, (int) DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN, break_flag,
+                       FixDembondHistory::BLOCK_LEN};
+  fwrite(head, sizeof(int), 5, fp);
 }
 
 void BondDembond::read_restart_settings(FILE *fp)
 {
-  int head[4] = {0, 0, 0, 0};
+  int head[5] = {0, 0, 0, 0, 0};
   if (comm->me == 0) {
     utils::sfread(FLERR, &head[0], sizeof(int), 1, fp, nullptr, error);
-    if (head[0] == RESTART_TAG) utils::sfread(FLERR, &head[1], sizeof(int), 3, fp, nullptr, error);
+    if (head[0] == RESTART_TAG) utils::sfread(FLERR, &head[1], sizeof(int), 4, fp, nullptr, error);
   }
-  MPI_Bcast(head, 4, MPI_INT, 0, world);
+  MPI_Bcast(head, 5, MPI_INT, 0, world);
+  if (head[0] == RESTART_TAG_V1)
+    error->all(FLERR, "bond dembond: this restart file was written by the plugin before it kept "
+                      "each bond's bond vector (positions-based kinematics): its per-atom blocks "
+                      "are {} doubles, this plugin's {}; start again from a data file",
+               FixDembondHistory::BOND_VECTOR_OFFSET, FixDembondHistory::BLOCK_LEN);
   if (head[0] != RESTART_TAG)
     error->all(FLERR, "bond dembond: this restart file was written by the plugin before ABI 3 "
                       "(states of another length, an absolute Newton tolerance); this plugin "
@@ -504,6 +649,9 @@ void BondDembond::read_restart_settings(FILE *fp)
     error->all(FLERR, "bond dembond: this restart file was written for ABI {} ({} doubles per "
                       "state); this plugin is ABI {} ({} doubles)", head[1], head[2],
                DEMBOND_ABI_VERSION, DEMBOND_STATE_LEN);
+  if (head[4] != FixDembondHistory::BLOCK_LEN)
+    error->all(FLERR, "bond dembond: this restart file has per-atom blocks of {} doubles, this "
+                      "plugin's are {}", head[4], FixDembondHistory::BLOCK_LEN);
   break_flag = head[3];
 }
 
@@ -518,6 +666,8 @@ void BondDembond::write_data(FILE *fp)
                p.strength_unit == DEMBOND_STRENGTH_UNIT_STRESS ? "stress" : "force", g.thickness);
     if (g.area_kind == DEMBOND_AREA_KIND_GIVEN) fmt::print(fp, " area {:.17g}", g.area);
     if (g.area_kind == DEMBOND_AREA_KIND_SPHERE) fmt::print(fp, " area_kind sphere");
+    if (g.area_kind == DEMBOND_AREA_KIND_DISK2D && domain->dimension == 3)
+      fmt::print(fp, " area_kind disk2d");
     const char *inversion = dembond_inversion_method_key(p.inversion);
     if (inversion) fmt::print(fp, " inversion {}", inversion);
     if (p.newton_relative_tolerance != 0.0)
@@ -528,7 +678,7 @@ void BondDembond::write_data(FILE *fp)
 }
 
 /* compute bond/local: `force` is F_n (compression positive, LAMMPS' repulsive-positive sign);
-   b1 F_n, b2 F_s, b3 damage, b4 broken, b5 dissipated fracture energy (normal + shear),
+   b1 F_n, b2 F_s (2D: the signed component along t = z x n; 3D: |F_s|), b3 damage, b4 broken, b5 dissipated fracture energy (normal + shear),
    b6 normal part, b7 shear part, b8 friction work; engpot is the elastic energy. */
 double BondDembond::single(int type, double rsq, int i, int j, double &fforce)
 {
@@ -540,7 +690,9 @@ double BondDembond::single(int type, double rsq, int i, int j, double &fforce)
   if (!b && j < atom->nlocal) b = history->find(j, atom->tag[i]);
   if (!b || b[FixDembondHistory::STATE_OFFSET + DEMBOND_SLOT_TAG] == 0.0) return 0.0;
   const double *s = b + FixDembondHistory::STATE_OFFSET;
-  const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
+  const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL];
+  const double *fs = s + DEMBOND_SLOT_FORCE_SHEAR;
+  const double f_s = dim == 3 ? std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]) : fs[0];
   const double r = sqrt(rsq);
   fforce = r > 0.0 ? f_n / r : 0.0;
   svector[0] = f_n;

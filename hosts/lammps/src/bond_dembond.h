@@ -1,5 +1,5 @@
 /* bond_style dembond: the dembond bond laws (contact bond, linear and exponential softening)
- * as a LAMMPS bond style, 2D disks (atom_style sphere, dimension 2). */
+ * as a LAMMPS bond style, for 2D disks and 3D spheres (atom_style sphere or bpm/sphere). */
 #ifndef DEMBOND_BOND_DEMBOND_H
 #define DEMBOND_BOND_DEMBOND_H
 
@@ -46,7 +46,9 @@ class BondDembond : public Bond {
   void create_state(int type, int i1, int i2, double *block);
   [[noreturn]] void fail(int status, const std::string &what);
   double max_length;
-  std::vector<double> contrib;    // per (local atom, bond slot): fx, fy, shear force
+  // per (local atom, bond slot): the force (3) and n x F_s (3), the torque per unit radius
+  std::vector<double> contrib;
+  static constexpr int CW = 6;
 
   // Where each bond of the neighbor bond list keeps its state, valid until the atoms move in
   // memory (re-neighboring, sorting, exchange) or blocks are claimed.
@@ -55,16 +57,30 @@ class BondDembond : public Bond {
     int k1, k2;    // history slot of the bond in atom i1 / i2 (-1: that atom is a ghost)
     int m1, m2;    // position of the bond in the atom's bond list (-1: ghost)
     int type;      // 0 once the bond is skipped (broken with break yes)
+    int ia, ib;    // i1, i2 ordered by tag: the bond runs from a (the lower tag) to b
+    int ma, mb;    // m1, m2 in that order
   };
   std::vector<Ref> refs;
   std::vector<std::vector<int>> by_type;       // bond list entries per bond type
   std::vector<std::vector<double>> store;      // their states, contiguous per type: the truth
                                                // between re-neighbourings while `dirty`
+  std::vector<std::vector<double>> vectors;    // their bond vectors at the last update (3 each)
   bool dirty;
   bigint cache_lastcall, cache_generation, cache_moves;
   int cache_nbondlist, cache_nlocal;
-  std::vector<double> du_n, du_s, normal;    // batch scratch
+  int dim;                                     // domain->dimension, set by init_style
+  // batch scratch: normals and new bond vectors (3 per bond), du_n, du_s (1 or 3 per bond), the
+  // twist of the pair about the normal in the step (3D, rad), whether the bond is advanced
+  std::vector<double> du_n, du_s, normal, bond_vec, twist;
+  std::vector<char> advanced;
   void rebuild_refs();
+  void save_block(const Ref &r, const double *state, const double *vec);
+  void kinematics(int type, bool setup);
+  void turn_shear(int type);
+  void advance(int type, bool setup);
+  bool forces(int type, int eflag);
+  void drop_broken();
+  void sum_forces();
 };
 
 }    // namespace LAMMPS_NS

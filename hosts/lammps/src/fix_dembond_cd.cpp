@@ -13,7 +13,8 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixDembondCD::FixDembondCD(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), alpha(0.0), inertia_factor(0.5), damping_work(0.0), driven(0)
+    Fix(lmp, narg, arg), alpha(0.0), inertia_factor(domain->dimension == 3 ? 0.4 : 0.5),
+    damping_work(0.0), driven(0)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -24,7 +25,12 @@ FixDembondCD::FixDembondCD(LAMMPS *lmp, int narg, char **arg) :
     } else if (strcmp(arg[iarg], "driven") == 0) {
       driven = utils::logical(FLERR, arg[iarg + 1], false, lmp);
     } else if (strcmp(arg[iarg], "inertia") == 0) {
-      if (strcmp(arg[iarg + 1], "disk") == 0) inertia_factor = 0.5;
+      if (strcmp(arg[iarg + 1], "disk") == 0) {
+        if (domain->dimension == 3)
+          error->all(FLERR, "fix dembond/cd: inertia disk is for 2D (dimension 2); 3D atoms are "
+                            "spheres (inertia sphere, the default there)");
+        inertia_factor = 0.5;
+      }
       else if (strcmp(arg[iarg + 1], "sphere") == 0) inertia_factor = 0.4;
       else error->all(FLERR, "fix dembond/cd: inertia must be disk or sphere");
     } else
@@ -46,11 +52,11 @@ void FixDembondCD::init()
 {
   if (!atom->rmass_flag || !atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "fix dembond/cd needs per-atom mass, radius, omega and torque (atom_style sphere)");
-  if (domain->dimension != 2) error->all(FLERR, "fix dembond/cd is for 2D disks (dimension 2)");
 }
 
 /* Exactly the arithmetic of Model::motion in crates/engine/src/model/, so that a LAMMPS run on a
-   packing exported by the driver follows the same trajectory. */
+   packing exported by the driver follows the same trajectory; in 3D the same per degree of
+   freedom (three translations, three rotations about the axes, I = 2/5 m r^2). */
 void FixDembondCD::initial_integrate(int /*vflag*/)
 {
   double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
@@ -58,17 +64,17 @@ void FixDembondCD::initial_integrate(int /*vflag*/)
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
+  const int dim = domain->dimension;
   double work = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     if (driven) {
-      x[i][0] += v[i][0] * dt;
-      x[i][1] += v[i][1] * dt;
+      for (int d = 0; d < dim; d++) x[i][d] += v[i][d] * dt;
       continue;
     }
     const double m = rmass[i];
     const double step_per_mass = dt / m;   // as the bundled driver: the same arithmetic
-    for (int d = 0; d < 2; d++) {
+    for (int d = 0; d < dim; d++) {
       const double fd_ = f[i][d], vel = v[i][d];
       const double fd = -alpha * std::fabs(fd_) * std::copysign(1.0, vel) * (double) (vel != 0.0);
       const double v_new = vel + (fd_ + fd) * step_per_mass;
@@ -77,11 +83,13 @@ void FixDembondCD::initial_integrate(int /*vflag*/)
       x[i][d] += v_new * dt;
     }
     const double inertia = inertia_factor * m * radius[i] * radius[i];
-    const double t = torque[i][2], om = omega[i][2];
-    const double td = -alpha * std::fabs(t) * std::copysign(1.0, om) * (double) (om != 0.0);
-    const double w_new = om + (t + td) * (dt / inertia);
-    work -= td * 0.5 * (om + w_new) * dt;
-    omega[i][2] = w_new;
+    for (int d = dim == 3 ? 0 : 2; d < 3; d++) {
+      const double t = torque[i][d], om = omega[i][d];
+      const double td = -alpha * std::fabs(t) * std::copysign(1.0, om) * (double) (om != 0.0);
+      const double w_new = om + (t + td) * (dt / inertia);
+      work -= td * 0.5 * (om + w_new) * dt;
+      omega[i][d] = w_new;
+    }
   }
   damping_work += work;    // this rank's part; summed over ranks in compute_scalar()
 }

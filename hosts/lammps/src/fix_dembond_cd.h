@@ -1,6 +1,7 @@
 /* fix ID group dembond/cd [damping ALPHA] [driven yes|no] [inertia disk|sphere]
  *
- * The bundled driver's law of motion (crates/engine/src/model/) for 2D disks: central differences
+ * The bundled driver's law of motion (crates/engine/src/model/) for 2D disks (and, per degree of
+ * freedom, 3D spheres: inertia sphere, the 3D default): central differences
  * (leapfrog: v(t+dt/2) = v(t-dt/2) + (F + F_d)/m dt, x += v dt) with PFC's local non-viscous
  * damping F_d = -ALPHA |F| sign(v) per degree of freedom (rotation included). LAMMPS has no such
  * damping built in. `driven yes`: translation at the atom's velocity, rotation fixed (grips).

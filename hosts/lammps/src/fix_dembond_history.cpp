@@ -11,11 +11,6 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-int FixDembondHistory::block_len()
-{
-  return STATE_OFFSET + DEMBOND_STATE_LEN;
-}
-
 /* fix ID all DEMBOND/HISTORY  (created by bond_style dembond; not meant for input scripts) */
 FixDembondHistory::FixDembondHistory(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), generation(0), moves(0), nslot(0), hist(nullptr)

@@ -1,7 +1,11 @@
 /* Per-bond history of the dembond bond style, stored with the atoms.
  *
- * Every atom carries one block per bond slot (atom->bond_per_atom of them):
- *   [0] partner atom tag (0: free slot), [1] bond type, [2..2+DEMBOND_STATE_LEN) the dembond state.
+ * Every atom carries one block per bond slot (atom->bond_per_atom of them), a flat list of
+ * BLOCK_LEN doubles:
+ *   [0] partner atom tag (0: free slot), [1] bond type,
+ *   [STATE_OFFSET, +DEMBOND_STATE_LEN) the dembond state,
+ *   [BOND_VECTOR_OFFSET, +3) the bond vector x(higher tag) - x(lower tag) (m) at the bond's last
+ *   update: the positions-based kinematics take the increments from its change.
  * With `newton_bond off` both atoms of a bond hold a copy; the bond style updates the copies of
  * its local atoms identically. The blocks travel with their atom between MPI ranks
  * (pack_exchange) and go into restart files (pack_restart), so the state of a bond needs no
@@ -14,6 +18,8 @@
 
 #include "fix.h"
 
+#include "dembond.h"
+
 #include <functional>
 
 namespace LAMMPS_NS {
@@ -21,7 +27,11 @@ namespace LAMMPS_NS {
 class FixDembondHistory : public Fix {
  public:
   static constexpr int STATE_OFFSET = 2;
-  static int block_len();
+  static constexpr int BOND_VECTOR_OFFSET = STATE_OFFSET + DEMBOND_STATE_LEN;
+  static constexpr int BOND_VECTOR_LEN = 3;
+  /* The width of one block (doubles): everything a bond keeps in an atom. */
+  static constexpr int BLOCK_LEN = BOND_VECTOR_OFFSET + BOND_VECTOR_LEN;
+  static int block_len() { return BLOCK_LEN; }
 
   FixDembondHistory(class LAMMPS *, int, char **);
   ~FixDembondHistory() override;
