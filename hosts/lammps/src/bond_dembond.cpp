@@ -234,19 +234,30 @@ void BondDembond::init_style()
 
 void BondDembond::create_state(int type, int i1, int i2, double *block)
 {
-  double **x = atom->x;
   const double *radius = atom->radius;
   DembondGeometry g = geometry[type];
   g.radius_1 = radius[i1];
   g.radius_2 = radius[i2];
-  // the bond vector from the lower tag to the higher: where the kinematics start
-  const int a = atom->tag[i1] < atom->tag[i2] ? i1 : i2, b = a == i1 ? i2 : i1;
   double *d = block + FixDembondHistory::BOND_VECTOR_OFFSET;
-  for (int k = 0; k < 3; k++) d[k] = dim == 3 || k < 2 ? x[b][k] - x[a][k] : 0.0;
-  g.overlap = radius[i1] + radius[i2] - std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  d[0] = d[1] = d[2] = 0.0;
+  start_vector(i1, i2, block);
+  const double len = dim == 3 ? std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) : std::hypot(d[0], d[1]);
+  g.overlap = radius[i1] + radius[i2] - len;
   const int st = dembond_bond_create(&params[type], &g, block + FixDembondHistory::STATE_OFFSET);
   if (st != DEMBOND_STATUS_OK)
     fail(st, fmt::format("creation of the bond of atoms {} and {}", atom->tag[i1], atom->tag[i2]));
+}
+
+/* A block with a state but no bond vector (a new bond, a state from dembond/import or a data
+   file) starts its kinematics from the current geometry: the bond vector from the lower tag to
+   the higher. A real bond vector is never zero (the atoms would coincide). */
+void BondDembond::start_vector(int i1, int i2, double *block)
+{
+  double **x = atom->x;
+  double *d = block + FixDembondHistory::BOND_VECTOR_OFFSET;
+  if (d[0] != 0.0 || d[1] != 0.0 || d[2] != 0.0) return;
+  const int a = atom->tag[i1] < atom->tag[i2] ? i1 : i2, b = a == i1 ? i2 : i1;
+  for (int k = 0; k < 3; k++) d[k] = dim == 3 || k < 2 ? x[b][k] - x[a][k] : 0.0;
 }
 
 void BondDembond::rebuild_refs()
@@ -292,6 +303,8 @@ void BondDembond::rebuild_refs()
     }
     double *b = b1 ? b1 : b2;
     if (b[S + DEMBOND_SLOT_TAG] == 0.0) create_state(r.type, r.i1, r.i2, b);
+    for (double *c : {b1, b2})
+      if (c && c[S + DEMBOND_SLOT_TAG] != 0.0) start_vector(r.i1, r.i2, c);
     if (b1 && b2 && b2[S + DEMBOND_SLOT_TAG] == 0.0)
       std::memcpy(b2 + S, b1 + S, sizeof(double) * (len - S));
     const bool flip = tag[r.i1] > tag[r.i2];

@@ -44,6 +44,7 @@ class BondDembond : public Bond {
   void allocate();
   double *state_of(int i, int j, int type, bool create);
   void create_state(int type, int i1, int i2, double *block);
+  void start_vector(int i1, int i2, double *block);
   [[noreturn]] void fail(int status, const std::string &what);
   double max_length;
   // per (local atom, bond slot): the force (3) and n x F_s (3), the torque per unit radius
