@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The LAMMPS host's checks: install the wheel (idempotent), build libdembond, the dembond binary and
 # the plugin, then run the two-particle pulls, the tension specimen on 1 and 2 ranks, the BPM
-# comparison and the create_bonds / break yes / 1-vs-2-ranks usage check. Exits non-zero on any failure; a missing host is a failure, never a skip.
+# comparison, the create_bonds / break yes / 1-vs-2-ranks usage check and the 3D and kinematics check. Exits non-zero on any failure; a missing host is a failure, never a skip.
 # Closing line: "N passed, M failed" (the sum over the checks).
 set -uo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -15,7 +15,7 @@ source "$HERE/env.sh"
 bash "$HERE/build.sh" || fail_setup "building the plugin failed"
 
 passed=0; failed=0
-for check in check_pull check_tension check_bpm check_usage; do
+for check in check_pull check_tension check_bpm check_usage check_3d; do
   echo "== $check"
   out="$WORK/$check.out"
   mkdir -p "$WORK"

@@ -395,6 +395,15 @@ void BondDembond::kinematics(int type, bool setup)
       phi_a[k] = omega[a][k] * dt;
       phi_b[k] = omega[b][k] * dt;
     }
+    const double moved[3] = {d[0] - d0[0], d[1] - d0[1], d[2] - d0[2]};
+    if (dembond_kinematics::dot(moved, moved) > 0.25 * dembond_kinematics::dot(d0, d0))
+      error->one(FLERR, "bond dembond: the atoms {} and {} of a bond moved by {:.6g} m against each "
+                        "other since its last update, more than half the bond's length {:.6g} m: "
+                        "the bond kinematics are incremental and cannot follow such a jump (a "
+                        "displace_atoms, change_box or set between runs, or a periodic image that "
+                        "changed)", atom->tag[a], atom->tag[b],
+                 std::sqrt(dembond_kinematics::dot(moved, moved)),
+                 std::sqrt(dembond_kinematics::dot(d0, d0)));
     dembond_kinematics::step(d, d0, radius[a], radius[b], phi_a, phi_b, n, du_n[q], ds);
     advanced[q] = !setup || d[0] != d0[0] || d[1] != d0[1] || d[2] != d0[2];
     if (dim == 3) {
@@ -436,6 +445,9 @@ void BondDembond::turn_shear(int type)
     dembond_kinematics::cross(n, f, nf);
     for (int k = 0; k < 3; k++) g[k] = std::cos(beta) * f[k] + std::sin(beta) * nf[k];
     dembond_kinematics::cross(n, g, m);
+    // a shear force of rounding noise can lie along n (the projection of a vector along the
+    // normal is noise): no direction to turn then
+    if (!(dembond_kinematics::dot(m, m) > 0.25 * dembond_kinematics::dot(g, g))) continue;
     st = dembond_bond_project_shear(&params[type], s, m);
     if (st != DEMBOND_STATUS_OK) fail(st, where());
   }
