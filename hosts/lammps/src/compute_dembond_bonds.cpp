@@ -50,11 +50,13 @@ void ComputeDembondBonds::compute_vector()
         if (b[0] == 0.0 || b[0] < (double) tag[i] || b[S + DEMBOND_SLOT_TAG] == 0.0) continue;
         const int type = (int) b[1];
         const double *s = b + S;
-        const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
+        const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL];
+        const double *fs = s + DEMBOND_SLOT_FORCE_SHEAR;    // 2D: components 1 and 2 are 0
+        const double fs2 = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
         local[0] += 1.0;
         if (s[DEMBOND_SLOT_BROKEN] != 0.0) local[1] += 1.0;
         else if (s[DEMBOND_SLOT_DAMAGE] > 0.0) local[2] += 1.0;
-        local[3] += 0.5 * f_n * f_n / bond->params[type].kn + 0.5 * f_s * f_s / bond->params[type].ks;
+        local[3] += 0.5 * f_n * f_n / bond->params[type].kn + 0.5 * fs2 / bond->params[type].ks;
         local[4] += s[DEMBOND_SLOT_DISSIPATED_NORMAL] + s[DEMBOND_SLOT_DISSIPATED_SHEAR];
         local[5] += s[DEMBOND_SLOT_DISSIPATED_NORMAL];
         local[6] += s[DEMBOND_SLOT_DISSIPATED_SHEAR];
