@@ -354,7 +354,7 @@ void BondDembond::compute(int eflag, int vflag)
   // At setup (run's first force call) no time passes: only what moved the atoms since the
   // bonds' last update (displace_atoms, change_box remap, set) advances them.
   const bool setup = update->setupflag;
-  contrib.assign((size_t) atom->nlocal * atom->bond_per_atom * CW, 0.0);
+  contrib.assign((size_t) atom->nlocal * atom->bond_per_atom * (dim == 3 ? CW3 : CW2), 0.0);
   bool any_broke = false;
   for (int type = 1; type < (int) by_type.size(); type++) {
     if (by_type[type].empty()) continue;
@@ -376,43 +376,50 @@ void BondDembond::kinematics(int type, bool setup)
   const std::vector<int> &list = by_type[type];
   const size_t count = list.size();
   const double dt = setup ? 0.0 : update->dt;
-  const int ds_len = dim == 3 ? 3 : 1;
   normal.resize(3 * count);
   bond_vec.resize(3 * count);
   du_n.resize(count);
-  du_s.resize(ds_len * count);
-  twist.assign(count, 0.0);
-  advanced.assign(count, 0);
+  du_s.resize((dim == 3 ? 3 : 1) * count);
+  advanced.assign(count, 1);
+  if (dim == 3) twist.assign(count, 0.0);
   const double *old = vectors[type].data();
   for (size_t q = 0; q < count; q++) {
     const Ref &r = refs[list[q]];
     const int a = r.ia, b = r.ib;
     double *d = &bond_vec[3 * q], *n = &normal[3 * q];
     const double *d0 = old + 3 * q;
-    double phi_a[3] = {0.0, 0.0, 0.0}, phi_b[3] = {0.0, 0.0, 0.0}, ds[3];
-    for (int k = 0; k < 3; k++) d[k] = dim == 3 || k < 2 ? x[b][k] - x[a][k] : 0.0;
-    for (int k = dim == 3 ? 0 : 2; k < 3; k++) {
-      phi_a[k] = omega[a][k] * dt;
-      phi_b[k] = omega[b][k] * dt;
+    d[0] = x[b][0] - x[a][0];
+    d[1] = x[b][1] - x[a][1];
+    d[2] = dim == 3 ? x[b][2] - x[a][2] : 0.0;
+    const double m0 = d[0] - d0[0], m1 = d[1] - d0[1], m2 = d[2] - d0[2];
+    const double moved2 = m0 * m0 + m1 * m1 + m2 * m2;
+    if (moved2 > 0.25 * dembond_kinematics::dot(d0, d0)) jump_error(a, b, moved2, d0);
+    if (setup) advanced[q] = m0 != 0.0 || m1 != 0.0 || m2 != 0.0;
+    if (dim == 2) {
+      n[2] = 0.0;
+      dembond_kinematics::step_2d(d, d0, radius[a], radius[b], omega[a][2] * dt,
+                                  omega[b][2] * dt, n, du_n[q], du_s[q]);
+      continue;
     }
-    const double moved[3] = {d[0] - d0[0], d[1] - d0[1], d[2] - d0[2]};
-    if (dembond_kinematics::dot(moved, moved) > 0.25 * dembond_kinematics::dot(d0, d0))
-      error->one(FLERR, "bond dembond: the atoms {} and {} of a bond moved by {:.6g} m against each "
-                        "other since its last update, more than half the bond's length {:.6g} m: "
-                        "the bond kinematics are incremental and cannot follow such a jump (a "
-                        "displace_atoms, change_box or set between runs, or a periodic image that "
-                        "changed)", atom->tag[a], atom->tag[b],
-                 std::sqrt(dembond_kinematics::dot(moved, moved)),
-                 std::sqrt(dembond_kinematics::dot(d0, d0)));
+    const double phi_a[3] = {omega[a][0] * dt, omega[a][1] * dt, omega[a][2] * dt};
+    const double phi_b[3] = {omega[b][0] * dt, omega[b][1] * dt, omega[b][2] * dt};
+    double ds[3];
     dembond_kinematics::step(d, d0, radius[a], radius[b], phi_a, phi_b, n, du_n[q], ds);
-    advanced[q] = !setup || d[0] != d0[0] || d[1] != d0[1] || d[2] != d0[2];
-    if (dim == 3) {
-      const double dn = dembond_kinematics::dot(ds, n);
-      for (int k = 0; k < 3; k++) du_s[3 * q + k] = ds[k] - dn * n[k];
-      twist[q] = 0.5 * (dembond_kinematics::dot(phi_a, n) + dembond_kinematics::dot(phi_b, n));
-    } else
-      du_s[q] = -ds[0] * n[1] + ds[1] * n[0];
+    const double dn = dembond_kinematics::dot(ds, n);
+    for (int k = 0; k < 3; k++) du_s[3 * q + k] = ds[k] - dn * n[k];
+    twist[q] = 0.5 * (dembond_kinematics::dot(phi_a, n) + dembond_kinematics::dot(phi_b, n));
   }
+}
+
+[[noreturn]] void BondDembond::jump_error(int a, int b, double moved2, const double *d0)
+{
+  error->one(FLERR, "bond dembond: the atoms {} and {} of a bond moved by {:.6g} m against each "
+                    "other since its last update, more than half the bond's length {:.6g} m: "
+                    "the bond kinematics are incremental and cannot follow such a jump (a "
+                    "displace_atoms, change_box or set between runs, or a periodic image that "
+                    "changed)", atom->tag[a], atom->tag[b], std::sqrt(moved2),
+             std::sqrt(dembond_kinematics::dot(d0, d0)));
+  throw;    // not reached
 }
 
 /* 3D: turn the stored shear forces of one type with their bonds before the update: into the
@@ -478,11 +485,15 @@ void BondDembond::advance(int type, bool setup)
       if (st != DEMBOND_STATUS_OK) failed = q;
     }
   }
-  for (size_t q = 0; q < count; q++)
-    if (advanced[q]) {
-      std::memcpy(vec + 3 * q, &bond_vec[3 * q], sizeof(double) * 3);
-      dirty = true;
-    }
+  if (!setup) {
+    vectors[type].swap(bond_vec);    // every bond was advanced: the new vectors are the truth
+    dirty = true;
+  } else
+    for (size_t q = 0; q < count; q++)
+      if (advanced[q]) {
+        std::memcpy(vec + 3 * q, &bond_vec[3 * q], sizeof(double) * 3);
+        dirty = true;
+      }
   if (st != DEMBOND_STATUS_OK) {
     const Ref &r = refs[list[failed < count ? failed : 0]];
     fail(st, fmt::format("update of the bond of atoms {} and {} (type {})", atom->tag[r.ia],
@@ -516,16 +527,23 @@ bool BondDembond::forces(int type, int eflag)
     } else {
       fb[0] = f_n * nv[0] + fs[0] * nv[1];
       fb[1] = f_n * nv[1] - fs[0] * nv[0];
-      fb[2] = c[0] = c[1] = 0.0;
-      c[2] = fs[0];
+      fb[2] = 0.0;
     }
     for (int side = 0; side < 2; side++) {
       const int m = side ? r.mb : r.ma, i = side ? r.ib : r.ia;
       if (m < 0) continue;
-      double *out = &contrib[((size_t) i * nslot + m) * CW];
-      for (int k = 0; k < 3; k++) {
-        out[k] = side ? fb[k] : -fb[k];
-        out[3 + k] = c[k];
+      const double sign = side ? 1.0 : -1.0;
+      if (dim == 3) {
+        double *out = &contrib[((size_t) i * nslot + m) * CW3];
+        for (int k = 0; k < 3; k++) {
+          out[k] = sign * fb[k];
+          out[3 + k] = c[k];
+        }
+      } else {
+        double *out = &contrib[((size_t) i * nslot + m) * CW2];
+        out[0] = sign * fb[0];
+        out[1] = sign * fb[1];
+        out[2] = fs[0];
       }
     }
     if (evflag) {
@@ -584,22 +602,29 @@ void BondDembond::sum_forces()
   const int *num_bond = atom->num_bond;
   const int nlocal = atom->nlocal, nslot = atom->bond_per_atom;
   for (int i = 0; i < nlocal; i++) {
+    if (dim == 2) {
+      double sx = 0.0, sy = 0.0, t = 0.0;
+      const double *c = &contrib[(size_t) i * nslot * CW2];
+      for (int m = 0; m < num_bond[i]; m++) {
+        sx += c[CW2 * m];
+        sy += c[CW2 * m + 1];
+        t += radius[i] * c[CW2 * m + 2];
+      }
+      f[i][0] += sx;
+      f[i][1] += sy;
+      torque[i][2] += t;
+      continue;
+    }
     double sf[3] = {0.0, 0.0, 0.0}, st[3] = {0.0, 0.0, 0.0};
-    const double *c = &contrib[(size_t) i * nslot * CW];
+    const double *c = &contrib[(size_t) i * nslot * CW3];
     for (int m = 0; m < num_bond[i]; m++)
       for (int k = 0; k < 3; k++) {
-        sf[k] += c[CW * m + k];
-        st[k] += radius[i] * c[CW * m + 3 + k];
+        sf[k] += c[CW3 * m + k];
+        st[k] += radius[i] * c[CW3 * m + 3 + k];
       }
-    if (dim == 3) {
-      for (int k = 0; k < 3; k++) {
-        f[i][k] += sf[k];
-        torque[i][k] += st[k];
-      }
-    } else {
-      f[i][0] += sf[0];
-      f[i][1] += sf[1];
-      torque[i][2] += st[2];
+    for (int k = 0; k < 3; k++) {
+      f[i][k] += sf[k];
+      torque[i][k] += st[k];
     }
   }
 }

@@ -47,9 +47,10 @@ class BondDembond : public Bond {
   void start_vector(int i1, int i2, double *block);
   [[noreturn]] void fail(int status, const std::string &what);
   double max_length;
-  // per (local atom, bond slot): the force (3) and n x F_s (3), the torque per unit radius
+  // per (local atom, bond slot): 3D the force (3) and n x F_s (3), the torque per unit radius;
+  // 2D the force (2) and F_s
   std::vector<double> contrib;
-  static constexpr int CW = 6;
+  static constexpr int CW3 = 6, CW2 = 3;
 
   // Where each bond of the neighbor bond list keeps its state, valid until the atoms move in
   // memory (re-neighboring, sorting, exchange) or blocks are claimed.
@@ -77,6 +78,7 @@ class BondDembond : public Bond {
   void rebuild_refs();
   void save_block(const Ref &r, const double *state, const double *vec);
   void kinematics(int type, bool setup);
+  [[noreturn]] void jump_error(int a, int b, double moved2, const double *d0);
   void turn_shear(int type);
   void advance(int type, bool setup);
   bool forces(int type, int eflag);

@@ -41,7 +41,7 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 
   p.style = "bond";
   p.name = "dembond";
-  p.info = "dembond bond laws (contact bond, linear/exponential softening), 2D disks";
+  p.info = "dembond bond laws (contact bond, linear/exponential softening), 2D disks and 3D spheres";
   p.creator.v1 = &bond_creator;
   reg(&p, lmp);
 
