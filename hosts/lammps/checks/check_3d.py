@@ -3,9 +3,9 @@
 A. Two-sphere pulls, each law at 0, 30, 60 and 90 degrees, the bond along e = (1,2,3)/|.| and the
    shear along a tangent s that is no axis either: both atoms driven (dembond/cd driven yes, dt =
    1 s) at opposite velocities along e (du_n) and spun at the same rate about n x s (du_s =
-   -(r1 w1 + r2 w2) x n dt), so the line of centres never turns. Reference: the 2D explorer
-   `dembond contact` with the thickness t = pi R/2 that makes its area 2Rt the sphere's pi R^2 (a
-   fixed-direction 3D pull is the 2D one). Its path has 200 increments (--steps 200): positions
+   -(r1 w1 + r2 w2) x n dt), so the line of centres never turns. Reference: the explorer in 3D,
+   `dembond contact --dim 3` (area pi R^2, the 3D update, the shear along a fixed tangent; the
+   CSV is the 2D one). Its path has 200 increments (--steps 200): positions
    are rounded to ulp(R) per step, K_n ulp(R) k stays below 2e-10 of the peak. Asserted per step
    within 1e-9 of the peak: F_n, the shear force vector (from atom 2's force: F_n n - F_s), its
    direction s and atom 2's torque R n x F_s.
@@ -153,9 +153,9 @@ def shear_of(row):
 
 # ---------------------------------------------------------------- A. pulls
 def reference(law, angle):
-    out = subprocess.run([str(DEMBOND), "contact", "--law", law, "--angle", str(angle), "--radius", repr(R),
-                          "--thickness", repr(math.pi * R / 2), "--fracture-energy", repr(GF),
-                          "--steps", "200"], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run([str(DEMBOND), "contact", "--dim", "3", "--law", law, "--angle", str(angle),
+                          "--radius", repr(R), "--fracture-energy", repr(GF), "--steps", "200"],
+                         check=True, capture_output=True, text=True).stdout
     lines = out.strip().splitlines()
     keys = lines[0].split(",")
     return [dict(zip(keys, l.split(","))) for l in lines[1:]]
