@@ -13,7 +13,10 @@ B. Turning shear: a shear force stored by spins, then the pair turned rigidly by
    (positions and spins) about the origin: about n x s (the force in the plane of the turn) and
    about n itself (a twist): F_s = Rot(t) F_s0 to 1e-9, |F_s| kept; about a general axis: |F_s|
    kept, the direction converging to Rot(t) F_s0 at first order in the step's angle (1e-3 and
-   1e-4 rad). Then driven translations and spins of both atoms in all directions, an exponential
+   1e-4 rad). The explorer's turning path (`dembond contact --dim 3 --path turning`, each law:
+   a preload at 30 degrees, then an opening while the shear displacement turns on a circle),
+   imposed by velocities and spins step by step: F_n and both components of F_s within 1e-9 of
+   the peak. Then driven translations and spins of both atoms in all directions, an exponential
    bond into softening, against a ctypes replay of libdembond with the same kinematics
    (dembond_bond_project_shear, dembond_bond_update_3d).
 C. Motion that velocities do not carry, between runs: displace_atoms by 100 nm along the bond
@@ -128,6 +131,7 @@ Bonds
 def head(law, data, dim=3, coeff=None):
     return PREAMBLE.format(dim=dim, zb="f" if dim == 3 else "p", cutoff=0.03) + f"""plugin load {PLUGIN}
 read_data {data}
+{"set group all density/disc 2400" if dim == 2 else ""}
 bond_style dembond
 bond_coeff 1 {law} {coeff or COEFF}
 timestep 1
@@ -249,6 +253,52 @@ def turning(t, work):
     t.check(5 <= errs[0] / errs[1] <= 20,
             f"general turn: direction error {errs[0]:.2e} -> {errs[1]:.2e} for 10x smaller steps "
             f"(ratio {errs[0] / errs[1]:.2f}: first order)")
+
+
+def turning_reference(law, angle):
+    out = subprocess.run([str(DEMBOND), "contact", "--dim", "3", "--path", "turning", "--law", law,
+                          "--angle", str(angle), "--radius", repr(R), "--fracture-energy", repr(GF),
+                          "--steps", "200"], check=True, capture_output=True, text=True).stdout
+    lines = out.strip().splitlines()
+    keys = lines[0].split(",")
+    return [dict(zip(keys, l.split(","))) for l in lines[1:]]
+
+
+def turning_path(t, work):
+    """The explorer's turning path (`dembond contact --dim 3 --path turning`: a preload at angle
+    alpha, then a steady opening while the shear displacement turns on a circle): its frame
+    (e_1, e_2, e_3) is (s, n x s, n) here. Each step's increments (differences of the printed
+    path) are imposed by the atoms' velocities along n and their spins (omega = -(n x du_s)/(2R)),
+    set before each step: the normal never turns, the shear displacement does."""
+    for law in LAWS:
+        ref = turning_reference(law, 30)
+        s = head(law, "pull3.data") + "fix move all dembond/cd driven yes\n" + OUTPUT.format(every=1)
+        s += "run 0\n"
+        prev = [0.0, 0.0, 0.0]
+        for r in ref[1:]:
+            u = [float(r["u_n_m"]), float(r["u_s1_m"]), float(r["u_s2_m"])]
+            du_n, d1, d2 = (u[i] - prev[i] for i in range(3))
+            prev = u
+            du_s = [d1 * SD[i] + d2 * W[i] for i in range(3)]
+            w = [-c / (2 * R) for c in cross(E, du_s)]
+            v = [-du_n / 2 * c for c in E]
+            s += vec_cmd(1, "v", [-c for c in v]) + vec_cmd(2, "v", v) + vec_cmd("*", "omega", w)
+            s += "run 1 pre no post no\n"
+        rows = [r for r in thermo(run_lammps(s, work, f"turning_{law}")[0])]
+        by_step = {int(r["Step"]): r for r in rows}
+        peak = max(abs(float(r["f_n_n"])) + abs(float(r["f_s_n"])) for r in ref)
+        worst = 0.0
+        for r in ref[1:]:
+            row = by_step[int(r["step"])]
+            fs, _ = shear_of(row)
+            got = [row["c_fn"], dot(fs, SD), dot(fs, W), dot(fs, E)]
+            want = [float(r["f_n_n"]), float(r["f_s1_n"]), float(r["f_s2_n"]), 0.0]
+            worst = max(worst, max(abs(got[i] - want[i]) for i in range(4)) / peak)
+        turned = math.degrees(math.atan2(float(ref[-1]["u_s2_m"]), float(ref[-1]["u_s1_m"])))
+        t.check(len(by_step) >= len(ref) and worst <= TOL,
+                f"explorer's turning path, {law} 30 deg ({len(ref) - 1} steps, the shear displacement turned by "
+                f"{turned:.1f} deg, final damage {float(ref[-1]['damage']):.4f}): F_n, F_s (both components, none "
+                f"along n) within {worst:.1e} of the peak (tol {TOL:g})")
 
 
 # A driven pair translating and spinning in all directions (dt = 1 s): every term of the kinematics.
@@ -501,6 +551,7 @@ if __name__ == "__main__":
         pulls(T, WORK)
     if "B" in PARTS:
         turning(T, WORK)
+        turning_path(T, WORK)
         spins_replay(T, WORK)
     if "C" in PARTS:
         between_runs(T, WORK)
