@@ -1,6 +1,7 @@
 """Check 5: bond states and settings that must not be lost or corrupted silently.
 
-A. minimize is refused (the bonds advance by v dt, a minimizer moves positions).
+A. minimize is refused (every force evaluation advances the path-dependent bonds from the
+   positions, which a minimizer's line search moves back and forth).
 B. write_data + dembond/read_data keeps every bond state to the bit (fix DEMBOND/HISTORY's data
    section): a pulled hexagonal layer with broken (contact bond, break no and break yes) or
    softened (exponential, read back on 2 ranks) bonds is written half way, read back, written

@@ -38,11 +38,13 @@ void ComputeDembondBonds::init()
 // Adds one bond's state to the totals.
 static void tally(double *local, const double *s, const DembondLawParams &p)
 {
-  const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL], f_s = s[DEMBOND_SLOT_FORCE_SHEAR];
+  const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL];
+  const double *fs = s + DEMBOND_SLOT_FORCE_SHEAR;    // 2D: components 1 and 2 are 0
+  const double fs2 = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
   local[0] += 1.0;
   if (s[DEMBOND_SLOT_BROKEN] != 0.0) local[1] += 1.0;
   else if (s[DEMBOND_SLOT_DAMAGE] > 0.0) local[2] += 1.0;
-  local[3] += 0.5 * f_n * f_n / p.kn + 0.5 * f_s * f_s / p.ks;
+  local[3] += 0.5 * f_n * f_n / p.kn + 0.5 * fs2 / p.ks;
   local[4] += s[DEMBOND_SLOT_DISSIPATED_NORMAL] + s[DEMBOND_SLOT_DISSIPATED_SHEAR];
   local[5] += s[DEMBOND_SLOT_DISSIPATED_NORMAL];
   local[6] += s[DEMBOND_SLOT_DISSIPATED_SHEAR];
