@@ -4,7 +4,7 @@
   python3 hosts/specimen3d/lammps_input.py OUTDIR [SPECIMEN.txt] [MAX_STRAIN]
       writes OUTDIR/specimen3d.data and OUTDIR/in.tension3d
   cd OUTDIR && $LMP -in in.tension3d          (after hosts/lammps/env.sh; one rank or mpirun -n N)
-  python3 hosts/specimen3d/lammps_input.py --csv OUTDIR/series.txt OUT.csv
+  python3 hosts/specimen3d/lammps_input.py --csv OUTDIR/series.txt OUT.csv [SPECIMEN.txt]
       turns the run's series into the CSV columns compare.py reads (those of yade_cpm.csv)
 
 The input assumes the 3D plugin (branch i34-lammps3d): bond_style dembond and fix dembond/cd
@@ -123,7 +123,7 @@ def to_csv(series, out, dt, speed):
 
 def main(argv):
     if argv and argv[0] == "--csv":
-        sp = Specimen()
+        sp = Specimen(argv[3]) if len(argv) > 3 else Specimen()
         to_csv(argv[1], argv[2], sp.dt, sp.speed)
         return
     out = Path(argv[0])

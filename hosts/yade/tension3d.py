@@ -93,10 +93,11 @@ def map_bonds():
 
 
 def grip_force():
-    """Tension force (N) between the grips: the mean of the two grips' pulls."""
-    fl = sum(O.forces.f(k)[0] for k in sp.left)
-    fr = sum(O.forces.f(k)[0] for k in sp.right)
-    return 0.5 * (fl - fr)
+    """Tension force (N) between the grips (the mean of the two grips' pulls), and the sum of
+    |F_x| over the grip particles (for the damping tally, see record)."""
+    fl = [O.forces.f(k)[0] for k in sp.left]
+    fr = [O.forces.f(k)[0] for k in sp.right]
+    return 0.5 * (sum(fl) - sum(fr)), sum(abs(v) for v in fl) + sum(abs(v) for v in fr)
 
 
 def bond_state():
@@ -118,7 +119,7 @@ def bond_state():
     return e, damaged, broken, coh
 
 
-ACC = dict(work=0.0, f_prev=None, peak=0.0, strain_peak=0.0, t0=None, rows=[], done=False)
+ACC = dict(work=0.0, grip_damp=0.0, f_prev=None, peak=0.0, strain_peak=0.0, t0=None, rows=[], done=False)
 COLS = ("step time_s strain stress_pa force_n work_j elastic_secant_j elastic_unload_j kinetic_j "
         "damping_j dissipated_secant_j dissipated_unload_j damaged broken_equiv cohesive").split()
 
@@ -136,9 +137,12 @@ def kinetic_free():
 
 def record():
     k = O.iter - 1  # the grips move from iteration 1 on
-    f = grip_force()
+    f, fabs = grip_force()
     if k < 0:
         return
+    # YADE's "nonviscDamp" tally adds alpha |F_i| |v_i| dt for the driven grips too, where no
+    # damping force acts (blocked DOFs): that part, alpha (v/2) dt sum |F_x|, is taken out
+    ACC["grip_damp"] += sp.damping * 0.5 * sp.speed * O.dt * fabs
     if ACC["f_prev"] is not None:  # the grips moved sp.speed * dt apart since the last record
         ACC["work"] += 0.5 * (f + ACC["f_prev"]) * sp.speed * O.dt
     ACC["f_prev"] = f
@@ -152,7 +156,7 @@ def record():
     e_unl, damaged, broken, coh = bond_state()
     e_sec = law2.elasticEnergy()
     ek = kinetic_free()
-    ed = O.energy["nonviscDamp"] if "nonviscDamp" in O.energy.keys() else 0.0
+    ed = (O.energy["nonviscDamp"] if "nonviscDamp" in O.energy.keys() else 0.0) - ACC["grip_damp"]
     w = ACC["work"]
     ACC["rows"].append((k, k * O.dt, strain, stress, f, w, e_sec, e_unl, ek, ed,
                         w - e_sec - ek - ed, w - e_unl - ek - ed, damaged, broken, coh))
