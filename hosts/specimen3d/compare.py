@@ -42,15 +42,22 @@ def interp(xs, ys, x):
     return ys[-1]
 
 
-def figures(c, common_strain):
-    k = max(range(len(c["stress_pa"])), key=lambda i: c["stress_pa"][i])
-    out = dict(peak=c["stress_pa"][k], strain_peak=c["strain"][k], strain_end=c["strain"][-1],
-               g_end=c["dissipated_unload_j"][-1],
-               g_common=interp(c["strain"], c["dissipated_unload_j"], common_strain))
+def own_key(c):
+    """The code's own dissipated energy: the library's G_micro (dembond hosts) or CPM's secant
+    convention (YADE)."""
     for key in ("dissipated_bonds_j", "dissipated_secant_j"):
         if key in c:
-            out[key] = c[key][-1]
-    return out
+            return key
+    return None
+
+
+def figures(c, common_strain):
+    k = max(range(len(c["stress_pa"])), key=lambda i: c["stress_pa"][i])
+    own = own_key(c)
+    return dict(peak=c["stress_pa"][k], strain_peak=c["strain"][k], strain_end=c["strain"][-1],
+                g=interp(c["strain"], c["dissipated_unload_j"], common_strain),
+                g_own=interp(c["strain"], c[own], common_strain) if own else math.nan,
+                own=own or "-")
 
 
 def rel(a, b):
@@ -59,22 +66,20 @@ def rel(a, b):
 
 def table(labels, figs, common):
     ref = figs[0]
-    lines = ["| code | peak stress (MPa) | strain at peak | dissipated, end (J) | strain at end | "
-             "dissipated at strain %.3e (J) | vs %s: peak | strain at peak | dissipated at %.3e |"
-             % (common, labels[0], common),
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["Dissipated energies at the common strain %.4e (the smallest final strain); "
+             "differences relative to %s." % (common, labels[0]), "",
+             "| code | peak stress (MPa) | strain at peak | G = W - U - E_k - E_d (J) | own G (J) | own G is | "
+             "peak | strain at peak | G | own G |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for lab, f in zip(labels, figs):
-        lines.append("| %s | %.5g | %.5g | %.5g | %.4g | %.5g | %+.2f %% | %+.2f %% | %+.2f %% |" % (
-            lab, f["peak"] / 1e6, f["strain_peak"], f["g_end"], f["strain_end"], f["g_common"],
+        lines.append("| %s | %.5g | %.5g | %.5g | %.5g | %s | %+.2f %% | %+.2f %% | %+.2f %% | %+.2f %% |" % (
+            lab, f["peak"] / 1e6, f["strain_peak"], f["g"], f["g_own"], f["own"],
             100 * rel(f["peak"], ref["peak"]), 100 * rel(f["strain_peak"], ref["strain_peak"]),
-            100 * rel(f["g_common"], ref["g_common"])))
-    extra = []
-    for lab, f in zip(labels, figs):
-        for key, what in (("dissipated_bonds_j", "bond-level fracture energy G_micro"),
-                          ("dissipated_secant_j", "W - U_secant - E_k - E_damping (CPM's stored energy)")):
-            if key in f:
-                extra.append("- %s: %s at the end %.5g J" % (lab, what, f[key]))
-    return "\n".join(lines + [""] + extra) + "\n"
+            100 * rel(f["g"], ref["g"]), 100 * rel(f["g_own"], ref["g_own"])))
+    lines += ["", "U = sum F_n^2/(2K_n) + F_s^2/(2K_s) (elastic unloading, dembond's stored energy); "
+              "own G: dissipated_bonds_j = the library's G_micro, dissipated_secant_j = W - U_secant - "
+              "E_k - E_d with CPM's secant stored energy. Peak from the output rows."]
+    return "\n".join(lines) + "\n"
 
 
 def plot(labels, curves, out):
