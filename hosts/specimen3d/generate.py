@@ -68,7 +68,7 @@ def compact(g):
         print("compaction: iter %d, mean stress %.4g Pa, unbalanced force %.3g, %.0f s"
               % (O.iter, ms, unb, time.time() - t0))
         sys.stdout.flush()
-        if unb < c["unbalanced"] and abs(ms + c["stress_pa"]) < 0.01 * c["stress_pa"]:
+        if unb < c["unbalanced"] and abs(ms + c["stress_pa"]) < c["stress_tolerance"] * c["stress_pa"]:
             break
     # radius growth multiplies every radius by one factor: scale the packing (box included)
     # back so that the mean radius is (r_min + r_max) / 2
