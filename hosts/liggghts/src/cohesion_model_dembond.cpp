@@ -52,7 +52,7 @@ inline void cross(const double *a, const double *b, double *c)
 
 CohesionModel<COHESION_DEMBOND>::CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup,
                                                 class ContactModelBase *cmb)
-    : CohesionModelBase(lmp, hsetup, cmb), history_offset_(0), gap_(0.0), reach_(0.05), newton_tol_(0.0),
+    : CohesionModelBase(lmp, hsetup, cmb), history_offset_(0), gap_(0.0), gap_length_(0.0), reach_(0.05), newton_tol_(0.0),
       newton_iters_(0.0), form_(true), forming_(true), ntypes_(0), kn_(NULL), ks_(NULL), tensile_(NULL), shear_(NULL), friction_(NULL), gf_(NULL),
       thickness_(NULL), area_(NULL)
 {
@@ -74,6 +74,7 @@ CohesionModel<COHESION_DEMBOND>::CohesionModel(LAMMPS *lmp, IContactHistorySetup
 void CohesionModel<COHESION_DEMBOND>::registerSettings(Settings &settings)
 {
   settings.registerDoubleSetting("bond_gap", gap_, 0.0);
+  settings.registerDoubleSetting("bond_gap_length", gap_length_, 0.0);
   settings.registerDoubleSetting("bond_reach", reach_, 0.05);
   settings.registerYesNo("bond_form", form_, true);
   settings.registerDoubleSetting("newton_relative_tolerance", newton_tol_, 0.0);
@@ -82,8 +83,10 @@ void CohesionModel<COHESION_DEMBOND>::registerSettings(Settings &settings)
 
 void CohesionModel<COHESION_DEMBOND>::postSettings(IContactHistorySetup *, ContactModelBase *)
 {
-  if (gap_ < 0.0 || reach_ <= 0.0)
-    error->all(FLERR, "cohesion dembond: bond_gap must be >= 0 and bond_reach > 0");
+  if (gap_ < 0.0 || gap_length_ < 0.0 || reach_ <= 0.0)
+    error->all(FLERR, "cohesion dembond: bond_gap and bond_gap_length must be >= 0 and bond_reach > 0");
+  if (gap_ > 0.0 && gap_length_ > 0.0)
+    error->all(FLERR, "cohesion dembond: give bond_gap or bond_gap_length, not both");
   if (newton_iters_ < 0.0 || newton_iters_ != std::floor(newton_iters_) || newton_iters_ > 4294967295.0)
     error->all(FLERR, "cohesion dembond: newton_max_iterations must be a whole number >= 0");
   if (reach_ < gap_) reach_ = gap_;
@@ -190,7 +193,10 @@ bool CohesionModel<COHESION_DEMBOND>::bond_pair(SurfacesCloseData &data, ForceDa
   // The bond's normal runs from atom i to atom j (LIGGGHTS' delta is x_i - x_j).
   const double n[3] = {-data.delta[0] / r, -data.delta[1] / r, -data.delta[2] / r};
   if (h[FLAG] == 0.0) {
-    if (!forming_ || r >= (1.0 + gap_) * data.radsum) return false;
+    if (!forming_) return false;
+    // A relative gap (r < (1 + g)(r_i + r_j)) or an absolute one (r - r_i - r_j <= h, a bond
+    // list made by a gap criterion in metres, as hosts/specimen3d's files).
+    if (gap_length_ > 0.0 ? r - data.radsum > gap_length_ : r >= (1.0 + gap_) * data.radsum) return false;
     DembondGeometry g;
     std::memset(&g, 0, sizeof g);
     g.radius_1 = data.radi;

@@ -45,6 +45,7 @@ class CohesionModel<COHESION_DEMBOND> : public CohesionModelBase {
 
   int history_offset_;
   double gap_;     // bonds form where r < (1 + gap) (r_i + r_j) at formation
+  double gap_length_;   // or, when > 0, where r - (r_i + r_j) <= gap_length (m)
   double reach_;   // surfacesClose is called up to r < (1 + reach) (r_i + r_j)
   double newton_tol_, newton_iters_;   // Eq. (15)'s settings (0: the library's defaults)
   bool form_;      // bond_form yes: bonds form at the first force pass (no: never, after read_restart)
