@@ -129,13 +129,14 @@ def bond_sums(path, kn, ks, seen):
     model's HISTORY first (state block, flag; Hooke's tangential history follows). LIGGGHTS drops
     a broken bond's history once its spheres separate: `seen` keeps each bond's last dissipated
     energy, so G_micro counts those bonds too (a broken bond's G no longer changes)."""
-    n = u = soft = broken = 0
+    n = u = soft = broken = contacts = 0
     lines = Path(path).read_text().splitlines()
     start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")) + 1
     for line in lines[start:]:
         v = [float(x) for x in line.split()]
         h = v[3:3 + HISTORY]
-        if h[16] == 0.0:   # the model's flag: no bond was made on this pair
+        if h[16] == 0.0:   # the model's flag: no bond was made on this pair (a Hooke contact)
+            contacts += 1
             continue
         n += 1
         # slots (include/dembond.h): 1 F_n, 2-4 F_s, 6 D_f, 7 broken, 11-12 dissipated
@@ -145,7 +146,7 @@ def bond_sums(path, kn, ks, seen):
         soft += h[7] == 0.0 and h[6] > 0.0
     g = sum(e for e, _ in seen.values())
     broken = sum(1 for _, b in seen.values() if b)
-    return n, u, g, soft, broken
+    return n, u, g, soft, broken, contacts
 
 
 def to_csv(outdir, out, sp, damping, gamma):
@@ -156,12 +157,13 @@ def to_csv(outdir, out, sp, damping, gamma):
     for s in read_columns(outdir / "series.txt"):
         k = int(float(s[0]))
         strain, stress, f, ek = map(float, s[1:5])
-        n, u, g, soft, broken = bond_sums(outdir / f"bonds.{k}.txt", sp.kn, sp.ks, seen)
+        n, u, g, soft, broken, contacts = bond_sums(outdir / f"bonds.{k}.txt", sp.kn, sp.ks, seen)
         counts.append(n)
         ed, w = wv_at[k], w_at.get(k, float("nan"))
         rows.append([k, k * sp.dt, strain, stress, f, w, u, ek, ed, g, w - u - ek - ed, soft, broken])
     print(f"bonds with a state: {counts[0]} at step {rows[0][0]} (file: {len(sp.b)}), {counts[-1]} "
-          f"at the end, {len(seen)} seen (LIGGGHTS drops broken bonds whose spheres separated)")
+          f"at the end, {len(seen)} seen (LIGGGHTS drops broken bonds whose spheres separated); "
+          f"{contacts} unbonded pairs in contact at the end (Hooke)")
     write_csv(out, rows)
 
 

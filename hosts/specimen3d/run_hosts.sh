@@ -10,14 +10,14 @@
 # DEMBOND_LAMMPS_VENV where the wheel is not in the default place (hosts/lammps/env.sh).
 set -euo pipefail
 HOST="$1"; DAMP="$2"; OUT="$(realpath -m "$3")"
-HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-SPEC="$(realpath "${4:-$HERE/specimen.txt}")"
+SP3D="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+SPEC="$(realpath "${4:-$SP3D/specimen.txt}")"
 RANKS="${5:-1}"
-source "$HERE/../$HOST/env.sh"
+source "$SP3D/../$HOST/env.sh"
 NAME="$(basename "$OUT" .csv)"
 WORK="$TARGET/specimen3d/$NAME"
 rm -rf "$WORK"
-python3 "$HERE/${HOST}_input.py" "$WORK" --specimen "$SPEC" --damping "$DAMP"
+python3 "$SP3D/${HOST}_input.py" "$WORK" --specimen "$SPEC" --damping "$DAMP"
 cd "$WORK"
 t0=$(date +%s.%N)
 if [ "$HOST" = lammps ]; then
@@ -37,5 +37,5 @@ t1=$(date +%s.%N)
 WALL=$(python3 -c "print('%.0f' % ($t1 - $t0))")
 grep -h "Loop time" log.* || true
 mkdir -p "$(dirname "$OUT")"
-python3 "$HERE/${HOST}_input.py" --csv "$WORK" "$OUT" --specimen "$SPEC" --damping "$DAMP"
+python3 "$SP3D/${HOST}_input.py" --csv "$WORK" "$OUT" --specimen "$SPEC" --damping "$DAMP"
 echo "$HOST $DAMP $(basename "$SPEC") $RANKS rank(s): wall $WALL s" | tee "${OUT%.csv}.wall"
