@@ -128,8 +128,11 @@ def bond_sums(path, kn, ks, seen):
     id history: each row is id_i id_j, a periodic flag, then the pair's history values, the
     model's HISTORY first (state block, flag; Hooke's tangential history follows). LIGGGHTS drops
     a broken bond's history once its spheres separate: `seen` keeps each bond's last dissipated
-    energy, so G_micro counts those bonds too (a broken bond's G no longer changes)."""
+    energy, so G_micro counts those bonds too (a broken bond's G no longer changes; what it
+    dissipated since the last dump before it broke, at most 1e-6 of its A g_f past the
+    remaining strength at which the library breaks it, is missed)."""
     n = u = soft = broken = contacts = 0
+    present = set()
     lines = Path(path).read_text().splitlines()
     start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")) + 1
     for line in lines[start:]:
@@ -143,9 +146,11 @@ def bond_sums(path, kn, ks, seen):
         fn, fs = h[1], math.sqrt(h[2] ** 2 + h[3] ** 2 + h[4] ** 2)
         u += fn * fn / (2 * kn) + fs * fs / (2 * ks)
         seen[(int(v[0]), int(v[1]))] = (h[11] + h[12], h[7] != 0.0)
+        present.add((int(v[0]), int(v[1])))
         soft += h[7] == 0.0 and h[6] > 0.0
     g = sum(e for e, _ in seen.values())
-    broken = sum(1 for _, b in seen.values() if b)
+    # broken: flagged, or gone (a bond is dropped only once broken and its spheres apart)
+    broken = sum(1 for key, (_, b) in seen.items() if b or key not in present)
     return n, u, g, soft, broken, contacts
 
 
