@@ -162,7 +162,12 @@ def to_csv(outdir, out, sp, damping, gamma):
     for s in read_columns(outdir / "series.txt"):
         k = int(float(s[0]))
         strain, stress, f, ek = map(float, s[1:5])
-        n, u, g, soft, broken, contacts = bond_sums(outdir / f"bonds.{k}.txt", sp.kn, sp.ks, seen)
+        try:
+            n, u, g, soft, broken, contacts = bond_sums(outdir / f"bonds.{k}.txt", sp.kn, sp.ks, seen)
+        except (OSError, StopIteration, ValueError):   # a run still going: its last dump unwritten
+            break
+        if k not in w_at:
+            break
         counts.append(n)
         ed, w = wv_at[k], w_at.get(k, float("nan"))
         rows.append([k, k * sp.dt, strain, stress, f, w, u, ek, ed, g, w - u - ek - ed, soft, broken])
