@@ -4,7 +4,8 @@ Formation and breakage (contact bond, R = 5 mm): pair P touches at the start (2R
 apart), pair Q starts 2R (1 + 1e-4) apart (1 um). fix move pulls atoms 2 and 4 away by 2 um,
 pushes them back by 4 um (both pairs then overlap) and pulls them away again by 4 um. With
 bond_gap 1e-9 only P bonds (with bond_form no, none): it holds S_n in tension, breaks, and afterwards it and Q only ever
-repel (the host's Hooke contact). With bond_gap 2e-4 Q bonds too and holds S_n.
+repel (the host's Hooke contact). With bond_gap 2e-4 Q bonds too and holds S_n; with
+bond_gap_length 2e-6 m (an absolute gap) Q bonds, with 5e-7 m it does not.
 
 Block: 6 x 6 x 8 spheres on a simple cubic lattice (bonds along its edges), exponential softening,
 the two bottom layers held, the two top layers pulled up (and a little sideways, so the bonds
@@ -76,6 +77,15 @@ def check_formation(t, work):
     rows = thermo(run_liggghts(formation_script(2e-4), work, "formation_gap")[0])
     peak_q = max(r["fq"] for r in rows if r["Step"] <= 2000)
     t.check(abs(peak_q - SN) <= 1e-3 * SN, f"with bond_gap 2e-4, Q (1 um gap) bonded: peak {peak_q:.6g} N")
+    # bond_gap_length h (m): a pair bonds if r - r_i - r_j <= h; Q's gap is 1 um
+    for h, bonded in ((2e-6, True), (5e-7, False)):
+        rows = thermo(run_liggghts(formation_script(0.0, extra=f"bond_gap_length {h!r}"), work, f"formation_len_{h:g}")[0])
+        first = [r for r in rows if r["Step"] <= 2000]
+        peak_p, peak_q = max(r["fp"] for r in first), max(abs(r["fq"]) for r in first)
+        ok_q = abs(peak_q - SN) <= 1e-3 * SN if bonded else peak_q == 0.0
+        t.check(abs(peak_p - SN) <= 1e-3 * SN and ok_q,
+                f"bond_gap_length {h:g} m: P bonded (peak {peak_p:.6g} N), Q (1 um gap) "
+                f"{'bonded' if bonded else 'not bonded'} (peak {peak_q:.6g} N)")
 
 
 def check_type_pairs(t, work):
@@ -189,6 +199,8 @@ def check_refusals(t, work):
             ("paper_newton", "lambert_w"))
     refusal(t, work, "newton_relative_tolerance 2e-3", [("bond_gap 1e-09", "bond_gap 1e-09 newton_relative_tolerance 2e-3")],
             ("newton_relative_tolerance", "0.001"))
+    refusal(t, work, "bond_gap with bond_gap_length", [("bond_gap 1e-09", "bond_gap 1e-09 bond_gap_length 1e-6")],
+            ("not both",))
     refusal(t, work, "g_f 25 J/m^2 on the sphere area (snap-back)",
             [("string contact_bond", "string exponential_softening"),
              ("dembondFractureEnergy peratomtypepair 1 2500.0", "dembondFractureEnergy peratomtypepair 1 25.0")],
