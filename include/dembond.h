@@ -431,6 +431,28 @@ DembondStatus dembond_bond_project_shear(const struct DembondLawParams *params,
                                          double *state,
                                          const double *normal);
 
+// `dembond_bond_project_shear` then `dembond_bond_update_3d` in one call, as a 3D host whose
+// contact frame turns calls them every step: the stored shear force turned into the tangent
+// plane of `normal[3]`, then the update by `du_n` (m) and `du_s[3]` (m). The result is the two
+// calls' in turn, bit for bit, for less than they cost (the parameters are validated once).
+// `out` may be null. On any error the state is untouched, the projection included.
+DembondStatus dembond_bond_project_update_3d(const struct DembondLawParams *params,
+                                             double *state,
+                                             const double *normal,
+                                             double du_n,
+                                             const double *du_s,
+                                             struct DembondResponse *out);
+
+// Batched `dembond_bond_project_shear` over `count` bonds of one type: `states` holds `count`
+// blocks and `normals` `3*count` components, one normal a bond. Every bond is processed; bonds
+// with bad input are left untouched and the first failure is returned, with its index in
+// `*failed_index` (may be null; untouched on success).
+DembondStatus dembond_bond_project_shear_batch(const struct DembondLawParams *params,
+                                               size_t count,
+                                               double *states,
+                                               const double *normals,
+                                               size_t *failed_index);
+
 // The bond's constants fixed at creation: its strengths S_n, S_s (N), area A (m²) and fracture
 // work A·g_f (J), into `*out`.
 DembondStatus dembond_bond_properties(const struct DembondLawParams *params,

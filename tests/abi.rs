@@ -354,3 +354,108 @@ fn query_and_shear_projection() {
         Status::NonFiniteInput
     );
 }
+
+/// A 3D host's step: the normal turns a little each step while the bond is sheared, opened
+/// past its peak, broken and pressed shut again. `dembond_bond_project_update_3d` gives the two calls' results in
+/// turn bit for bit (state and response), and the batched projection each single one's, for
+/// every law.
+#[test]
+fn the_fused_and_batched_projections_are_the_single_calls_bit_for_bit() {
+    for kind in LawKind::all() {
+        let (p, g) = common::section31(kind);
+        let mut two = [0.0; DEMBOND_STATE_LEN];
+        assert_eq!(dembond_bond_create(&p, &g, two.as_mut_ptr()), Status::Ok);
+        let mut fused = two;
+        let u_e = 35e3 / 33e9;
+        let mut broke = false;
+        for k in 0..400 {
+            // Tilt the normal by 0.5° a step about x; shear by u_e/100 a step; open by u_e/8 a
+            // step, by 10 u_e from step 300 (to break), then close by 20 u_e from step 350 (a
+            // broken bond in compression slides with friction).
+            let a = (0.5 * k as f64).to_radians();
+            let normal = [0.0, a.sin(), a.cos()];
+            let du_n = match k {
+                0..300 => -u_e / 8.0,
+                300..350 => -10.0 * u_e,
+                _ => 20.0 * u_e,
+            };
+            let du_s = [u_e / 100.0, -u_e / 300.0 * a.cos(), u_e / 300.0 * a.sin()];
+            let (mut r2, mut rf) = (Response::default(), Response::default());
+            let s2 = dembond_bond_project_shear(&p, two.as_mut_ptr(), normal.as_ptr());
+            assert_eq!(s2, Status::Ok, "{kind:?} step {k}");
+            let s2 = dembond_bond_update_3d(&p, two.as_mut_ptr(), du_n, du_s.as_ptr(), &mut r2);
+            let sf = dembond_bond_project_update_3d(
+                &p,
+                fused.as_mut_ptr(),
+                normal.as_ptr(),
+                du_n,
+                du_s.as_ptr(),
+                &mut rf,
+            );
+            assert_eq!((s2, sf), (Status::Ok, Status::Ok), "{kind:?} step {k}");
+            assert_eq!(
+                common::bits(&fused),
+                common::bits(&two),
+                "{kind:?} step {k}"
+            );
+            assert_eq!(rf, r2, "{kind:?} step {k}: response");
+            // A batch of three copies of the state, each projected as one single call does.
+            let normals = [normal, normal, normal].concat();
+            let mut batched = [two; 3];
+            let mut single = two;
+            assert_eq!(
+                dembond_bond_project_shear(&p, single.as_mut_ptr(), normal.as_ptr()),
+                Status::Ok
+            );
+            let mut failed = 99;
+            let sb = dembond_bond_project_shear_batch(
+                &p,
+                3,
+                batched.as_mut_ptr().cast(),
+                normals.as_ptr(),
+                &mut failed,
+            );
+            assert_eq!((sb, failed), (Status::Ok, 99), "{kind:?} step {k}");
+            for b in &batched {
+                assert_eq!(common::bits(b), common::bits(&single), "{kind:?} step {k}");
+            }
+            broke |= r2.broken == 1;
+        }
+        assert!(broke, "{kind:?}: the bond broke within the steps");
+        assert_eq!(last_error(), "");
+    }
+}
+
+/// Without a response the fused entry leaves the same state as with one.
+#[test]
+fn the_fused_projection_without_a_response_leaves_the_same_state() {
+    let (p, g) = common::section31(LawKind::ExponentialSoftening);
+    let mut a = [0.0; DEMBOND_STATE_LEN];
+    assert_eq!(dembond_bond_create(&p, &g, a.as_mut_ptr()), Status::Ok);
+    let mut b = a;
+    let mut r = Response::default();
+    for k in 0..200 {
+        let t = 0.01 * k as f64;
+        let normal = [t.sin(), 0.0, t.cos()];
+        let du_s = [2e-9, 1e-9, -1e-9];
+        let sa = dembond_bond_project_update_3d(
+            &p,
+            a.as_mut_ptr(),
+            normal.as_ptr(),
+            -3e-8,
+            du_s.as_ptr(),
+            &mut r,
+        );
+        let sb = dembond_bond_project_update_3d(
+            &p,
+            b.as_mut_ptr(),
+            normal.as_ptr(),
+            -3e-8,
+            du_s.as_ptr(),
+            null_mut(),
+        );
+        assert_eq!((sa, sb), (Status::Ok, Status::Ok));
+        assert_eq!(common::bits(&a), common::bits(&b), "step {k}");
+    }
+    assert!(r.damage > 0.0, "softened: D_f = {}", r.damage);
+}

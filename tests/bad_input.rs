@@ -29,6 +29,143 @@ fn softened() -> (LawParams, [f64; DEMBOND_STATE_LEN]) {
     (p, s)
 }
 
+/// The fused projection and update, and the batched projection, refuse each bad input with its
+/// status and touch nothing: null pointers, a zero or non-finite normal, non-finite increments
+/// (after a projection that would have turned the force: that too is undone), a batch count no
+/// array can have; a batch with one bad bond processes the others and names it.
+#[test]
+fn the_fused_and_batched_projections_refuse_bad_input_and_touch_nothing() {
+    type Call<'a> = Box<dyn Fn(&mut [f64; DEMBOND_STATE_LEN]) -> Status + 'a>;
+    let (p, mut s0) = softened();
+    s0[DEMBOND_SLOT_FORCE_SHEAR] = 1e3; // a shear force that this normal turns
+    let normal = [0.6, 0.0, 0.8];
+    let d3 = [1e-9, 0.0, 0.0];
+    let null = std::ptr::null::<f64>();
+    let mut r = Response::default();
+    let fused = |s: &mut [f64; DEMBOND_STATE_LEN], n: *const f64, du_n: f64, d: *const f64| {
+        dembond_bond_project_update_3d(&p, s.as_mut_ptr(), n, du_n, d, null_mut())
+    };
+    let bad_normals = [
+        [0.0; 3],
+        [f64::NAN, 0.0, 1.0],
+        [f64::INFINITY, 0.0, 0.0],
+        [1e300, 1e300, 0.0],
+    ];
+    let mut cases: Vec<(String, Status, Call<'_>)> = vec![
+        (
+            "null normal".into(),
+            Status::NullPointer,
+            Box::new(move |s| fused(s, null, -1e-9, d3.as_ptr())),
+        ),
+        (
+            "null du_s".into(),
+            Status::NullPointer,
+            Box::new(move |s| fused(s, normal.as_ptr(), -1e-9, null)),
+        ),
+        (
+            "NaN du_n".into(),
+            Status::NonFiniteInput,
+            Box::new(move |s| fused(s, normal.as_ptr(), f64::NAN, d3.as_ptr())),
+        ),
+        (
+            "infinite du_s".into(),
+            Status::NonFiniteInput,
+            Box::new(move |s| {
+                let d = [0.0, f64::INFINITY, 0.0];
+                fused(s, normal.as_ptr(), -1e-9, d.as_ptr())
+            }),
+        ),
+        (
+            "an increment that overflows the forces".into(),
+            Status::NonFiniteInput,
+            Box::new(move |s| fused(s, normal.as_ptr(), 1e300, d3.as_ptr())),
+        ),
+    ];
+    for n in bad_normals {
+        cases.push((
+            format!("normal {n:?}"),
+            Status::NonFiniteInput,
+            Box::new(move |s| fused(s, n.as_ptr(), -1e-9, d3.as_ptr())),
+        ));
+        cases.push((
+            format!("batch normal {n:?}"),
+            Status::NonFiniteInput,
+            Box::new(move |s| {
+                dembond_bond_project_shear_batch(&p, 1, s.as_mut_ptr(), n.as_ptr(), null_mut())
+            }),
+        ));
+    }
+    for (what, status, call) in &cases {
+        let mut s = s0;
+        assert_eq!(call(&mut s), *status, "{what}");
+        assert_eq!(common::bits(&s), common::bits(&s0), "{what}: untouched");
+    }
+    // Null parameters, state and arrays.
+    let mut s = s0;
+    let sp = s.as_mut_ptr();
+    let n = normal.as_ptr();
+    assert_eq!(
+        dembond_bond_project_update_3d(std::ptr::null(), sp, n, 0.0, d3.as_ptr(), &mut r),
+        Status::NullPointer
+    );
+    assert_eq!(
+        dembond_bond_project_update_3d(&p, null_mut(), n, 0.0, d3.as_ptr(), &mut r),
+        Status::NullPointer
+    );
+    assert_eq!(
+        dembond_bond_project_shear_batch(std::ptr::null(), 1, sp, n, null_mut()),
+        Status::NullPointer
+    );
+    assert_eq!(
+        dembond_bond_project_shear_batch(&p, 1, null_mut(), n, null_mut()),
+        Status::NullPointer
+    );
+    assert_eq!(
+        dembond_bond_project_shear_batch(&p, 1, sp, null, null_mut()),
+        Status::NullPointer
+    );
+    assert_eq!(
+        dembond_bond_project_shear_batch(&p, 0, null_mut(), null, null_mut()),
+        Status::Ok
+    );
+    let mut failed = 7usize;
+    for count in [usize::MAX, isize::MAX as usize / 100] {
+        let status = dembond_bond_project_shear_batch(&p, count, sp, n, &mut failed);
+        assert_eq!(
+            (status, failed),
+            (Status::InvalidParameter, 7),
+            "count {count}"
+        );
+    }
+    assert_eq!(common::bits(&s), common::bits(&s0), "untouched");
+    // One bad bond among four: the others turned, it untouched and named.
+    let mut states = [s0; 4];
+    let mut normals = [normal; 4];
+    normals[2] = [0.0; 3];
+    let status = dembond_bond_project_shear_batch(
+        &p,
+        4,
+        states.as_mut_ptr().cast(),
+        normals.as_ptr().cast(),
+        &mut failed,
+    );
+    assert_eq!((status, failed), (Status::NonFiniteInput, 2));
+    let mut one = s0;
+    assert_eq!(
+        dembond_bond_project_shear(&p, one.as_mut_ptr(), n),
+        Status::Ok
+    );
+    assert_ne!(
+        common::bits(&one),
+        common::bits(&s0),
+        "the projection turns the force"
+    );
+    for (i, st) in states.iter().enumerate() {
+        let expected = if i == 2 { &s0 } else { &one };
+        assert_eq!(common::bits(st), common::bits(expected), "bond {i}");
+    }
+}
+
 #[test]
 fn a_batch_count_that_no_array_can_have_is_refused() {
     let (p, _, state) = created(LawKind::ExponentialSoftening);
@@ -97,6 +234,7 @@ fn every_entry_refuses_the_states_that_update_refuses() {
         (DEMBOND_SLOT_TAG, other_law, Status::LawMismatch),
     ];
     let normal = [0.0, 0.6, 0.8];
+    let d3 = [1e-9, 0.0, 0.0];
     for (slot, value, status) in corruptions {
         let mut bad = good;
         bad[slot] = value;
@@ -114,6 +252,14 @@ fn every_entry_refuses_the_states_that_update_refuses() {
             (
                 "project_shear",
                 dembond_bond_project_shear(&p, s, normal.as_ptr()),
+            ),
+            (
+                "project_update_3d",
+                dembond_bond_project_update_3d(&p, s, normal.as_ptr(), -1e-9, d3.as_ptr(), &mut r),
+            ),
+            (
+                "project_shear_batch",
+                dembond_bond_project_shear_batch(&p, 1, s, normal.as_ptr(), null_mut()),
             ),
         ];
         for (entry, got) in statuses {

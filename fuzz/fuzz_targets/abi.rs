@@ -157,6 +157,49 @@ fn readers(data: &mut &[u8], params: &LawParams, state: &mut Block) {
     let normal: [f64; 3] = take(data, [0.0, 0.0, 1.0]);
     guarded(state, |st| dembond_bond_project_shear(params, st, normal.as_ptr()));
     guarded(state, |st| dembond_bond_project_shear(null(), st, normal.as_ptr()));
+    projections(data, params, state);
+}
+
+/// The fused projection and update (the two calls' result in turn, bit for bit, or an error and
+/// the state untouched) and the batched projection (each bond as its single call leaves it).
+fn projections(data: &mut &[u8], params: &LawParams, state: &mut Block) {
+    let normal: [f64; 3] = take(data, [0.6, 0.0, 0.8]);
+    let du_n = take(data, -1e-9f64);
+    let du_s: [f64; 3] = take(data, [1e-9, 0.0, 0.0]);
+    let mut two = *state;
+    let two_ok = dembond_bond_project_shear(params, two.as_mut_ptr(), normal.as_ptr()) == Status::Ok
+        && dembond_bond_update_3d(params, two.as_mut_ptr(), du_n, du_s.as_ptr(), null_mut())
+            == Status::Ok;
+    let mut r = Response::default();
+    let pick = take(data, 0u8);
+    let o = if pick & 1 == 0 { &mut r as *mut Response } else { null_mut() };
+    let (n, d) = (normal.as_ptr(), du_s.as_ptr());
+    let s = guarded(state, |st| dembond_bond_project_update_3d(params, st, n, du_n, d, o));
+    assert_eq!(s == Status::Ok, two_ok, "fused {s:?}");
+    if s == Status::Ok {
+        assert_eq!(bits(state), bits(&two), "fused against the two calls");
+    }
+    let mut states = [*state; 2];
+    let before = states;
+    let normals: [f64; 6] = take(data, [0.0, 0.0, 1.0, 0.0, 1.0, 0.0]);
+    let count = match (pick >> 1) % 5 {
+        k @ 0..=2 => k as usize,
+        3 => usize::MAX,
+        _ => isize::MAX as usize / 8,
+    };
+    let mut failed = usize::MAX;
+    let sp = states.as_mut_ptr().cast();
+    let s = valid(dembond_bond_project_shear_batch(params, count, sp, normals.as_ptr(), &mut failed));
+    if count > 2 {
+        assert_ne!(s, Status::Ok);
+        assert_eq!(states.map(|b| bits(&b)), before.map(|b| bits(&b)));
+        return;
+    }
+    for i in 0..count {
+        let mut one = before[i];
+        dembond_bond_project_shear(params, one.as_mut_ptr(), normals[3 * i..].as_ptr());
+        assert_eq!(bits(&states[i]), bits(&one), "batched bond {i}");
+    }
 }
 
 fuzz_target!(|bytes: &[u8]| {

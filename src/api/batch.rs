@@ -5,7 +5,8 @@
 
 use super::checks::{checked_state, increments_finite, intact_and_valid, state_ok};
 use super::step::{
-    elastic_step, elastic_store, response, step_checked_not_elastic, step_general, step_validated,
+    elastic_step, elastic_store, response, step_checked, step_checked_not_elastic, step_general,
+    step_validated,
 };
 use super::types::{Error, LawParams, Response, Result, Status};
 use crate::laws::curve::Inversion;
@@ -273,7 +274,7 @@ fn paper_lanes<const DIM: usize>(
             let result = if valid {
                 step_checked_not_elastic(law, block, du_n[i], s)
             } else {
-                step_validated(law, block, du_n[i], s)
+                step_checked(law, block, du_n[i], s)
             };
             if let Err(e) = result {
                 record(i, e, first);
@@ -346,7 +347,7 @@ fn finish_lane(
 
 /// One bond of the batch out of line: a valid one the elastic step if it takes it, else the rest
 /// of the update ([`step_checked_not_elastic`], its checks passed here); any other one
-/// [`step_validated`], which names the check that fails (the error, of bond `i`, goes to `first`
+/// [`step_checked`], which names the check that fails (the error, of bond `i`, goes to `first`
 /// unless one is there). Returns whether the step was elastic.
 #[inline(always)]
 fn update_out_of_line<const DIM: usize>(
@@ -364,7 +365,7 @@ fn update_out_of_line<const DIM: usize>(
     let result = if valid {
         step_checked_not_elastic(law, block, du_n, du_s)
     } else {
-        step_validated(law, block, du_n, du_s)
+        step_checked(law, block, du_n, du_s)
     };
     if let Err(e) = result {
         first.get_or_insert((i, e));

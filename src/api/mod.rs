@@ -146,6 +146,17 @@ pub fn project_shear(
     normal: [f64; 3],
 ) -> Result<()> {
     let law = params.validate()?;
+    project_validated(&law, state, normal)
+}
+
+/// [`project_shear`] with a validated law: the state checked in place (the checks only read it),
+/// and only the shear force written.
+#[inline(always)]
+fn project_validated(
+    law: &laws::Law,
+    state: &mut [f64; STATE_LEN],
+    normal: [f64; 3],
+) -> Result<()> {
     let len = laws::norm3(normal);
     if !(len.is_finite() && len > 0.0) {
         return Err(Error::new(
@@ -153,18 +164,8 @@ pub fn project_shear(
             format!("normal {normal:?} must be a finite non-zero vector"),
         ));
     }
-    let mut st = checked_copy(&law, state)?;
-    let n = laws::scale3(normal, 1.0 / len);
-    let f = st.force_shear;
-    let before = laws::norm3(f);
-    let dot = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
-    let projected: [f64; 3] = std::array::from_fn(|i| f[i] - dot * n[i]);
-    let after = laws::norm3(projected);
-    let rotated = if after > 0.0 {
-        laws::scale3(projected, before / after)
-    } else {
-        [0.0; 3]
-    };
+    let st = checks::checked_state(law, state)?;
+    let rotated = rotated_shear(st.force_shear, normal, len);
     if !rotated.iter().all(|x| x.is_finite()) {
         return Err(Error::new(
             Status::NonFiniteInput,
@@ -172,6 +173,91 @@ pub fn project_shear(
         ));
     }
     st.force_shear = rotated;
-    *state = *st.as_array();
     Ok(())
+}
+
+/// The shear force `f` turned into the plane normal to `normal` (of length `len`), its magnitude
+/// kept: the part of `f` in the plane, scaled back to |f| (zero when nothing of `f` lies in it).
+#[inline(always)]
+fn rotated_shear(f: [f64; 3], normal: [f64; 3], len: f64) -> [f64; 3] {
+    let n = laws::scale3(normal, 1.0 / len);
+    let before = laws::norm3(f);
+    let dot = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
+    let projected: [f64; 3] = std::array::from_fn(|i| f[i] - dot * n[i]);
+    let after = laws::norm3(projected);
+    if after > 0.0 {
+        laws::scale3(projected, before / after)
+    } else {
+        [0.0; 3]
+    }
+}
+
+/// [`project_shear`] then [`advance`] in one call, as a 3D host whose contact frame turns calls
+/// them every step: the stored shear force turned into the tangent plane of `normal`, then the
+/// update by `du_n` and `du_s` (m), with the parameters validated once. The result is the two
+/// calls' in turn, bit for bit; the state is untouched when either fails (with that one's error).
+pub fn project_advance(
+    params: &LawParams,
+    state: &mut [f64; STATE_LEN],
+    normal: [f64; 3],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    project_step(&params.validate()?, state, normal, du_n, du_s)
+}
+
+/// [`project_advance`] with the response of [`update_3d`].
+pub fn project_update_3d(
+    params: &LawParams,
+    state: &mut [f64; STATE_LEN],
+    normal: [f64; 3],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Response> {
+    let law = params.validate()?;
+    let step = project_step(&law, state, normal, du_n, du_s)?;
+    Ok(step::response(&law, BondState::from_slice(state), step))
+}
+
+/// The projection and the step of [`project_advance`] with a validated law. The projection
+/// has checked the state and changed only its shear force, to finite values, so the state
+/// passes those checks still (the step does not make them again), and a step that fails is
+/// undone by putting the force back.
+#[inline(always)]
+fn project_step(
+    law: &laws::Law,
+    state: &mut [f64; STATE_LEN],
+    normal: [f64; 3],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    let before = BondState::from_slice(state).force_shear;
+    project_validated(law, state, normal)?;
+    step::step_on_checked_state(law, state, du_n, du_s).inspect_err(|_| {
+        BondState::from_slice_mut(state).force_shear = before;
+    })
+}
+
+/// [`project_shear`] for many bonds of one type: bond `i`'s shear force turned into the tangent
+/// plane of `normals[3i..3i + 3]`, with the parameters validated once. Every bond is processed;
+/// a bond with bad input is left untouched, and the first failure is returned with its index.
+pub fn project_shear_batch(
+    params: &LawParams,
+    states: &mut [[f64; STATE_LEN]],
+    normals: &[f64],
+) -> std::result::Result<(), (usize, Error)> {
+    let law = params.validate().map_err(|e| (0, e))?;
+    if normals.len() != 3 * states.len() {
+        return Err((
+            0,
+            Error::new(Status::InvalidParameter, "batch: array lengths differ"),
+        ));
+    }
+    let mut first: Option<(usize, Error)> = None;
+    for (i, (block, n)) in states.iter_mut().zip(normals.chunks_exact(3)).enumerate() {
+        if let Err(e) = project_validated(&law, block, [n[0], n[1], n[2]]) {
+            first.get_or_insert((i, e));
+        }
+    }
+    first.map_or(Ok(()), Err)
 }

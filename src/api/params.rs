@@ -5,8 +5,45 @@ use super::types::{AreaKind, Error, Geometry, LawParams, Result, Status, Strengt
 use crate::laws::{self, BondStrength, InversionMethod, LawKind, Newton};
 
 impl LawParams {
-    /// Check every value and return the validated law.
+    /// Check every value and return the validated law. Every entry validates its parameters, a
+    /// host that calls once per bond and step the same ones each time: the common case, every
+    /// value valid, is one expression of compares without branches ([`LawParams::all_valid`]);
+    /// only when it fails does [`LawParams::diagnose`] check each value to name the fault.
+    /// Both build the law by [`LawParams::law`], so it is the same to the bit.
+    #[inline]
     pub fn validate(&self) -> Result<laws::Law> {
+        match self.all_valid() {
+            Some((kind, method)) => Ok(self.law(kind, method)),
+            None => self.diagnose(),
+        }
+    }
+
+    /// The law and the inversion method when every value passes the checks of
+    /// [`LawParams::diagnose`], as one expression of non-short-circuit tests; None otherwise.
+    #[inline(always)]
+    fn all_valid(&self) -> Option<(LawKind, InversionMethod)> {
+        use super::checks::positive_finite;
+        let kind = LawKind::from_id(self.law)?;
+        let method = InversionMethod::from_id(self.inversion)?;
+        let t = self.newton_relative_tolerance;
+        let ok = positive_finite(self.kn)
+            & positive_finite(self.ks)
+            & positive_finite(self.tensile_strength)
+            & positive_finite(self.shear_strength)
+            & self.friction.is_finite()
+            & (self.friction >= 0.0)
+            & (!kind.softens() | positive_finite(self.fracture_energy))
+            & (self.strength_unit <= StrengthUnit::Stress as u32)
+            & t.is_finite()
+            & (0.0..=Newton::LOOSEST_TOLERANCE).contains(&t)
+            & (self.newton_max_iterations <= Newton::MAX_ITERATIONS);
+        ok.then_some((kind, method))
+    }
+
+    /// The slow path of [`LawParams::validate`]: each check in turn, the first that fails named.
+    #[cold]
+    #[inline(never)]
+    fn diagnose(&self) -> Result<laws::Law> {
         let kind = self.kind()?;
         positive("kn", self.kn, "N/m")?;
         positive("ks", self.ks, "N/m")?;
@@ -27,13 +64,19 @@ impl LawParams {
                 self.strength_unit
             )));
         }
-        let newton = self.newton_options()?;
-        Ok(laws::Law {
+        let method = self.newton_method()?;
+        Ok(self.law(kind, method))
+    }
+
+    /// The law of parameters that passed the checks.
+    #[inline(always)]
+    fn law(&self, kind: LawKind, method: InversionMethod) -> laws::Law {
+        laws::Law {
             kind,
             kn: self.kn,
             ks: self.ks,
             friction: self.friction,
-            newton,
+            newton: self.newton(method),
             compliance_normal: 1.0 / self.kn,
             compliance_shear: 1.0 / self.ks,
             fracture_energy: if kind.softens() {
@@ -42,11 +85,11 @@ impl LawParams {
                 0.0
             },
             state_tag: crate::state::tag(kind as u32, self.fingerprint(kind)),
-        })
+        }
     }
 
-    /// The inversion options: the method, and the tolerance and cap with their defaults for 0.
-    fn newton_options(&self) -> Result<Newton> {
+    /// The checks of the inversion options (the tolerance, the cap and the method), in turn.
+    fn newton_method(&self) -> Result<InversionMethod> {
         let tolerance = self.newton_relative_tolerance;
         if !(tolerance.is_finite() && (0.0..=Newton::LOOSEST_TOLERANCE).contains(&tolerance)) {
             return Err(param(format!(
@@ -64,7 +107,7 @@ impl LawParams {
                 self.newton_max_iterations
             )));
         }
-        let method = InversionMethod::from_id(self.inversion).ok_or_else(|| {
+        InversionMethod::from_id(self.inversion).ok_or_else(|| {
             param(format!(
                 "inversion: unknown method {} ({})",
                 self.inversion,
@@ -72,11 +115,17 @@ impl LawParams {
                     .map(|m| format!("{} {}", m as u32, m.key()))
                     .join(", ")
             ))
-        })?;
+        })
+    }
+
+    /// The inversion options of checked parameters: the method, and the tolerance and cap with
+    /// their defaults for 0.
+    #[inline(always)]
+    fn newton(&self, method: InversionMethod) -> Newton {
         let default = Newton::default();
-        Ok(Newton {
-            tolerance: if tolerance > 0.0 {
-                tolerance
+        Newton {
+            tolerance: if self.newton_relative_tolerance > 0.0 {
+                self.newton_relative_tolerance
             } else {
                 default.tolerance
             },
@@ -86,7 +135,7 @@ impl LawParams {
                 default.max_iterations
             },
             method,
-        })
+        }
     }
 
     /// The fingerprint that the tag of a state created with these parameters carries
@@ -274,4 +323,88 @@ pub fn bond_strength(params: &LawParams, geometry: &Geometry) -> Result<BondStre
         ));
     }
     Ok(strength)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The branch-free check accepts exactly what the value-by-value one accepts, and both give
+    /// the same law to the bit: every field over its edge values (signed zeros, subnormals, the
+    /// limits, infinities, NaN), one field at a time and in pairs.
+    #[test]
+    fn the_fast_check_accepts_what_the_slow_one_does() {
+        let reals = [
+            0.0,
+            -0.0,
+            f64::from_bits(1),
+            -f64::from_bits(1),
+            1e-3,
+            1.0000000000000002e-3,
+            0.5,
+            1.0,
+            -1.0,
+            33e9,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let ids = [0, 1, 2, 3, 4, 5, 1000, 1001, u32::MAX];
+        let base = LawParams::new(
+            LawKind::ExponentialSoftening,
+            33e9,
+            16.5e9,
+            35e3,
+            35e3,
+            0.5,
+            25.0,
+        );
+        type Set = fn(&mut LawParams, f64, u32);
+        let fields: [Set; 11] = [
+            |p, _, i| p.law = i,
+            |p, _, i| p.strength_unit = i,
+            |p, x, _| p.kn = x,
+            |p, x, _| p.ks = x,
+            |p, x, _| p.tensile_strength = x,
+            |p, x, _| p.shear_strength = x,
+            |p, x, _| p.friction = x,
+            |p, x, _| p.fracture_energy = x,
+            |p, x, _| p.newton_relative_tolerance = x,
+            |p, _, i| p.newton_max_iterations = i,
+            |p, _, i| p.inversion = i,
+        ];
+        let compare = |p: &LawParams| {
+            let slow = p.diagnose();
+            let fast = p.all_valid().map(|(kind, method)| p.law(kind, method));
+            assert_eq!(fast.is_some(), slow.is_ok(), "{p:?}: {slow:?}");
+            if let (Some(f), Ok(s)) = (fast, slow) {
+                assert_eq!(format!("{f:?}"), format!("{s:?}"), "{p:?}");
+                assert_eq!(f.state_tag.to_bits(), s.state_tag.to_bits());
+            }
+        };
+        let mut accepted = 0;
+        for kind in LawKind::all() {
+            let base = LawParams {
+                law: kind as u32,
+                ..base
+            };
+            for (a, set_a) in fields.iter().enumerate() {
+                for (x, i) in reals.iter().zip(ids.iter().cycle()) {
+                    let mut p = base;
+                    set_a(&mut p, *x, *i);
+                    compare(&p);
+                    for set_b in &fields[a + 1..] {
+                        for (y, j) in reals.iter().zip(ids.iter().rev().cycle()) {
+                            let mut q = p;
+                            set_b(&mut q, *y, *j);
+                            compare(&q);
+                            accepted += q.validate().is_ok() as u32;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(accepted > 1000, "{accepted} accepted cases");
+    }
 }

@@ -3,7 +3,7 @@
 //! once finite), else the law's full update, undone when it overflows. The state is untouched on
 //! every error.
 
-use super::checks::checked_state;
+use super::checks::{checked_state, increments_finite, intact_and_valid, state_ok};
 use super::types::{Error, Response, Result, Status};
 use crate::laws::{self, Step};
 use crate::state::{BondState, STATE_LEN};
@@ -51,9 +51,55 @@ pub(super) fn elastic_store<const DIM: usize>(
 }
 
 /// One update with a validated law, without building the response. The state is untouched on
-/// error.
+/// error. First the batch loop's test and elastic step ([`intact_and_valid`], [`elastic_store`]),
+/// the common case of a host that calls once per bond and step; then the checks of the
+/// increments and of the state as one expression ([`increments_finite`], [`state_ok`]), as the
+/// batch's out-of-line bonds make them; only when those fail does [`step_checked`] make each in
+/// turn to name the fault. Each path gives [`step_checked`]'s result.
 #[inline(always)]
 pub(super) fn step_validated(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    let st = BondState::from_slice_mut(block);
+    if intact_and_valid::<3>(law, st, du_n, du_s) && elastic_store::<3>(law, st, du_n, du_s) {
+        return Ok(Step::default());
+    }
+    if !(increments_finite(du_n, du_s) & state_ok(law, st)) {
+        return step_checked(law, block, du_n, du_s);
+    }
+    if elastic_step::<3>(law, st, du_n, du_s) {
+        return Ok(Step::default());
+    }
+    step_checked_not_elastic(law, block, du_n, du_s)
+}
+
+/// [`step_validated`] on a state that [`checked_state`] has accepted (its checks are not made
+/// again): the increments' check, then the elastic step or the rest of the update.
+#[inline(always)]
+pub(super) fn step_on_checked_state(
+    law: &laws::Law,
+    block: &mut [f64; STATE_LEN],
+    du_n: f64,
+    du_s: [f64; 3],
+) -> Result<Step> {
+    if !increments_finite(du_n, du_s) {
+        return step_checked(law, block, du_n, du_s);
+    }
+    if elastic_step::<3>(law, BondState::from_slice_mut(block), du_n, du_s) {
+        return Ok(Step::default());
+    }
+    step_checked_not_elastic(law, block, du_n, du_s)
+}
+
+/// [`step_validated`] with each check made in turn: the increments, the state, then the fast
+/// paths and the general update. The state is untouched on error. Out of line: it runs for the
+/// bonds whose checks failed as one expression, most of which it refuses.
+#[cold]
+#[inline(never)]
+pub(super) fn step_checked(
     law: &laws::Law,
     block: &mut [f64; STATE_LEN],
     du_n: f64,
@@ -65,9 +111,6 @@ pub(super) fn step_validated(
             format!("increment: du_n = {du_n}, du_s = {du_s:?} must be finite (m)"),
         ));
     }
-    // On the view that checked_state returns, not through a helper that takes the block: the
-    // compiler then keeps the stored forces for the caller's response instead of reloading the
-    // block (docs/performance.md).
     let st = checked_state(law, block)?;
     if let Some(step) = fast_paths(law, st, du_n, du_s) {
         return Ok(step);

@@ -1,7 +1,8 @@
 //! The bond entries of the C ABI: validate, create, update (one bond or a batch), query and the
-//! 3D shear projection. Each is [`crate::api`]'s function behind the guards of the parent module.
+//! 3D shear projection (alone, batched, or fused with the update). Each is [`crate::api`]'s
+//! function behind the guards of the parent module.
 
-use super::{fail, null, remember};
+use super::{fail, forget, null, remember};
 use crate::api::{self, BondProperties, DirectionLimits, Geometry, LawParams, Response, Status};
 use crate::state::STATE_LEN;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -143,13 +144,8 @@ fn batch<const DIM: usize>(
     if count == 0 {
         return Status::Ok;
     }
-    if count > MAX_BATCH {
-        return fail(api::Error {
-            status: Status::InvalidParameter,
-            message: format!(
-                "count {count} exceeds what an array of state blocks can hold ({MAX_BATCH})"
-            ),
-        });
+    if let Some(status) = too_many(count) {
+        return status;
     }
     if states.is_null() {
         return null("states");
@@ -170,7 +166,28 @@ fn batch<const DIM: usize>(
         )
     };
     let o = (!out.is_null()).then(|| unsafe { std::slice::from_raw_parts_mut(out, count) });
-    match api::update_batch::<DIM>(p, st, dn, ds, o) {
+    batch_result(api::update_batch::<DIM>(p, st, dn, ds, o), failed_index)
+}
+
+/// A batch `count` beyond [`MAX_BATCH`], refused (its error recorded), or None.
+fn too_many(count: usize) -> Option<Status> {
+    (count > MAX_BATCH).then(|| {
+        fail(api::Error {
+            status: Status::InvalidParameter,
+            message: format!(
+                "count {count} exceeds what an array of state blocks can hold ({MAX_BATCH})"
+            ),
+        })
+    })
+}
+
+/// A batch's status: OK, or its first failure recorded with the bond's index (also into
+/// `*failed_index` when that is not null).
+fn batch_result(
+    result: std::result::Result<(), (usize, api::Error)>,
+    failed_index: *mut usize,
+) -> Status {
+    match result {
         Ok(()) => Status::Ok,
         Err((i, e)) => {
             if let Some(f) = unsafe { failed_index.as_mut() } {
@@ -263,6 +280,78 @@ pub extern "C" fn dembond_bond_project_shear(
             None => return null("normal"),
         };
         api::project_shear(p, s, n).map_or_else(fail, |_| Status::Ok)
+    })
+}
+
+/// `dembond_bond_project_shear` then `dembond_bond_update_3d` in one call, as a 3D host whose
+/// contact frame turns calls them every step: the stored shear force turned into the tangent
+/// plane of `normal[3]`, then the update by `du_n` (m) and `du_s[3]` (m). The result is the two
+/// calls' in turn, bit for bit, for less than they cost (the parameters are validated once).
+/// `out` may be null. On any error the state is untouched, the projection included.
+#[no_mangle]
+pub extern "C" fn dembond_bond_project_update_3d(
+    params: *const LawParams,
+    state: *mut f64,
+    normal: *const f64,
+    du_n: f64,
+    du_s: *const f64,
+    out: *mut Response,
+) -> Status {
+    guard!({
+        let (p, s) = (arg!(params), state_block!(state));
+        let Some(&n) = (unsafe { (normal as *const [f64; 3]).as_ref() }) else {
+            return null("normal");
+        };
+        let Some(&d) = (unsafe { (du_s as *const [f64; 3]).as_ref() }) else {
+            return null("du_s");
+        };
+        if out.is_null() {
+            return api::project_advance(p, s, n, du_n, d).map_or_else(fail, |_| Status::Ok);
+        }
+        match api::project_update_3d(p, s, n, du_n, d) {
+            Ok(r) => {
+                write_response(out, r);
+                Status::Ok
+            }
+            Err(e) => fail(e),
+        }
+    })
+}
+
+/// Batched `dembond_bond_project_shear` over `count` bonds of one type: `states` holds `count`
+/// blocks and `normals` `3*count` components, one normal a bond. Every bond is processed; bonds
+/// with bad input are left untouched and the first failure is returned, with its index in
+/// `*failed_index` (may be null; untouched on success).
+#[no_mangle]
+pub extern "C" fn dembond_bond_project_shear_batch(
+    params: *const LawParams,
+    count: usize,
+    states: *mut f64,
+    normals: *const f64,
+    failed_index: *mut usize,
+) -> Status {
+    guard!({
+        let p = arg!(params);
+        if count == 0 {
+            return Status::Ok;
+        }
+        if let Some(status) = too_many(count) {
+            return status;
+        }
+        if states.is_null() {
+            return null("states");
+        }
+        if normals.is_null() {
+            return null("normals");
+        }
+        // SAFETY: the caller gives `count` state blocks and `3*count` normal components.
+        let (st, n) = unsafe {
+            (
+                std::slice::from_raw_parts_mut(states as *mut [f64; STATE_LEN], count),
+                std::slice::from_raw_parts(normals, 3 * count),
+            )
+        };
+        batch_result(api::project_shear_batch(p, st, n), failed_index)
     })
 }
 

@@ -4,7 +4,7 @@
 //! functions in C), so that a name is defined once. Keys are static NUL-terminated strings;
 //! a key given to a `*_from_key` function may spell `_` as `-`.
 
-use super::{fail, null, remember};
+use super::{fail, forget, null, remember};
 use crate::api::{self, Status};
 use crate::laws::{InversionMethod, LawKind};
 use crate::state::slot;

@@ -18,6 +18,7 @@ use crate::laws::Newton;
 use crate::state::{slot, STATE_LEN};
 use std::cell::RefCell;
 use std::ffi::c_char;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// ABI version of this library; compare with `dembond_abi_version()` at run time. The shared
 /// library's soname is `libdembond.so.DEMBOND_ABI_VERSION`.
@@ -99,12 +100,28 @@ thread_local! {
     static LAST_ERROR: RefCell<String> = const { RefCell::new(String::new()) };
 }
 
+/// Whether any thread has recorded an error yet. Every successful call must leave its thread's
+/// message empty; a thread's message can only be non-empty after that thread set this flag, which
+/// it then sees set (its own earlier store), so while no call has failed, a success skips the
+/// thread-local access (in a shared library, a call into the dynamic linker per access).
+static ANY_ERROR: AtomicBool = AtomicBool::new(false);
+
+/// Record `message` (never empty) as this thread's last error.
 fn remember(message: &str) {
+    ANY_ERROR.store(true, Ordering::Relaxed);
     LAST_ERROR.with(|e| {
         let mut e = e.borrow_mut();
         e.clear();
         e.push_str(message);
     });
+}
+
+/// Empty this thread's last error, after a call that succeeded.
+#[inline(always)]
+fn forget() {
+    if ANY_ERROR.load(Ordering::Relaxed) {
+        LAST_ERROR.with(|e| e.borrow_mut().clear());
+    }
 }
 
 fn fail(e: api::Error) -> Status {
@@ -123,7 +140,7 @@ macro_rules! guard {
         let outcome = catch_unwind(AssertUnwindSafe(|| -> Status { $body }));
         match outcome {
             Ok(Status::Ok) => {
-                remember("");
+                forget();
                 Status::Ok
             }
             Ok(status) => status,
