@@ -6,7 +6,7 @@
  * u_e first, then opened by 1 pm a step). Under valgrind --tool=callgrind each mode's loop is
  * dumped on its own (CALLGRIND_DUMP_STATS_AT), so Ir of a dump / calls is the instructions per
  * call (the loop's own few included; the "loop only" mode shows them). scripts/abi_calls.sh
- * builds it and runs both.
+ * builds it and runs both. Only the first two libraries get the ratio column.
  *   cc -O2 benches/abi_calls.c -Iinclude -ldl -o target/abi_calls
  *   target/abi_calls [-n BONDS] [-s STEPS] [-r ROUNDS] [-m MODE] LIB.so [LIB.so ...]
  */
@@ -251,6 +251,8 @@ int main(int argc, char **argv)
       else printf(" %11s", "n/a");
     if (nlibs > 1 && libs[0].best[m] < 1e300 && libs[1].best[m] < 1e300)
       printf(" %10.3f", libs[1].best[m] / libs[0].best[m]);
+    else if (nlibs > 1)
+      printf(" %10s", "n/a");
     printf("\n");
   }
   for (int i = 0; i < nlibs; i++) printf("# lib%d: %s\n", i, libs[i].path);

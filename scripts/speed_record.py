@@ -14,7 +14,9 @@ tracked files outside results/ have uncommitted changes) and the CPU (`model nam
   - hosts/yade/bench/run.sh and hosts/lammps/bench/throughput.py: particle-steps/s per law or
     bond style and thread/rank count;
   - scripts/speed_ratio.sh: the driver-to-YADE ratios (median, range, best against best);
-  - scripts/speed_builds.sh: the medians of the new/old ratios.
+  - scripts/speed_builds.sh: the medians of the new/old ratios;
+  - scripts/abi_calls.sh: the C ABI's ns and instructions per call of each entry (the old
+    build's figure, when it ran one, in the note).
 
 Where one text holds both the driver's layer and YADE CPM (scripts/speed.sh), the one-thread
 ratio of that run is added too.
@@ -79,6 +81,7 @@ RATIO_ROW = re.compile(
     r"^ratio, (paper start|from the force): median ([\d.]+) \(range ([\d.]+)-([\d.]+)"
     r"(?: over (\d+) rounds)?\); best against best ([\d.]+)"
 )
+ABI_CALL_ROW = re.compile(r"^abi_calls (ns|instructions) (.+?): (?:old ([\d.]+) )?new ([\d.]+)\s*$")
 BUILDS_ROW = re.compile(
     r"^median new/old: elastic 1e5 ([\d.]+), elastic 1e6 ([\d.]+), layer time ([\d.]+)"
 )
@@ -160,6 +163,12 @@ def parse(text):
             unit = "ratio (driver / YADE CPM, 1 thread)"
             for what, v in (("median", med), ("min", lo), ("max", hi), ("best against best", best)):
                 rows.append(("driver_vs_yade", f"{start_}, {what}", v, unit, note))
+            continue
+        m = ABI_CALL_ROW.match(line)
+        if m:
+            unit, mode, old, new = m.groups()
+            note = f"old build's figure {old}" if old else ""
+            rows.append(("abi_call", mode, new, f"{unit} per call", note))
             continue
         m = BUILDS_ROW.match(line)
         if m:
