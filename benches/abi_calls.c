@@ -7,8 +7,8 @@
  * dumped on its own (CALLGRIND_DUMP_STATS_AT), so Ir of a dump / calls is the instructions per
  * call (the loop's own few included; the "loop only" mode shows them). scripts/abi_calls.sh
  * builds it and runs both. Only the first two libraries get the ratio column.
- *   cc -O2 benches/abi_calls.c -Iinclude -ldl -o target/abi_calls
- *   target/abi_calls [-n BONDS] [-s STEPS] [-r ROUNDS] [-m MODE] LIB.so [LIB.so ...]
+ *   cc -O2 benches/abi_calls.c -Iinclude -ldl -o target/abi_calls/abi_calls
+ *   target/abi_calls/abi_calls [-n BONDS] [-s STEPS] [-r ROUNDS] [-m MODE] LIB.so [LIB.so ...]
  */
 #include <dlfcn.h>
 #include <stdio.h>
