@@ -29,19 +29,22 @@ fn softened() -> (LawParams, [f64; DEMBOND_STATE_LEN]) {
     (p, s)
 }
 
+/// A softened bond with a shear force, and a normal that turns it.
+fn sheared() -> (LawParams, [f64; DEMBOND_STATE_LEN], [f64; 3]) {
+    let (p, mut s0) = softened();
+    s0[DEMBOND_SLOT_FORCE_SHEAR] = 1e3;
+    (p, s0, [0.6, 0.0, 0.8])
+}
+
 /// The fused projection and update, and the batched projection, refuse each bad input with its
-/// status and touch nothing: null pointers, a zero or non-finite normal, non-finite increments
-/// (after a projection that would have turned the force: that too is undone), a batch count no
-/// array can have; a batch with one bad bond processes the others and names it.
+/// status and touch nothing: a zero or non-finite normal, a null normal or increment, non-finite
+/// increments (after a projection that would have turned the force: that too is undone).
 #[test]
 fn the_fused_and_batched_projections_refuse_bad_input_and_touch_nothing() {
     type Call<'a> = Box<dyn Fn(&mut [f64; DEMBOND_STATE_LEN]) -> Status + 'a>;
-    let (p, mut s0) = softened();
-    s0[DEMBOND_SLOT_FORCE_SHEAR] = 1e3; // a shear force that this normal turns
-    let normal = [0.6, 0.0, 0.8];
+    let (p, s0, normal) = sheared();
     let d3 = [1e-9, 0.0, 0.0];
     let null = std::ptr::null::<f64>();
-    let mut r = Response::default();
     let fused = |s: &mut [f64; DEMBOND_STATE_LEN], n: *const f64, du_n: f64, d: *const f64| {
         dembond_bond_project_update_3d(&p, s.as_mut_ptr(), n, du_n, d, null_mut())
     };
@@ -100,7 +103,16 @@ fn the_fused_and_batched_projections_refuse_bad_input_and_touch_nothing() {
         assert_eq!(call(&mut s), *status, "{what}");
         assert_eq!(common::bits(&s), common::bits(&s0), "{what}: untouched");
     }
-    // Null parameters, state and arrays.
+}
+
+/// The projection entries refuse null parameters, states and arrays and a batch count no array
+/// can have; a batch with one bad bond processes the others and names it.
+#[test]
+fn the_projection_entries_refuse_null_pointers_and_name_a_bad_bond() {
+    let (p, s0, normal) = sheared();
+    let d3 = [1e-9, 0.0, 0.0];
+    let null = std::ptr::null::<f64>();
+    let mut r = Response::default();
     let mut s = s0;
     let sp = s.as_mut_ptr();
     let n = normal.as_ptr();
