@@ -195,11 +195,25 @@ def check_refusals(t, work):
             ("snap",))
 
 
+def check_reach(t, work):
+    """An intact bond pulled past half of bond_reach must stop the run, not vanish unseen."""
+    s = formation_script(1e-9, extra="bond_reach 1e-4").replace("string contact_bond", "string exponential_softening")
+    try:
+        run_liggghts(s.split("unfix pull")[0], work, "reach")
+        text = "(it ran)"
+    except RuntimeError as e:
+        text = str(e)
+    line = next((l for l in text.splitlines() if re.match(r"ERROR( on proc \d+)?: ", l)), text.splitlines()[0])
+    t.check("raise bond_reach" in line and "atoms 1 and 2" in line,
+            f"a bond opened past half of bond_reach 1e-4 stops: {line.strip()[:200]}")
+
+
 def main():
     require_host()
     t = Tally()
     work = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/dembond-liggghts-usage")
     check_refusals(t, work)
+    check_reach(t, work)
     check_formation(t, work)
     check_type_pairs(t, work)
     check_block(t, work)

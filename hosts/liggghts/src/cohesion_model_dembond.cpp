@@ -171,6 +171,11 @@ void CohesionModel<COHESION_DEMBOND>::fail(int status, const char *what, const S
   char line[900];
   snprintf(line, sizeof line, "cohesion dembond: %s of the bond of atoms %d and %d: %s (%s)", what,
            atom->tag[data.i], atom->tag[data.j], dembond_status_message(status), msg);
+  stop(line);
+}
+
+void CohesionModel<COHESION_DEMBOND>::stop(const char *line)
+{
   // Error::one aborts without flushing and writes the screen only: say it in the log first.
   if (logfile) fprintf(logfile, "ERROR on proc %d: %s\n", comm->me, line);
   if (screen) fprintf(screen, "ERROR on proc %d: %s\n", comm->me, line);
@@ -205,9 +210,8 @@ bool CohesionModel<COHESION_DEMBOND>::bond_pair(SurfacesCloseData &data, ForceDa
     h[FLAG] = 1.0;
   } else if (data.shearupdate && state[DEMBOND_SLOT_BROKEN] == 0.0) {
     // Advance by this step's increments, from the velocities and spins the host holds when it
-    // computes forces; the stored shear force is first turned into the new tangent plane.
-    int st = dembond_bond_project_shear(&p, state, n);
-    if (st != DEMBOND_STATUS_OK) fail(st, "shear projection", data);
+    // computes forces; the stored shear force is first turned into the new tangent plane, in
+    // the same call as the update.
     const double *wi = atom->omega[data.i], *wj = atom->omega[data.j];
     const double spin[3] = {data.radi * wi[0] + data.radj * wj[0], data.radi * wi[1] + data.radj * wj[1],
                             data.radi * wi[2] + data.radj * wj[2]};
@@ -218,8 +222,18 @@ bool CohesionModel<COHESION_DEMBOND>::bond_pair(SurfacesCloseData &data, ForceDa
     const double vn = dot(vrel, n), dt = update->dt;
     const double du_n = -vn * dt;   // approach, compression positive (Eq. (7))
     const double du_s[3] = {(vrel[0] - vn * n[0]) * dt, (vrel[1] - vn * n[1]) * dt, (vrel[2] - vn * n[2]) * dt};
-    st = dembond_bond_update_3d(&p, state, du_n, du_s, NULL);
-    if (st != DEMBOND_STATUS_OK) fail(st, "update", data);
+    const int st = dembond_bond_project_update_3d(&p, state, n, du_n, du_s, NULL);
+    if (st != DEMBOND_STATUS_OK) fail(st, "shear projection and update", data);
+    // Past (1 + bond_reach)(r_i + r_j) LIGGGHTS no longer visits the pair and the bond would be
+    // dropped unseen: stop while it is still in sight, at half that reach.
+    if (state[DEMBOND_SLOT_BROKEN] == 0.0 && r > (1.0 + 0.5 * reach_) * data.radsum) {
+      char line[600];
+      snprintf(line, sizeof line,
+               "cohesion dembond: the intact bond of atoms %d and %d is open by %g of its radius sum, "
+               "past half of bond_reach %g; beyond bond_reach it would be lost: raise bond_reach",
+               atom->tag[data.i], atom->tag[data.j], r / data.radsum - 1.0, reach_);
+      stop(line);
+    }
   }
   if (state[DEMBOND_SLOT_BROKEN] != 0.0) {
     // Broken: the host's models take the pair over; the contact history is kept only while

@@ -42,6 +42,7 @@ class CohesionModel<COHESION_DEMBOND> : public CohesionModelBase {
   bool bond_pair(SurfacesCloseData &data, ForceData &i_forces, ForceData &j_forces);
   void read_keys(int ntypes);
   void fail(int status, const char *what, const SurfacesCloseData &data);
+  void stop(const char *line);
 
   int history_offset_;
   double gap_;     // bonds form where r < (1 + gap) (r_i + r_j) at formation
