@@ -18,7 +18,9 @@ if [ -f "$PLUGIN" ] && [ "$PLUGIN" -nt "$NEWEST" ]; then
   echo "plugin up to date: $PLUGIN"
   exit 0
 fi
-${CXX:-g++} -std=c++17 -O2 -g -fPIC -shared -DLAMMPS_SMALLBIG -ffp-contract=off \
+# -fno-math-errno: sqrt without the errno branch; -fopenmp-simd: the `omp simd` loops of the
+# bond kinematics vectorised (no OpenMP runtime). Neither changes a result.
+${CXX:-g++} -std=c++17 -O2 -g -fPIC -shared -DLAMMPS_SMALLBIG -ffp-contract=off -fno-math-errno -fopenmp-simd \
   -Wall -Wextra -Wno-unused-parameter \
   -I"$INC" -I"$VENV/include" -I"$REPO/include" \
   "$SRC"/*.cpp -o "$PLUGIN.tmp" \

@@ -19,6 +19,7 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 
 import math
+import os
 import re
 from pathlib import Path
 
@@ -30,7 +31,7 @@ R, RHO, KN, KS, SIG = 1e-3, 2400.0, 32e9, 16e9, 2.1e6
 STEPS = 2000
 
 
-def script(style):
+def script(style, plugin=PLUGIN):
     m = RHO * math.pi * R * R
     dt = 0.8 * math.sqrt(m / (6 * (KN + KS)))
     if style == "dembond":
@@ -48,7 +49,7 @@ def script(style):
         coeffs = [KN, KS, KS * R * R, KS * R * R, f_c, f_c, t_c, t_c, 0.0, 0.0, 0.0, 0.0]
         bond = "bond_style bpm/rotational\nbond_coeff 1 " + " ".join(repr(c) for c in coeffs) + "\n"
     return PREAMBLE_2D.format(cutoff=6 * R) + f"""processors * * 1
-plugin load {PLUGIN}
+plugin load {plugin}
 read_data hex.data
 set group all mass {fmt(m)}
 {bond}group free type 1
@@ -81,11 +82,23 @@ def main():
     n, nb = hex_layer.write(work / "hex.data", radius=R)
     print(f"hexagonal layer: {n} disks, {nb} bonds, {STEPS} steps")
     print(f"{'bond style':<14}{'ranks':>6}{'M particle-steps/s':>20}{'Bond share':>12}{'loop s':>9}")
-    for style in ("dembond", "bpm/spring", "bpm/rotational"):
+    # DEMBOND_BENCH_BASELINE_PLUGIN: another build of the plugin (e.g. from an older commit),
+    # run as the row "dembond/base" in the same run for a side-by-side comparison
+    base = os.environ.get("DEMBOND_BENCH_BASELINE_PLUGIN")
+    runs = [("dembond", "dembond", PLUGIN)] + ([("dembond/base", "dembond", base)] if base else [])
+    runs += [(style, style, PLUGIN) for style in ("bpm/spring", "bpm/rotational")]
+    rates = {}
+    for label, style, plugin in runs:
         for ranks in (1, 2):
-            log, _ = run_lammps(script(style), work, f"{style.replace('/', '_')}_{ranks}", ranks=ranks)
+            log, _ = run_lammps(script(style, plugin), work, f"{label.replace('/', '_')}_{ranks}", ranks=ranks)
             rate, share, t = parse(log)
-            print(f"{style:<14}{ranks:>6}{rate / 1e6:>20.2f}{share:>12.0%}{t:>9.2f}", flush=True)
+            rates[label, ranks] = rate
+            print(f"{label:<14}{ranks:>6}{rate / 1e6:>20.2f}{share:>12.0%}{t:>9.2f}", flush=True)
+    for ranks in (1, 2):
+        print(f"dembond / bpm/spring on {ranks} rank{'s' if ranks > 1 else ''}: "
+              f"{rates['dembond', ranks] / rates['bpm/spring', ranks]:.2f}x; "
+              f"/ bpm/rotational: {rates['dembond', ranks] / rates['bpm/rotational', ranks]:.2f}x"
+              + (f"; /base: {rates['dembond', ranks] / rates['dembond/base', ranks]:.2f}x" if base else ""))
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@
 #include "neighbor.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -429,17 +430,28 @@ void BondDembond::rebuild_refs()
   constexpr int V = FixDembondHistory::BOND_VECTOR_OFFSET;
   store.assign(by_type.size(), {});
   vectors.assign(by_type.size(), {});
+  pairs.assign(by_type.size(), {});
+  lengths.assign(by_type.size(), {});
+  directions.assign(by_type.size(), {});
+  const int nslot = atom->bond_per_atom;
+  auto slot = [&](int i, int m) { return m < 0 ? -1 : i * nslot + m; };
   for (size_t type = 1; type < by_type.size(); type++) {
     const std::vector<int> &list = by_type[type];
     store[type].resize(list.size() * DEMBOND_STATE_LEN);
     vectors[type].resize(list.size() * 3);
+    pairs[type].resize(list.size());
     for (size_t q = 0; q < list.size(); q++) {
       const Ref &r = refs[list[q]];
+      pairs[type][q] = Pair{r.ia, r.ib, slot(r.ia, r.ma), slot(r.ib, r.mb)};
       const double *b = r.k1 >= 0 ? history->block(r.i1, r.k1) : history->block(r.i2, r.k2);
       std::memcpy(&store[type][q * DEMBOND_STATE_LEN], b + S, sizeof(double) * DEMBOND_STATE_LEN);
       std::memcpy(&vectors[type][q * 3], b + V, sizeof(double) * 3);
     }
+    lengths[type].resize(list.size());
+    directions[type].resize(list.size() * 3);
+    for (size_t q = 0; q < list.size(); q++) set_directions(type, q);
   }
+  contrib.assign((size_t) nlocal * nslot * (dim == 3 ? CW3 : CW2), 0.0);
   cache_moves = history->moves;
   cache_lastcall = neighbor->lastcall;
   cache_generation = history->generation;
@@ -459,60 +471,121 @@ void BondDembond::compute(int eflag, int vflag)
   // At setup (run's first force call) no time passes: only what moved the atoms since the
   // bonds' last update (displace_atoms, change_box remap, set) advances them.
   const bool setup = update->setupflag;
-  contrib.assign((size_t) atom->nlocal * atom->bond_per_atom * (dim == 3 ? CW3 : CW2), 0.0);
+  const size_t scratch = std::min(CHUNK, max_type_count());
+  normal.resize(3 * scratch);
+  bond_vec.resize(3 * scratch);
+  bond_len.resize(scratch);
+  inv_len.resize(scratch);
+  set_arms(setup);
+  du_n.resize(scratch);
+  du_s.resize((dim == 3 ? 3 : 1) * scratch);
+  advanced.resize(scratch);
+  if (dim == 3) twist.resize(scratch);
   bool any_broke = false;
   for (int type = 1; type < (int) by_type.size(); type++) {
-    if (by_type[type].empty()) continue;
-    kinematics(type, setup);
-    advance(type, setup);
-    any_broke |= forces(type, eflag);
+    const size_t count = by_type[type].size();
+    for (size_t q0 = 0; q0 < count; q0 += CHUNK) {
+      const size_t q1 = std::min(count, q0 + CHUNK);
+      kinematics(type, setup, q0, q1);
+      advance(type, setup, q0, q1);
+      any_broke |= forces(type, eflag, q0, q1);
+    }
   }
   if (any_broke) drop_broken();
   sum_forces();
+  for (size_t c : cleared) std::fill_n(&contrib[c * (dim == 3 ? CW3 : CW2)], dim == 3 ? CW3 : CW2, 0.0);
+  cleared.clear();
 }
 
-/* The increments of the bonds of one type from the atoms' positions and spins
-   (dembond_kinematics.h): normal, du_n, du_s (2D: along t = z x n; 3D: the tangent vector),
-   the new bond vectors and (3D) the twist of the pair about the normal. */
-void BondDembond::kinematics(int type, bool setup)
+/* The length and direction of a bond's stored vector, computed as kinematics() computes them
+   for the new vector (the next step starts from them). */
+void BondDembond::set_directions(int type, size_t q)
 {
-  double **x = atom->x, **omega = atom->omega;
-  const double *radius = atom->radius;
-  const std::vector<int> &list = by_type[type];
-  const size_t count = list.size();
+  const double *d = &vectors[type][3 * q];
+  double *n = &directions[type][3 * q];
+  const double len = dim == 3 ? std::sqrt(dembond_kinematics::dot(d, d)) : std::sqrt(d[0] * d[0] + d[1] * d[1]);
+  const double inv = 1.0 / len;
+  for (int k = 0; k < 3; k++) n[k] = d[k] * inv;
+  lengths[type][q] = len;
+}
+
+/* Each atom's part of the step (local and ghost atoms: a bond may reach a ghost). At setup no
+   time passes: no turn. */
+void BondDembond::set_arms(bool setup)
+{
+  const double *omega = atom->omega[0], *radius = atom->radius;
+  const int nall = atom->nlocal + atom->nghost;
   const double dt = setup ? 0.0 : update->dt;
-  normal.resize(3 * count);
-  bond_vec.resize(3 * count);
-  du_n.resize(count);
-  du_s.resize((dim == 3 ? 3 : 1) * count);
-  advanced.assign(count, 1);
-  if (dim == 3) twist.assign(count, 0.0);
-  const double *old = vectors[type].data();
-  for (size_t q = 0; q < count; q++) {
-    const Ref &r = refs[list[q]];
-    const int a = r.ia, b = r.ib;
-    double *d = &bond_vec[3 * q], *n = &normal[3 * q];
-    const double *d0 = old + 3 * q;
-    d[0] = x[b][0] - x[a][0];
-    d[1] = x[b][1] - x[a][1];
-    d[2] = dim == 3 ? x[b][2] - x[a][2] : 0.0;
+  if (dim == 2) {
+    arms_2d.resize(nall);
+    for (int i = 0; i < nall; i++) arms_2d[i] = dembond_kinematics::arm_2d(radius[i], omega[3 * i + 2] * dt);
+    return;
+  }
+  arms.resize(nall);
+  for (int i = 0; i < nall; i++) {
+    const double *w = omega + 3 * i;
+    const double phi[3] = {w[0] * dt, w[1] * dt, w[2] * dt};
+    arms[i] = dembond_kinematics::arm(radius[i], phi);
+  }
+}
+
+size_t BondDembond::max_type_count() const
+{
+  size_t most = 0;
+  for (const std::vector<int> &list : by_type) most = std::max(most, list.size());
+  return most;
+}
+
+/* The increments of the bonds q0 <= q < q1 of one type from the atoms' positions and spins
+   (dembond_kinematics.h), into the chunk scratch at q - q0: normal, du_n, du_s (2D: along
+   t = z x n; 3D: the tangent vector), the new bond vectors and (3D) the twist of the pair about
+   the normal. LAMMPS keeps x and omega as contiguous rows of 3. */
+void BondDembond::kinematics(int type, bool setup, size_t q0, size_t q1)
+{
+  const double *x = atom->x[0];
+  const Pair *pr = pairs[type].data();
+  const double *old = vectors[type].data(), *old_len = lengths[type].data();
+  const double *old_n = directions[type].data();
+  const size_t count = q1 - q0;
+  // the new bond vectors, and the jumps no incremental kinematics can follow
+  double *len = bond_len.data(), *inv = inv_len.data();
+  for (size_t j = 0; j < count; j++) {
+    const size_t q = q0 + j;
+    const int a = pr[q].a, b = pr[q].b;
+    const double *xa = x + 3 * a, *xb = x + 3 * b, *d0 = old + 3 * q;
+    double *d = &bond_vec[3 * j];
+    d[0] = xb[0] - xa[0];
+    d[1] = xb[1] - xa[1];
+    d[2] = dim == 3 ? xb[2] - xa[2] : 0.0;
+    len[j] = d[0] * d[0] + d[1] * d[1] + (dim == 3 ? d[2] * d[2] : 0.0);
     const double m0 = d[0] - d0[0], m1 = d[1] - d0[1], m2 = d[2] - d0[2];
     const double moved2 = m0 * m0 + m1 * m1 + m2 * m2;
-    if (moved2 > 0.25 * dembond_kinematics::dot(d0, d0)) jump_error(a, b, moved2, d0);
-    if (setup) advanced[q] = m0 != 0.0 || m1 != 0.0 || m2 != 0.0;
+    if (moved2 > 0.25 * old_len[q] * old_len[q]) jump_error(a, b, moved2, d0);
+    advanced[j] = !setup || m0 != 0.0 || m1 != 0.0 || m2 != 0.0;
+  }
+  // the lengths and their inverses, a loop the compiler vectorises
+#pragma omp simd
+  for (size_t j = 0; j < count; j++) {
+    len[j] = std::sqrt(len[j]);
+    inv[j] = 1.0 / len[j];
+  }
+  for (size_t j = 0; j < count; j++) {
+    const size_t q = q0 + j;
+    const int a = pr[q].a, b = pr[q].b;
+    const double *d = &bond_vec[3 * j], *d0 = old + 3 * q, *n0 = old_n + 3 * q;
+    double *n = &normal[3 * j];
     if (dim == 2) {
       n[2] = 0.0;
-      dembond_kinematics::step_2d(d, d0, radius[a], radius[b], omega[a][2] * dt,
-                                  omega[b][2] * dt, n, du_n[q], du_s[q]);
+      dembond_kinematics::step_2d(d, d0, old_len[q], n0, arms_2d[a], arms_2d[b], len[j], inv[j],
+                                  n, du_n[j], du_s[j]);
       continue;
     }
-    const double phi_a[3] = {omega[a][0] * dt, omega[a][1] * dt, omega[a][2] * dt};
-    const double phi_b[3] = {omega[b][0] * dt, omega[b][1] * dt, omega[b][2] * dt};
+    const dembond_kinematics::Arm &wa = arms[a], &wb = arms[b];
     double ds[3];
-    dembond_kinematics::step(d, d0, radius[a], radius[b], phi_a, phi_b, n, du_n[q], ds);
+    dembond_kinematics::step(d, d0, old_len[q], n0, wa, wb, len[j], inv[j], n, du_n[j], ds);
     const double dn = dembond_kinematics::dot(ds, n);
-    for (int k = 0; k < 3; k++) du_s[3 * q + k] = ds[k] - dn * n[k];
-    twist[q] = 0.5 * (dembond_kinematics::dot(phi_a, n) + dembond_kinematics::dot(phi_b, n));
+    for (int k = 0; k < 3; k++) du_s[3 * j + k] = ds[k] - dn * n[k];
+    twist[j] = 0.5 * (dembond_kinematics::dot(wa.phi, n) + dembond_kinematics::dot(wb.phi, n));
   }
 }
 
@@ -532,14 +605,15 @@ void BondDembond::kinematics(int type, bool setup)
    pair's mean spin in the step. The ABI's only turning entry is a projection that keeps |F_s|:
    projecting F_s onto the plane normal to m = n x g (g the wanted direction, F_s.g > 0) gives
    |F_s| g/|g| exactly, so a twist by beta (|beta| < pi/2 per step) is that projection too. */
-void BondDembond::turn_shear(int type)
+void BondDembond::turn_shear(int type, size_t q0, size_t q1)
 {
   const std::vector<int> &list = by_type[type];
   double *states = store[type].data();
-  for (size_t q = 0; q < list.size(); q++) {
-    if (!advanced[q]) continue;
+  for (size_t q = q0; q < q1; q++) {
+    const size_t j = q - q0;
+    if (!advanced[j]) continue;
     double *s = &states[q * DEMBOND_STATE_LEN];
-    const double *n = &normal[3 * q];
+    const double *n = &normal[3 * j];
     const Ref &r = refs[list[q]];
     auto where = [&]() {
       return fmt::format("turning the shear force of the bond of atoms {} and {} (type {})",
@@ -547,7 +621,7 @@ void BondDembond::turn_shear(int type)
     };
     int st = dembond_bond_project_shear(&params[type], s, n);
     if (st != DEMBOND_STATUS_OK) fail(st, where());
-    const double beta = twist[q];
+    const double beta = twist[j];
     const double *f = s + DEMBOND_SLOT_FORCE_SHEAR;
     if (beta == 0.0 || dembond_kinematics::dot(f, f) == 0.0) continue;
     if (!(std::fabs(beta) < 0.5 * M_PI))
@@ -565,15 +639,14 @@ void BondDembond::turn_shear(int type)
   }
 }
 
-/* Advance the bonds of one type: one batched call per step; at setup, the bonds that moved one
-   by one (displace_atoms, change_box remap and the like between runs). */
-void BondDembond::advance(int type, bool setup)
+/* Advance the bonds q0 <= q < q1 of one type: one batched call per chunk; at setup, the bonds
+   that moved one by one (displace_atoms, change_box remap and the like between runs). */
+void BondDembond::advance(int type, bool setup, size_t q0, size_t q1)
 {
-  const std::vector<int> &list = by_type[type];
-  const size_t count = list.size();
-  double *states = store[type].data();
-  double *vec = vectors[type].data();
-  if (dim == 3) turn_shear(type);
+  const size_t count = q1 - q0;
+  double *states = store[type].data() + q0 * DEMBOND_STATE_LEN;
+  double *vec = vectors[type].data() + 3 * q0;
+  if (dim == 3) turn_shear(type, q0, q1);
   size_t failed = count;
   int st = DEMBOND_STATUS_OK;
   if (!setup) {
@@ -581,90 +654,90 @@ void BondDembond::advance(int type, bool setup)
                                                  du_s.data(), nullptr, &failed)
                   : dembond_bond_update_batch_2d(&params[type], count, states, du_n.data(),
                                                  du_s.data(), nullptr, &failed);
+    // every bond advanced: the new vectors, lengths and directions are the truth
+    std::memcpy(vec, bond_vec.data(), sizeof(double) * 3 * count);
+    std::memcpy(&lengths[type][q0], bond_len.data(), sizeof(double) * count);
+    std::memcpy(&directions[type][3 * q0], normal.data(), sizeof(double) * 3 * count);
+    dirty = true;
   } else {
-    for (size_t q = 0; q < count && st == DEMBOND_STATUS_OK; q++) {
-      if (!advanced[q]) continue;
-      double *s = &states[q * DEMBOND_STATE_LEN];
-      st = dim == 3 ? dembond_bond_update_3d(&params[type], s, du_n[q], &du_s[3 * q], nullptr)
-                    : dembond_bond_update_2d(&params[type], s, du_n[q], du_s[q], nullptr);
-      if (st != DEMBOND_STATUS_OK) failed = q;
+    for (size_t j = 0; j < count && st == DEMBOND_STATUS_OK; j++) {
+      if (!advanced[j]) continue;
+      double *s = &states[j * DEMBOND_STATE_LEN];
+      st = dim == 3 ? dembond_bond_update_3d(&params[type], s, du_n[j], &du_s[3 * j], nullptr)
+                    : dembond_bond_update_2d(&params[type], s, du_n[j], du_s[j], nullptr);
+      if (st != DEMBOND_STATUS_OK) failed = j;
+      std::memcpy(vec + 3 * j, &bond_vec[3 * j], sizeof(double) * 3);
+      set_directions(type, q0 + j);
+      dirty = true;
     }
   }
-  if (!setup) {
-    vectors[type].swap(bond_vec);    // every bond was advanced: the new vectors are the truth
-    dirty = true;
-  } else
-    for (size_t q = 0; q < count; q++)
-      if (advanced[q]) {
-        std::memcpy(vec + 3 * q, &bond_vec[3 * q], sizeof(double) * 3);
-        dirty = true;
-      }
   if (st != DEMBOND_STATUS_OK) {
-    const Ref &r = refs[list[failed < count ? failed : 0]];
+    const Ref &r = refs[by_type[type][q0 + (failed < count ? failed : 0)]];
     fail(st, fmt::format("update of the bond of atoms {} and {} (type {})", atom->tag[r.ia],
                          atom->tag[r.ib], type));
   }
 }
 
-/* Forces of one type into per-slot contributions: F_n n - F_s on b, the opposite on a, torque
-   r n x F_s on both (F_s: the shear force on a; 2D: F_s t with t = z x n). Energy and virial
-   tallies; a bond that broke leaves the bond list (break yes). Returns whether one broke. */
-bool BondDembond::forces(int type, int eflag)
+/* Forces of the bonds q0 <= q < q1 of one type into their contrib slots: F_n n - F_s on b, the
+   opposite on a, torque r n x F_s on both (F_s: the shear force on a; 2D: F_s t with t = z x n).
+   Energy and virial tallies; a bond that broke leaves the bond list (break yes). Returns whether
+   one broke. */
+bool BondDembond::forces(int type, int eflag, size_t q0, size_t q1)
 {
-  double **x = atom->x;
-  int **bond_type = atom->bond_type;
-  int **bondlist = neighbor->bondlist;
-  const int nlocal = atom->nlocal, nslot = atom->bond_per_atom;
-  const std::vector<int> &list = by_type[type];
+  const double *x = atom->x[0];
+  const int nlocal = atom->nlocal;
+  const Pair *pr = pairs[type].data();
   const double *states = store[type].data();
+  double *out = contrib.data();
   bool any_broke = false;
-  for (size_t q = 0; q < list.size(); q++) {
-    const int n = list[q];
-    Ref &r = refs[n];
+  for (size_t q = q0; q < q1; q++) {
+    const size_t j = q - q0;
+    const Pair &p = pr[q];
     const double *s = &states[q * DEMBOND_STATE_LEN];
-    const double *nv = &normal[3 * q];
+    const double *nv = &normal[3 * j];
     const double f_n = s[DEMBOND_SLOT_FORCE_NORMAL];
     const double *fs = s + DEMBOND_SLOT_FORCE_SHEAR;
-    double fb[3], c[3];    // force on b, n x F_s
+    double fb[3];    // force on b
     if (dim == 3) {
+      double c[3];    // n x F_s
       for (int k = 0; k < 3; k++) fb[k] = f_n * nv[k] - fs[k];
       dembond_kinematics::cross(nv, fs, c);
+      if (p.ca >= 0) {
+        double *o = out + (size_t) p.ca * CW3;
+        for (int k = 0; k < 3; k++) o[k] = -fb[k], o[3 + k] = c[k];
+      }
+      if (p.cb >= 0) {
+        double *o = out + (size_t) p.cb * CW3;
+        for (int k = 0; k < 3; k++) o[k] = fb[k], o[3 + k] = c[k];
+      }
     } else {
       fb[0] = f_n * nv[0] + fs[0] * nv[1];
       fb[1] = f_n * nv[1] - fs[0] * nv[0];
       fb[2] = 0.0;
-    }
-    for (int side = 0; side < 2; side++) {
-      const int m = side ? r.mb : r.ma, i = side ? r.ib : r.ia;
-      if (m < 0) continue;
-      const double sign = side ? 1.0 : -1.0;
-      if (dim == 3) {
-        double *out = &contrib[((size_t) i * nslot + m) * CW3];
-        for (int k = 0; k < 3; k++) {
-          out[k] = sign * fb[k];
-          out[3 + k] = c[k];
-        }
-      } else {
-        double *out = &contrib[((size_t) i * nslot + m) * CW2];
-        out[0] = sign * fb[0];
-        out[1] = sign * fb[1];
-        out[2] = fs[0];
+      if (p.ca >= 0) {
+        double *o = out + (size_t) p.ca * CW2;
+        o[0] = -fb[0], o[1] = -fb[1], o[2] = fs[0];
+      }
+      if (p.cb >= 0) {
+        double *o = out + (size_t) p.cb * CW2;
+        o[0] = fb[0], o[1] = fb[1], o[2] = fs[0];
       }
     }
     if (evflag) {
       const double fs2 = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
       const double ebond = eflag ? 0.5 * f_n * f_n / params[type].kn + 0.5 * fs2 / params[type].ks : 0.0;
       double d[3];
-      for (int k = 0; k < 3; k++) d[k] = x[r.ib][k] - x[r.ia][k];
+      for (int k = 0; k < 3; k++) d[k] = x[3 * p.b + k] - x[3 * p.a + k];
       if (dim == 2) d[2] = 0.0;
-      ev_tally_xyz(r.ia, r.ib, nlocal, force->newton_bond, ebond, -fb[0], -fb[1], -fb[2], -d[0],
+      ev_tally_xyz(p.a, p.b, nlocal, force->newton_bond, ebond, -fb[0], -fb[1], -fb[2], -d[0],
                    -d[1], -d[2]);
     }
-    if (break_flag && advanced[q] && s[DEMBOND_SLOT_BROKEN] != 0.0) {
+    if (break_flag && advanced[j] && s[DEMBOND_SLOT_BROKEN] != 0.0) {
       // As LAMMPS BPM: the broken bond becomes type 0 (its history keeps the energies).
-      bondlist[n][2] = 0;
-      if (r.m1 >= 0) bond_type[r.i1][r.m1] = 0;
-      if (r.m2 >= 0) bond_type[r.i2][r.m2] = 0;
+      Ref &r = refs[by_type[type][q]];
+      neighbor->bondlist[by_type[type][q]][2] = 0;
+      if (r.m1 >= 0) atom->bond_type[r.i1][r.m1] = 0;
+      if (r.m2 >= 0) atom->bond_type[r.i2][r.m2] = 0;
       r.type = 0;
       any_broke = true;
     }
@@ -679,20 +752,29 @@ void BondDembond::drop_broken()
   for (size_t type = 1; type < by_type.size(); type++) {
     std::vector<int> &list = by_type[type];
     double *st = store[type].data(), *vec = vectors[type].data();
+    Pair *pr = pairs[type].data();
     size_t w = 0;
     for (size_t q = 0; q < list.size(); q++) {
       const Ref &r = refs[list[q]];
       if (!r.type) {
         save_block(r, st + q * L, vec + 3 * q);
+        for (int c : {pr[q].ca, pr[q].cb})
+          if (c >= 0) cleared.push_back(c);    // zeroed once this step's forces are summed
         continue;
       }
       if (w != q) {
         std::memmove(st + w * L, st + q * L, sizeof(double) * L);
         std::memmove(vec + 3 * w, vec + 3 * q, sizeof(double) * 3);
+        std::memmove(&directions[type][3 * w], &directions[type][3 * q], sizeof(double) * 3);
+        lengths[type][w] = lengths[type][q];
+        pr[w] = pr[q];
       }
       list[w++] = list[q];
     }
     list.resize(w);
+    pairs[type].resize(w);
+    lengths[type].resize(w);
+    directions[type].resize(3 * w);
     store[type].resize(w * L);
     vectors[type].resize(w * 3);
   }

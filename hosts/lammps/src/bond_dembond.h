@@ -6,6 +6,7 @@
 #include "bond.h"
 
 #include "dembond.h"
+#include "dembond_kinematics.h"
 
 #include <string>
 #include <vector>
@@ -56,7 +57,8 @@ class BondDembond : public Bond {
   void refuse_geometry_change(int ilo, int ihi, const DembondGeometry &g);
   double max_length;
   // per (local atom, bond slot): 3D the force (3) and n x F_s (3), the torque per unit radius;
-  // 2D the force (2) and F_s
+  // 2D the force (2) and F_s. Zeroed when the bonds are listed again (rebuild_refs); a step
+  // rewrites the slots of every listed bond, and zeroes those of the bonds it dropped.
   std::vector<double> contrib;
   static constexpr int CW3 = 6, CW2 = 3;
 
@@ -72,24 +74,42 @@ class BondDembond : public Bond {
   };
   std::vector<Ref> refs;
   std::vector<std::vector<int>> by_type;       // bond list entries per bond type
+  // What the step's loop reads of each bond, contiguous per type and in the order of by_type:
+  // atoms a and b (local or ghost), the bond's slot in contrib for a and b (-1: a ghost).
+  struct Pair {
+    int a, b, ca, cb;
+  };
+  std::vector<std::vector<Pair>> pairs;
   std::vector<std::vector<double>> store;      // their states, contiguous per type: the truth
                                                // between re-neighbourings while `dirty`
   std::vector<std::vector<double>> vectors;    // their bond vectors at the last update (3 each)
+  // and those vectors' lengths and directions (1 and 3 each), as the kinematics computed them
+  std::vector<std::vector<double>> lengths, directions;
   bool dirty;
   bigint cache_lastcall, cache_generation, cache_moves;
   int cache_nbondlist, cache_nlocal;
   int dim;                                     // domain->dimension, set by init_style
-  // batch scratch: normals and new bond vectors (3 per bond), du_n, du_s (1 or 3 per bond), the
-  // twist of the pair about the normal in the step (3D, rad), whether the bond is advanced
-  std::vector<double> du_n, du_s, normal, bond_vec, twist;
+  // The bonds of a type go through kinematics, update and forces in chunks of CHUNK, so that a
+  // chunk's increments and states stay in cache between the three passes. Chunk scratch:
+  // normals and new bond vectors (3 per bond), du_n, du_s (1 or 3 per bond), the twist of the
+  // pair about the normal in the step (3D, rad), whether the bond is advanced.
+  static constexpr size_t CHUNK = 512;
+  std::vector<double> du_n, du_s, normal, bond_vec, bond_len, inv_len, twist;
+  // per atom (local and ghost) in this step: its radius and turn (dembond_kinematics.h)
+  std::vector<dembond_kinematics::Arm> arms;
+  std::vector<dembond_kinematics::Arm2> arms_2d;
+  void set_arms(bool setup);
+  void set_directions(int type, size_t q);
   std::vector<char> advanced;
+  std::vector<size_t> cleared;                 // contrib slots of bonds dropped in this step
   void rebuild_refs();
+  size_t max_type_count() const;
   void save_block(const Ref &r, const double *state, const double *vec);
-  void kinematics(int type, bool setup);
+  void kinematics(int type, bool setup, size_t q0, size_t q1);
   [[noreturn]] void jump_error(int a, int b, double moved2, const double *d0);
-  void turn_shear(int type);
-  void advance(int type, bool setup);
-  bool forces(int type, int eflag);
+  void turn_shear(int type, size_t q0, size_t q1);
+  void advance(int type, bool setup, size_t q0, size_t q1);
+  bool forces(int type, int eflag, size_t q0, size_t q1);
   void drop_broken();
   void sum_forces();
 };

@@ -41,54 +41,63 @@ inline void turn_coefficients(double t2, double &s1, double &s2)
   }
 }
 
-/* R(phi) n0 - n0 for a unit vector n0 and the rotation vector phi (rad):
-   s1 phi x n0 + s2 phi x (phi x n0). */
-inline void arm_turn(const double n0[3], const double phi[3], double out[3])
+/* An atom's part of the step, the same for all its bonds: its radius r, rotation vector
+   phi = w dt (rad) and the coefficients s1, s2 of R(phi) (turn_coefficients). */
+struct Arm {
+  double r, phi[3], s1, s2;
+};
+
+inline Arm arm(double r, const double phi[3])
 {
-  double s1, s2;
-  turn_coefficients(dot(phi, phi), s1, s2);
-  double c1[3], c2[3];
-  cross(phi, n0, c1);
-  cross(phi, c1, c2);
-  for (int k = 0; k < 3; k++) out[k] = s1 * c1[k] + s2 * c2[k];
+  Arm m{r, {phi[0], phi[1], phi[2]}, 0.0, 0.0};
+  turn_coefficients(dot(phi, phi), m.s1, m.s2);
+  return m;
 }
 
-/* One bond's step. In: d, d0 (bond vectors, m), the atoms' radii and rotation vectors phi_a,
-   phi_b (w dt, rad; zero where no time passes). Out: the new normal n, du_n, the slip ds (m). */
-inline void step(const double d[3], const double d0[3], double r_a, double r_b,
-                 const double phi_a[3], const double phi_b[3], double n[3], double &du_n,
+/* One bond's step. In: d, d0 (bond vectors, m), len0 = |d0| and n0 = d0 / len0 (the previous
+   step's len and n), len = |d| and inv = 1 / len (the caller computes them for many bonds at
+   once), the atoms' arms. Out: the new normal n = d / len, du_n, the slip ds (m). */
+inline void step(const double d[3], const double d0[3], double len0, const double n0[3],
+                 const Arm &a, const Arm &b, double len, double inv, double n[3], double &du_n,
                  double ds[3])
 {
-  const double len = std::sqrt(dot(d, d)), len0 = std::sqrt(dot(d0, d0));
-  const double inv = 1.0 / len, inv0 = 1.0 / len0;
-  const double n0[3] = {d0[0] * inv0, d0[1] * inv0, d0[2] * inv0};
   for (int k = 0; k < 3; k++) n[k] = d[k] * inv;
   du_n = -(len - len0);
-  double ta[3], tb[3];
-  arm_turn(n0, phi_a, ta);
-  arm_turn(n0, phi_b, tb);
-  for (int k = 0; k < 3; k++) ds[k] = (d[k] - d0[k]) - r_a * ta[k] - r_b * tb[k];
+  double ta[3], tb[3], c1[3], c2[3];
+  cross(a.phi, n0, c1);
+  cross(a.phi, c1, c2);
+  for (int k = 0; k < 3; k++) ta[k] = a.s1 * c1[k] + a.s2 * c2[k];
+  cross(b.phi, n0, c1);
+  cross(b.phi, c1, c2);
+  for (int k = 0; k < 3; k++) tb[k] = b.s1 * c1[k] + b.s2 * c2[k];
+  for (int k = 0; k < 3; k++) ds[k] = (d[k] - d0[k]) - a.r * ta[k] - b.r * tb[k];
 }
 
-/* The same in 2D (z = 0, spins phi about z): the new normal n, du_n and du_s = ds.t, t = z x n.
-   There R(phi) n0 - n0 = s1 phi t0 - s2 phi^2 n0. */
-inline void step_2d(const double d[2], const double d0[2], double r_a, double r_b, double phi_a,
-                    double phi_b, double n[2], double &du_n, double &du_s)
+/* An atom's part of the 2D step (spin phi about z): R(phi) n0 - n0 = s1 phi t0 - s2 phi^2 n0,
+   times the radius r, as its components t = r s1 phi along t0 and p = r s2 phi^2 along n0. */
+struct Arm2 {
+  double t, p;
+};
+
+inline Arm2 arm_2d(double r, double phi)
 {
-  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1]);
-  const double len0 = std::sqrt(d0[0] * d0[0] + d0[1] * d0[1]);
-  const double inv = 1.0 / len, inv0 = 1.0 / len0;
-  const double n0x = d0[0] * inv0, n0y = d0[1] * inv0;
+  double s1, s2;
+  turn_coefficients(phi * phi, s1, s2);
+  return Arm2{r * s1 * phi, r * s2 * phi * phi};
+}
+
+/* The same in 2D (z = 0), given len = |d| and inv = 1 / len (the caller computes them for many
+   bonds at once): the new normal n, du_n and du_s = ds.t, t = z x n. */
+inline void step_2d(const double d[2], const double d0[2], double len0, const double n0[2],
+                    Arm2 a, Arm2 b, double len, double inv, double n[2], double &du_n,
+                    double &du_s)
+{
   n[0] = d[0] * inv;
   n[1] = d[1] * inv;
   du_n = -(len - len0);
-  double sa1, sa2, sb1, sb2;
-  turn_coefficients(phi_a * phi_a, sa1, sa2);
-  turn_coefficients(phi_b * phi_b, sb1, sb2);
-  const double ta = r_a * sa1 * phi_a, na = r_a * sa2 * phi_a * phi_a;
-  const double tb = r_b * sb1 * phi_b, nb = r_b * sb2 * phi_b * phi_b;
-  const double dsx = (d[0] - d0[0]) - (-(ta + tb) * n0y - (na + nb) * n0x);
-  const double dsy = (d[1] - d0[1]) - ((ta + tb) * n0x - (na + nb) * n0y);
+  const double t = a.t + b.t, p = a.p + b.p;
+  const double dsx = (d[0] - d0[0]) - (-t * n0[1] - p * n0[0]);
+  const double dsy = (d[1] - d0[1]) - (t * n0[0] - p * n0[1]);
   du_s = -dsx * n[1] + dsy * n[0];
 }
 
