@@ -11,8 +11,9 @@ tracked files outside results/ have uncommitted changes) and the CPU (`model nam
     ns and largest relative error of the main methods;
   - the driver bench (`cargo bench --bench driver`): the side-by-side layer's particle-steps/s
     per start of the inversion and thread configuration;
-  - hosts/yade/bench/run.sh and hosts/lammps/bench/throughput.py: particle-steps/s per law or
-    bond style and thread/rank count;
+  - hosts/yade/bench/run.sh, hosts/lammps/bench/throughput.py (2D layer), throughput_3d.py (3D
+    block, benchmark lammps_block3d) and hosts/liggghts/bench/throughput.py: particle-steps/s
+    per law or bond style and thread/rank count;
   - scripts/speed_ratio.sh: the driver-to-YADE ratios (median, range, best against best);
   - scripts/speed_builds.sh: the medians of the new/old ratios.
 
@@ -74,7 +75,9 @@ INV_ROW = re.compile(r"^(.+?)\s{2,}([\d.]+)\s+([\d.]+e[+-]?\d+|exact)\b")
 LAYER_HEAD = re.compile(r"^side-by-side hexagonal layer(?:, (.+?))?: \d+ particles, \d+ bonds, (\d+) steps")
 LAYER_ROW = re.compile(r"^(1 thread|2 threads, parallel bond pass|2 threads, default \(auto\))\s+[\d.]+\s+([\d.e+]+)\s")
 YADE_ROW = re.compile(r"^(cpm|cohfrict)\s+-j(\d+)\s+([\d.]+) M particle-steps/s")
-LAMMPS_ROW = re.compile(r"^(dembond|bpm/spring|bpm/rotational)\s+(\d+)\s+([\d.]+)\s+\d+%\s+[\d.]+\s*$")
+LAMMPS_ROW = re.compile(r"^(dembond|dembond/base|bpm/spring|bpm/rotational)\s+(\d+)\s+([\d.]+)\s+\d+%\s+[\d.]+\s*$")
+LAMMPS_HEAD = re.compile(r"^(hexagonal layer|FCC block): ")
+LIGGGHTS_ROW = re.compile(r"^(gran hooke tangential history(?: cohesion dembond)?)\s+([\d.]+)\s+([\d.]+)\s*$")
 RATIO_ROW = re.compile(
     r"^ratio, (paper start|from the force): median ([\d.]+) \(range ([\d.]+)-([\d.]+)"
     r"(?: over (\d+) rounds)?\); best against best ([\d.]+)"
@@ -104,6 +107,7 @@ def parse(text):
     driver_1t = {}
     yade_cpm_1 = None
     last_rounds = None
+    lammps_scene = "lammps_layer"
     for line in text.splitlines():
         if line.startswith("## "):
             section = line[3:]
@@ -145,11 +149,22 @@ def parse(text):
             if m.group(1) == "cpm" and m.group(2) == "1":
                 yade_cpm_1 = float(m.group(3))
             continue
+        m = LAMMPS_HEAD.match(line)
+        if m:
+            lammps_scene = "lammps_layer" if m.group(1) == "hexagonal layer" else "lammps_block3d"
+            continue
         m = LAMMPS_ROW.match(line)
         if m:
-            style = "bond_style dembond" if m.group(1) == "dembond" else m.group(1)
+            style = {"dembond": "bond_style dembond",
+                     "dembond/base": "bond_style dembond, baseline build"}.get(m.group(1), m.group(1))
             ranks = "1 rank" if m.group(2) == "1" else f"{m.group(2)} ranks"
-            rows.append(("lammps_layer", f"{style}, {ranks}", m.group(3), M_RATE, ""))
+            rows.append((lammps_scene, f"{style}, {ranks}", m.group(3), M_RATE, ""))
+            continue
+        m = LIGGGHTS_ROW.match(line)
+        if m:
+            style = "cohesion dembond" if m.group(1).endswith("dembond") else "hooke/history"
+            for ranks, v in (("1 rank", m.group(2)), ("2 ranks", m.group(3))):
+                rows.append(("liggghts_block", f"{style}, {ranks}", v, M_RATE, "4096 spheres, 1000 steps"))
             continue
         m = RATIO_ROW.match(line)
         if m:

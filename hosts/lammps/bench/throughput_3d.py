@@ -1,11 +1,11 @@
 """Throughput in 3D: bond_style dembond against LAMMPS' bpm/rotational (the BPM bond closest to
 ours) and, as a floor, bpm/spring, on one scene: an FCC block of spheres (R = 1 mm, nearest
 neighbours touching) bonded at every contact by create_bonds, the outer lattice cell at each end
-of x pulled apart at 0.01 m/s for 1,000 steps, on 1 and 2 MPI ranks. All use the same integrator
+of x pulled apart at 0.01 m/s for 500 steps, on 1 and 2 MPI ranks. All use the same integrator
 (fix dembond/cd, local damping 0.7), so the difference is the bond style. Prints particle-steps
 per second from LAMMPS' loop time, and the share of the Bond section.
 
-The pull is gentle: the mean strain reaches about 0.7 of the bonds' crack-onset strain
+The pull is gentle: the mean strain reaches about 0.4 of the bonds' crack-onset strain
 S_n / (K_n 2R), so the bonds stay elastic and every bond is computed at every step in each style.
 dembond: exponential softening, K_n = 50 MN/m, K_s = 25 MN/m, sigma_t = sigma_s = 2 MPa over
 A = pi R^2, g_f = 50 N/m (the 3D block of checks/check_3d.py). bpm/spring: k = K_n,
@@ -28,7 +28,7 @@ from common import PLUGIN, fmt, require_host, run_lammps  # noqa: E402
 
 R, RHO, KN, KS, SIG, GF = 1e-3, 2400.0, 5e7, 2.5e7, 2e6, 50.0
 CELLS = (13, 12, 12)    # FCC lattice cells along x, y, z
-STEPS = 1000
+STEPS = 500
 V_PULL = 0.01
 
 PREAMBLE = """units si
