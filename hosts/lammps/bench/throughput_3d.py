@@ -105,9 +105,19 @@ timestep {fmt(dt)}
 neighbor {fmt(R)} bin
 fix cd free dembond/cd damping 0.7
 fix grip grips dembond/cd driven yes
-thermo {STEPS}
+{BOND_COUNTS if style == "dembond" else ""}thermo {STEPS}
 run {STEPS}
 """
+
+
+# dembond's bond counts at the thermo steps (compute dembond/bonds): with a state, broken, softened
+BOND_COUNTS = "compute db all dembond/bonds\nthermo_style custom step c_db[1] c_db[2] c_db[3]\n"
+
+
+def bond_counts(log):
+    """The last thermo line's counts of bonds with a state, broken and softened."""
+    rows = re.findall(r"^\s*%d\s+(\d+)\s+(\d+)\s+(\d+)\s*$" % STEPS, Path(log).read_text(), re.M)
+    return tuple(int(v) for v in rows[-1]) if rows else None
 
 
 def parse(log):
@@ -137,6 +147,11 @@ def main():
             rate, share, t = parse(log)
             rates[label, ranks] = rate
             print(f"{label:<14}{ranks:>6}{rate / 1e6:>20.2f}{share:>12.0%}{t:>9.2f}", flush=True)
+            if label == "dembond" and ranks == 1:
+                counts = bond_counts(log)
+    if counts:
+        print(f"dembond after {STEPS} steps: {counts[0]} bonds with a state, {counts[1]} broken, "
+              f"{counts[2]} softened")
     for ranks in (1, 2):
         print(f"dembond / bpm/rotational on {ranks} rank{'s' if ranks > 1 else ''}: "
               f"{rates['dembond', ranks] / rates['bpm/rotational', ranks]:.2f}x; "
