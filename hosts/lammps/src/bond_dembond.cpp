@@ -601,26 +601,37 @@ void BondDembond::kinematics(int type, bool setup, size_t q0, size_t q1)
 }
 
 /* 3D: turn the stored shear forces of one type with their bonds before the update: into the
-   tangent plane of the new normal (dembond_bond_project_shear), then about the normal by the
+   tangent plane of the new normal (dembond_bond_project_shear_batch), then about the normal by the
    pair's mean spin in the step. The ABI's only turning entry is a projection that keeps |F_s|:
    projecting F_s onto the plane normal to m = n x g (g the wanted direction, F_s.g > 0) gives
    |F_s| g/|g| exactly, so a twist by beta (|beta| < pi/2 per step) is that projection too. */
-void BondDembond::turn_shear(int type, size_t q0, size_t q1)
+void BondDembond::turn_shear(int type, bool setup, size_t q0, size_t q1)
 {
   const std::vector<int> &list = by_type[type];
   double *states = store[type].data();
+  auto where = [&](const Ref &r) {
+    return fmt::format("turning the shear force of the bond of atoms {} and {} (type {})",
+                       atom->tag[r.ia], atom->tag[r.ib], type);
+  };
+  if (!setup) {
+    // every bond of the chunk advances: one batched projection into the new tangent planes
+    size_t failed = 0;
+    const int st = dembond_bond_project_shear_batch(&params[type], q1 - q0,
+                                                    states + q0 * DEMBOND_STATE_LEN,
+                                                    normal.data(), &failed);
+    if (st != DEMBOND_STATUS_OK) fail(st, where(refs[list[q0 + failed]]));
+  }
   for (size_t q = q0; q < q1; q++) {
     const size_t j = q - q0;
     if (!advanced[j]) continue;
     double *s = &states[q * DEMBOND_STATE_LEN];
     const double *n = &normal[3 * j];
     const Ref &r = refs[list[q]];
-    auto where = [&]() {
-      return fmt::format("turning the shear force of the bond of atoms {} and {} (type {})",
-                         atom->tag[r.ia], atom->tag[r.ib], type);
-    };
-    int st = dembond_bond_project_shear(&params[type], s, n);
-    if (st != DEMBOND_STATUS_OK) fail(st, where());
+    int st = DEMBOND_STATUS_OK;
+    if (setup) {
+      st = dembond_bond_project_shear(&params[type], s, n);
+      if (st != DEMBOND_STATUS_OK) fail(st, where(r));
+    }
     const double beta = twist[j];
     const double *f = s + DEMBOND_SLOT_FORCE_SHEAR;
     if (beta == 0.0 || dembond_kinematics::dot(f, f) == 0.0) continue;
@@ -635,7 +646,7 @@ void BondDembond::turn_shear(int type, size_t q0, size_t q1)
     // normal is noise): no direction to turn then
     if (!(dembond_kinematics::dot(m, m) > 0.25 * dembond_kinematics::dot(g, g))) continue;
     st = dembond_bond_project_shear(&params[type], s, m);
-    if (st != DEMBOND_STATUS_OK) fail(st, where());
+    if (st != DEMBOND_STATUS_OK) fail(st, where(r));
   }
 }
 
@@ -646,7 +657,7 @@ void BondDembond::advance(int type, bool setup, size_t q0, size_t q1)
   const size_t count = q1 - q0;
   double *states = store[type].data() + q0 * DEMBOND_STATE_LEN;
   double *vec = vectors[type].data() + 3 * q0;
-  if (dim == 3) turn_shear(type, q0, q1);
+  if (dim == 3) turn_shear(type, setup, q0, q1);
   size_t failed = count;
   int st = DEMBOND_STATUS_OK;
   if (!setup) {

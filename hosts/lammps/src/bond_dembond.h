@@ -107,7 +107,7 @@ class BondDembond : public Bond {
   void save_block(const Ref &r, const double *state, const double *vec);
   void kinematics(int type, bool setup, size_t q0, size_t q1);
   [[noreturn]] void jump_error(int a, int b, double moved2, const double *d0);
-  void turn_shear(int type, size_t q0, size_t q1);
+  void turn_shear(int type, bool setup, size_t q0, size_t q1);
   void advance(int type, bool setup, size_t q0, size_t q1);
   bool forces(int type, int eflag, size_t q0, size_t q1);
   void drop_broken();
