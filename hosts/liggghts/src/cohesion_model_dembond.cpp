@@ -89,7 +89,8 @@ void CohesionModel<COHESION_DEMBOND>::postSettings(IContactHistorySetup *, Conta
     error->all(FLERR, "cohesion dembond: give bond_gap or bond_gap_length, not both");
   if (newton_iters_ < 0.0 || newton_iters_ != std::floor(newton_iters_) || newton_iters_ > 4294967295.0)
     error->all(FLERR, "cohesion dembond: newton_max_iterations must be a whole number >= 0");
-  if (reach_ < gap_) reach_ = gap_;
+  // a bond formed at gap g must start inside the half reach at which an intact bond stops the run
+  if (reach_ < 2.0 * gap_) reach_ = 2.0 * gap_;
   // Pairs up to (1 + reach)(r_i + r_j) apart reach surfacesClose, so a bond keeps carrying
   // tension after its surfaces separate.
   neighbor->register_contact_dist_factor(1.0 + reach_);
