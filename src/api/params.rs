@@ -7,9 +7,9 @@ use crate::laws::{self, BondStrength, InversionMethod, LawKind, Newton};
 impl LawParams {
     /// Check every value and return the validated law. Every entry validates its parameters, a
     /// host that calls once per bond and step the same ones each time: the common case, every
-    /// value valid, is one expression of compares without branches ([`LawParams::all_valid`]);
-    /// only when it fails does [`LawParams::diagnose`] check each value to name the fault.
-    /// Both build the law by [`LawParams::law`], so it is the same to the bit.
+    /// value valid, is one expression of compares without branches (`all_valid`);
+    /// only when it fails does `diagnose` check each value to name the fault.
+    /// Both build the law by `law`, so it is the same to the bit.
     #[inline]
     pub fn validate(&self) -> Result<laws::Law> {
         match self.all_valid() {
